@@ -27,6 +27,31 @@ find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 find_package(Threads REQUIRED)
 
+# Most of a solve is CHOLMOD's supernodal factorisation, i.e. BLAS dgemm/dsyrk.
+# Debian's Ceres puts ATLAS's libf77blas on every link line, and its symbols
+# win over whatever libblas.so.3 the system selects; liegraph::solver links
+# the serial OpenBLAS ahead of Ceres so that CHOLMOD uses it (sphere2500
+# 0.53 -> 0.43 s, a 10k-pose grid 2x faster; bench/report.md). Set to an
+# empty string to keep Ceres' BLAS.
+option(LIEGRAPH_USE_OPENBLAS "Link the serial OpenBLAS ahead of Ceres' BLAS" ON)
+set(LIEGRAPH_BLAS_LIBRARY "")
+set(LIEGRAPH_BLAS_LINK "")
+if(LIEGRAPH_USE_OPENBLAS)
+  find_library(LIEGRAPH_OPENBLAS_LIBRARY NAMES libopenblas.so.0 openblas
+               DOC "OpenBLAS, linked ahead of Ceres' BLAS")
+  if(LIEGRAPH_OPENBLAS_LIBRARY)
+    set(LIEGRAPH_BLAS_LIBRARY "${LIEGRAPH_OPENBLAS_LIBRARY}")
+    # Nothing in liegraph calls BLAS itself, so --as-needed (the toolchain's
+    # default here) would drop the library again.
+    set(LIEGRAPH_BLAS_LINK "-Wl,--push-state,--no-as-needed"
+        "${LIEGRAPH_BLAS_LIBRARY}" "-Wl,--pop-state")
+    message(STATUS "liegraph: CHOLMOD will use ${LIEGRAPH_BLAS_LIBRARY}")
+  else()
+    message(WARNING "liegraph: OpenBLAS not found (Debian: libopenblas0-serial); "
+                    "CHOLMOD will use Ceres' BLAS, which is slower")
+  endif()
+endif()
+
 if(LIEGRAPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

@@ -2,7 +2,9 @@
 # initialisation, metrics, and Solve(): the one place a ceres::Problem is built.
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc solve.cc
-  DEPS liegraph::manifolds liegraph::datasets Ceres::ceres)
+          blas.cc
+  DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::datasets Ceres::ceres
+       ${CMAKE_DL_LIBS})
 
 if(LIEGRAPH_BUILD_TOOLS)
   add_executable(liegraph_solve liegraph_solve.cc)

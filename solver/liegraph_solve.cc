@@ -18,6 +18,7 @@
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/generate.h"
+#include "liegraph/solver/blas.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
@@ -314,6 +315,7 @@ int Run() {
     json.Add("sparse_library",
              std::string(ceres::SparseLinearAlgebraLibraryTypeToString(
                  report.summary.sparse_linear_algebra_library_type)));
+    json.Add("blas", BlasLibraryInUse());
     json.Add("num_threads", report.summary.num_threads_used);
     json.Add("openmp_threads", options.openmp_threads);
     json.Add("function_tolerance", options.function_tolerance);

@@ -7,6 +7,7 @@ if(LIEGRAPH_BUILD_TOOLS)
   liegraph_test(solver_tool_test SOURCES tool_test.cc DEPS liegraph::datasets)
   target_compile_definitions(solver_tool_test PRIVATE
       LIEGRAPH_SOLVE_BINARY="$<TARGET_FILE:liegraph_solve>"
-      LIEGRAPH_GENERATE_BINARY="$<TARGET_FILE:liegraph_generate>")
+      LIEGRAPH_GENERATE_BINARY="$<TARGET_FILE:liegraph_generate>"
+      LIEGRAPH_BLAS_LIBRARY="${LIEGRAPH_BLAS_LIBRARY}")
   add_dependencies(solver_tool_test liegraph_solve liegraph_generate)
 endif()

@@ -93,6 +93,24 @@ TEST_F(SolveTool, EmbeddedDefaultSolvesAGeneratedSphere) {
     EXPECT_THAT(json, HasSubstr(key));
 }
 
+// CHOLMOD must call the BLAS the build chose (LIEGRAPH_USE_OPENBLAS), not
+// the one Debian's Ceres drags in: the summary names the library that
+// defines the process's dgemm_.
+TEST_F(SolveTool, FactorisationUsesTheConfiguredBlas) {
+  const RunResult run = RunSolve("--quiet --max_iterations=0 --summary_json=" +
+                                 Path("s.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string json = Slurp(Path("s.json"));
+  const size_t at = json.find("\"blas\": \"");
+  ASSERT_NE(at, std::string::npos) << json;
+  const size_t begin = at + 9;
+  const std::string blas = json.substr(begin, json.find('"', begin) - begin);
+  ASSERT_FALSE(blas.empty()) << "no loaded library defines dgemm_";
+  const std::string configured = LIEGRAPH_BLAS_LIBRARY;
+  if (configured.empty()) GTEST_SKIP() << "built without LIEGRAPH_USE_OPENBLAS";
+  EXPECT_EQ(fs::canonical(blas), fs::canonical(configured));
+}
+
 TEST_F(SolveTool, ProgressLinesGoToStderr) {
   ASSERT_EQ(RunGenerate("--shape=grid --poses=64 --output=" + Path("g.g2o"))
                 .exit_code,
