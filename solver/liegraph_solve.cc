@@ -6,6 +6,7 @@
 #include <ceres/types.h>
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <cmath>
@@ -73,6 +74,8 @@ DEFINE_double(
 DEFINE_double(max_trust_region_radius,
               liegraph::SolveOptions().max_trust_region_radius,
               "upper bound of the trust-region radius");
+DEFINE_bool(ceres_report, false,
+            "print Ceres' full solver report (time per phase) to stderr");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
 
 namespace liegraph {
@@ -357,6 +360,8 @@ int Run() {
     if (!s.ok()) return BadInput(s.message());
   }
 
+  if (FLAGS_ceres_report)
+    std::fprintf(stderr, "%s\n", report.summary.FullReport().c_str());
   // The human summary.
   std::printf("dataset          %s\n", dataset.c_str());
   std::printf("graph            %zu poses, %zu edges, %d fixed\n",
@@ -399,6 +404,13 @@ int Run() {
 }  // namespace liegraph
 
 int main(int argc, char** argv) {
+  // Each LM iteration allocates and frees the same large buffers (the
+  // normal equations, CHOLMOD's workspace). With glibc's defaults they are
+  // fresh mmap()s each time, and the page faults of touching them again
+  // cost ~15 % of a parking-garage solve here. Keep freed memory in the heap.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   gflags::SetUsageMessage(
       "optimises a 3D pose graph\n"
       "  liegraph_solve                       solve the embedded default (a "

@@ -97,8 +97,8 @@ TEST_F(SolveTool, EmbeddedDefaultSolvesAGeneratedSphere) {
 // the one Debian's Ceres drags in: the summary names the library that
 // defines the process's dgemm_.
 TEST_F(SolveTool, FactorisationUsesTheConfiguredBlas) {
-  const RunResult run = RunSolve("--quiet --max_iterations=0 --summary_json=" +
-                                 Path("s.json"));
+  const RunResult run =
+      RunSolve("--quiet --max_iterations=0 --summary_json=" + Path("s.json"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string json = Slurp(Path("s.json"));
   const size_t at = json.find("\"blas\": \"");
