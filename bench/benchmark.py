@@ -260,7 +260,7 @@ def run_matrix(tools, datasets, args):
 def lever_variants():
     """(name, flags added to the default configuration, environment)."""
     return [
-        ("default (se3, analytic, chordal init, LM, radius 1e8, 1 OpenMP thread)", [], None),
+        ("default (se3, analytic, chordal init, LM, radius 1e8, 1 OpenMP thread, OpenBLAS, linear solver auto)", [], None),
         ("Ceres-example configuration (quaternion, autodiff, init file, radius 1e4)",
          ["--init=file", "--parametrization=quaternion", "--jacobians=autodiff"] + BASELINE_EXTRA, None),
         ("Ceres-example flags with liegraph's radius 1e8",
@@ -281,9 +281,10 @@ def lever_variants():
         ("CHOLMOD's own OpenMP threads (--openmp_threads=0, the old behaviour)", ["--openmp_threads=0"], None),
         ("--openmp_threads=2", ["--openmp_threads=2"], None),
         ("OMP_NUM_THREADS=1 with --openmp_threads=0", ["--openmp_threads=0"], {"OMP_NUM_THREADS": "1"}),
-        ("BLAS: OpenBLAS-serial preloaded", [], {"LD_PRELOAD": OPENBLAS}),
-        ("BLAS: OpenBLAS-serial preloaded, 1 Ceres thread", ["--num_threads=1"], {"LD_PRELOAD": OPENBLAS}),
+        ("BLAS: ATLAS preloaded (what Debian's Ceres links; the old behaviour)", [], {"LD_PRELOAD": ATLAS}),
         ("BLAS: reference preloaded", [], {"LD_PRELOAD": REFERENCE_BLAS}),
+        ("malloc: glibc's default mmap/trim thresholds (the old behaviour)", [],
+         {"GLIBC_TUNABLES": "glibc.malloc.mmap_threshold=131072:glibc.malloc.trim_threshold=131072:glibc.malloc.top_pad=0"}),
     ]
 
 
@@ -358,8 +359,9 @@ def basin_success(entry, line):
     return r["final_cost"] <= ref * (1 + SAME_COST_RELATIVE) + 1e-12
 
 
-SCALE_CONFIGS = [("default", []), ("cgnr", ["--linear_solver=cgnr"]),
-                 ("cgnr, function tolerance 1e-6", ["--linear_solver=cgnr", "--function_tolerance=1e-6"])]
+SCALE_CONFIGS = [("default (linear solver auto)", []),
+                 ("sparse Cholesky", ["--linear_solver=sparse_normal_cholesky"]),
+                 ("cgnr, function tolerance 1e-10", ["--linear_solver=cgnr", "--function_tolerance=1e-10"])]
 
 
 def run_scale(tools, args):
@@ -644,21 +646,24 @@ def scale_section(results):
         return []
     lines = ["## Scale: generated grids", "",
              "`liegraph_generate --shape=grid --poses=N --seed=1` (a 3-D lattice walked in snake order, loop "
-             "closures to the lattice neighbours), solved with the default configuration and with "
+             "closures to the lattice neighbours), solved with the default configuration (linear solver "
+             "chosen from the predicted Cholesky work: sparse Cholesky up to 2e10 flops per step, else CGNR "
+             "with function tolerance 1e-7), with the sparse Cholesky forced, and with "
              "`--linear_solver=cgnr` (conjugate gradients on the normal equations, block-Jacobi "
-             "preconditioner). Grids above 10k poses are run once; a size whose predicted time exceeds "
-             "the limit is skipped.", "", "![scale](plots/scale.png)", "",
-             "| configuration | poses | edges | wall s | init s | solve s | per iteration s | iterations "
-             "| eval / linear / other s | peak RSS MB | g2o χ² | termination |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "preconditioner) at the direct solver's function tolerance 1e-10. Grids above 10k poses are "
+             "run once; a size whose predicted time exceeds the limit is skipped.", "",
+             "![scale](plots/scale.png)", "",
+             "| configuration | poses | edges | linear solver | wall s | init s | solve s | per iteration s "
+             "| iterations | eval / linear / other s | peak RSS MB | g2o χ² | termination |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for r in sorted(rows, key=lambda r: (r.get("config", "default"), r["poses"])):
         config = r.get("config", "default")
         if "skipped" in r or "error" in r:
-            lines.append(f"| {config} | {r['poses']} | {r.get('edges', '')} | {r.get('skipped') or r['error']} "
+            lines.append(f"| {config} | {r['poses']} | {r.get('edges', '')} | | {r.get('skipped') or r['error']} "
                          "| | | | | | | | |")
             continue
         lines.append(
-            f"| {config} | {r['poses']} | {r['edges']} | {r['wall']:.2f} | {r['init_seconds']:.2f} | "
+            f"| {config} | {r['poses']} | {r['edges']} | {r.get('linear_solver', '?')} | {r['wall']:.2f} | {r['init_seconds']:.2f} | "
             f"{r['solve_seconds']:.2f} | {r['solve_seconds'] / max(1, r['iterations']):.3f} | {r['iterations']} | "
             f"{split_text(r)} | {r['peak_rss_mb']:.0f} | {g(r['g2o_chi2_final'], 9)} | {r['termination']} |")
     lines.append("")
@@ -718,9 +723,14 @@ def write_report(results, path, plots_dir):
              f"{fmt_duration(results.get('elapsed', 0))}. "
              f"Runs started while a compiler was running: {quiet} of {results.get('total_runs', 0)} "
              f"({'quiet machine' if quiet == 0 else 'timings of those runs are polluted'}).", ""]
+    blas = next((r["blas"] for section in ("levers", "matrix", "scale") for r in (results.get(section) or [])
+                 if isinstance(r, dict) and r.get("blas") and not (r.get("env") or {}).get("LD_PRELOAD")), None)
+    if blas:
+        lines += [f"BLAS that CHOLMOD called in the default runs (the library defining `dgemm_`): `{blas}`.", ""]
     for rerun in results.get("reruns", []):
         lines += [f"Sections {', '.join(rerun['sections'])} re-run on {rerun['date']} with `{rerun['command']}` "
-                  f"(same build; {rerun.get('polluted_runs', '?')} of {rerun.get('total_runs', '?')} runs "
+                  f"(tools rebuilt from the tree of that time; {rerun.get('polluted_runs', '?')} of "
+                  f"{rerun.get('total_runs', '?')} runs "
                   f"started while a compiler was running, took {fmt_duration(rerun.get('elapsed', 0))}).", ""]
     lines += summary_section(results)
     lines += targets_section(results)

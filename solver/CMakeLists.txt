@@ -2,7 +2,7 @@
 # initialisation, metrics, and Solve(): the one place a ceres::Problem is built.
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc solve.cc
-          blas.cc
+          blas.cc linear_solver_choice.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::datasets Ceres::ceres
        ${CMAKE_DL_LIBS})
 

@@ -23,13 +23,15 @@ using TangentJacobian = Eigen::Matrix<double, R, 6>;
 template <int R>
 void WriteAmbientJacobian(const TangentJacobian<R>& tangent, const SE3d& pose,
                           const double* parameters, double* out) {
-  const Eigen::Quaterniond stored(parameters[6], parameters[3], parameters[4], parameters[5]);
+  const Eigen::Quaterniond stored(parameters[6], parameters[3], parameters[4],
+                                  parameters[5]);
   const double norm = stored.norm();
   const Eigen::Quaterniond unit(stored.coeffs() / norm);
   Eigen::Map<Eigen::Matrix<double, R, 7, Eigen::RowMajor>> J(out);
-  J.template leftCols<3>() = tangent.template leftCols<3>() * pose.RotationMatrix().transpose();
-  J.template rightCols<4>() =
-      tangent.template rightCols<3>() * (so3::QuaternionRightMinusJacobian(unit) / norm);
+  J.template leftCols<3>() =
+      tangent.template leftCols<3>() * pose.RotationMatrix().transpose();
+  J.template rightCols<4>() = tangent.template rightCols<3>() *
+                              (so3::QuaternionRightMinusJacobian(unit) / norm);
 }
 
 // The Jacobians of t(E) for E = Z⁻¹ g_i⁻¹ g_j (shared by so3r3log and g2o):
@@ -68,7 +70,8 @@ bool Se3LogEdgeCost::Evaluate(double const* const* parameters,
     const TangentJacobian<6> tangent = -LJ * se3::Adjoint(relative.Inverse());
     WriteAmbientJacobian<6>(tangent, gi, parameters[0], jacobians[0]);
   }
-  if (jacobians[1] != nullptr) WriteAmbientJacobian<6>(LJ, gj, parameters[1], jacobians[1]);
+  if (jacobians[1] != nullptr)
+    WriteAmbientJacobian<6>(LJ, gj, parameters[1], jacobians[1]);
   return true;
 }
 
@@ -99,13 +102,15 @@ bool So3R3LogEdgeCost::Evaluate(double const* const* parameters,
     // ∂φ/∂ω_i = −Jr⁻¹(φ) R_jᵀ R_i = −Jr⁻¹(φ) R(relative)ᵀ.
     tangent.bottomRightCorner<3, 3>() =
         -Jrinv * relative.RotationMatrix().transpose();
-    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gi, parameters[0], jacobians[0]);
+    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gi, parameters[0],
+                            jacobians[0]);
   }
   if (jacobians[1] != nullptr) {
     TangentJacobian<6> tangent = TangentJacobian<6>::Zero();
     tangent.topLeftCorner<3, 3>() = dt.d_vj;
     tangent.bottomRightCorner<3, 3>() = Jrinv;
-    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gj, parameters[1], jacobians[1]);
+    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gj, parameters[1],
+                            jacobians[1]);
   }
   return true;
 }
@@ -137,13 +142,15 @@ bool G2oEdgeCost::Evaluate(double const* const* parameters, double* residuals,
     tangent.topRightCorner<3, 3>() = dt.d_wi;
     tangent.bottomRightCorner<3, 3>() =
         -dq * relative.RotationMatrix().transpose();
-    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gi, parameters[0], jacobians[0]);
+    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gi, parameters[0],
+                            jacobians[0]);
   }
   if (jacobians[1] != nullptr) {
     TangentJacobian<6> tangent = TangentJacobian<6>::Zero();
     tangent.topLeftCorner<3, 3>() = dt.d_vj;
     tangent.bottomRightCorner<3, 3>() = dq;
-    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gj, parameters[1], jacobians[1]);
+    WriteAmbientJacobian<6>(sqrt_information_ * tangent, gj, parameters[1],
+                            jacobians[1]);
   }
   return true;
 }

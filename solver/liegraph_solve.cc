@@ -55,13 +55,19 @@ DEFINE_int32(openmp_threads, liegraph::SolveOptions().openmp_threads,
              "OpenMP runtime alone)");
 DEFINE_string(trust_region, "levenberg_marquardt",
               "levenberg_marquardt | dogleg");
-DEFINE_string(linear_solver, "sparse_normal_cholesky",
-              "a Ceres linear solver: sparse_normal_cholesky | sparse_schur | "
-              "iterative_schur | cgnr | dense_qr | ...");
+DEFINE_string(linear_solver, "auto",
+              "auto (sparse_normal_cholesky, or cgnr when the factorisation "
+              "would cost more than 2e10 flops) or a Ceres linear solver: "
+              "sparse_normal_cholesky | cgnr | dense_qr | ...");
 DEFINE_string(sparse_library, "suite_sparse", "suite_sparse | eigen_sparse");
-DEFINE_double(function_tolerance, liegraph::SolveOptions().function_tolerance,
+DEFINE_double(cg_tolerance, liegraph::SolveOptions().cg_tolerance,
+              "cgnr: relative residual at which each step's conjugate "
+              "gradients stop (Ceres' eta)");
+DEFINE_int32(max_cg_iterations, liegraph::SolveOptions().max_cg_iterations,
+             "cgnr: conjugate-gradient iterations per step, at most");
+DEFINE_double(function_tolerance, liegraph::kDirectFunctionTolerance,
               "stop when the relative decrease of the cost in an iteration is "
-              "below this");
+              "below this (not given: 1e-10, or 1e-7 with cgnr)");
 DEFINE_double(gradient_tolerance, liegraph::SolveOptions().gradient_tolerance,
               "stop when the max-norm of the projected gradient, relative to "
               "the initial one, is below this");
@@ -123,12 +129,18 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
                                               &options->trust_region))
     return UnknownValue("trust_region", FLAGS_trust_region,
                         {"levenberg_marquardt", "dogleg"});
-  if (!ceres::StringToLinearSolverType(FLAGS_linear_solver,
-                                       &options->linear_solver))
+  ceres::LinearSolverType linear_solver;
+  if (FLAGS_linear_solver == "auto") {
+    options->linear_solver.reset();
+  } else if (ceres::StringToLinearSolverType(FLAGS_linear_solver,
+                                             &linear_solver)) {
+    options->linear_solver = linear_solver;
+  } else {
     return UnknownValue(
         "linear_solver", FLAGS_linear_solver,
-        {"sparse_normal_cholesky", "sparse_schur", "iterative_schur", "cgnr",
-         "dense_qr", "dense_normal_cholesky", "dense_schur"});
+        {"auto", "sparse_normal_cholesky", "sparse_schur", "iterative_schur",
+         "cgnr", "dense_qr", "dense_normal_cholesky", "dense_schur"});
+  }
   if (!ceres::StringToSparseLinearAlgebraLibraryType(FLAGS_sparse_library,
                                                      &options->sparse_library))
     return UnknownValue("sparse_library", FLAGS_sparse_library,
@@ -137,6 +149,9 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
   if (FLAGS_max_iterations < 0) return "--max_iterations must be >= 0";
   if (FLAGS_num_threads < 0) return "--num_threads must be >= 0";
   if (FLAGS_openmp_threads < 0) return "--openmp_threads must be >= 0";
+  if (!(FLAGS_cg_tolerance > 0 && FLAGS_cg_tolerance < 1))
+    return "--cg_tolerance must be in (0, 1)";
+  if (FLAGS_max_cg_iterations < 1) return "--max_cg_iterations must be >= 1";
   for (const double* tolerance :
        {&FLAGS_function_tolerance, &FLAGS_gradient_tolerance,
         &FLAGS_parameter_tolerance}) {
@@ -148,7 +163,8 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
       !(FLAGS_max_trust_region_radius >= FLAGS_initial_trust_region_radius))
     return "--initial_trust_region_radius must be > 0 and <= "
            "--max_trust_region_radius";
-  options->function_tolerance = FLAGS_function_tolerance;
+  if (!gflags::GetCommandLineFlagInfoOrDie("function_tolerance").is_default)
+    options->function_tolerance = FLAGS_function_tolerance;
   options->gradient_tolerance = FLAGS_gradient_tolerance;
   options->parameter_tolerance = FLAGS_parameter_tolerance;
   options->initial_trust_region_radius = FLAGS_initial_trust_region_radius;
@@ -158,6 +174,8 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
   options->max_iterations = FLAGS_max_iterations;
   options->num_threads = FLAGS_num_threads;
   options->openmp_threads = FLAGS_openmp_threads;
+  options->cg_tolerance = FLAGS_cg_tolerance;
+  options->max_cg_iterations = FLAGS_max_cg_iterations;
   return "";
 }
 
@@ -315,13 +333,15 @@ int Run() {
                                  options.trust_region)));
     json.Add("linear_solver", std::string(ceres::LinearSolverTypeToString(
                                   report.summary.linear_solver_type_used)));
+    json.Add("linear_solver_reason", report.linear_solver_reason);
+    json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
     json.Add("sparse_library",
              std::string(ceres::SparseLinearAlgebraLibraryTypeToString(
                  report.summary.sparse_linear_algebra_library_type)));
     json.Add("blas", BlasLibraryInUse());
     json.Add("num_threads", report.summary.num_threads_used);
     json.Add("openmp_threads", options.openmp_threads);
-    json.Add("function_tolerance", options.function_tolerance);
+    json.Add("function_tolerance", report.function_tolerance);
     json.Add("initial_trust_region_radius",
              options.initial_trust_region_radius);
     json.Add("iterations", report.iterations);
@@ -373,6 +393,10 @@ int Run() {
       ToString(options.parametrization).c_str(),
       ToString(options.jacobians).c_str(), ToString(options.init).c_str(),
       ToString(options.loss).c_str());
+  std::printf(
+      "linear solver    %s (%s)\n",
+      ceres::LinearSolverTypeToString(report.summary.linear_solver_type_used),
+      report.linear_solver_reason.c_str());
   if (report.information_clamped > 0)
     std::printf("information      %d edges clamped to positive definite\n",
                 report.information_clamped);

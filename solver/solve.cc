@@ -284,7 +284,26 @@ Status Solve(const PoseGraph& input, const SolveOptions& options,
   ceres::Solver::Options solver_options;
   solver_options.minimizer_type = ceres::TRUST_REGION;
   solver_options.trust_region_strategy_type = options.trust_region;
-  solver_options.linear_solver_type = options.linear_solver;
+  if (options.linear_solver.has_value()) {
+    solver_options.linear_solver_type = *options.linear_solver;
+    result.linear_solver_reason = "given";
+  } else {
+    std::vector<int> free_index(graph.vertices.size(), 0);
+    for (int k : anchors) free_index[k] = -1;
+    int free = 0;
+    for (int& index : free_index)
+      if (index == 0) index = free++;
+    std::vector<std::pair<int, int>> couplings;
+    couplings.reserve(graph.edges.size());
+    for (const Edge& edge : graph.edges) {
+      const int i = free_index[graph.IndexOf(edge.from)],
+                j = free_index[graph.IndexOf(edge.to)];
+      if (i >= 0 && j >= 0) couplings.emplace_back(i, j);
+    }
+    result.cholesky_estimate = EstimateCholesky(free, couplings);
+    solver_options.linear_solver_type = ChooseLinearSolver(
+        result.cholesky_estimate, &result.linear_solver_reason);
+  }
   solver_options.sparse_linear_algebra_library_type =
       ceres::IsSparseLinearAlgebraLibraryTypeAvailable(options.sparse_library)
           ? options.sparse_library
@@ -293,8 +312,15 @@ Status Solve(const PoseGraph& input, const SolveOptions& options,
       options.num_threads > 0
           ? options.num_threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  solver_options.eta = options.cg_tolerance;
+  solver_options.max_linear_solver_iterations = options.max_cg_iterations;
   solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
+  const bool iterative =
+      solver_options.linear_solver_type == ceres::CGNR ||
+      solver_options.linear_solver_type == ceres::ITERATIVE_SCHUR;
+  result.function_tolerance = options.function_tolerance.value_or(
+      iterative ? kIterativeFunctionTolerance : kDirectFunctionTolerance);
+  solver_options.function_tolerance = result.function_tolerance;
   solver_options.gradient_tolerance = options.gradient_tolerance;
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.initial_trust_region_radius =

@@ -9,12 +9,14 @@
 #include <ceres/solver.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "liegraph/datasets/pose_graph.h"
 #include "liegraph/datasets/status.h"
 #include "liegraph/manifold/ceres_manifolds.h"
+#include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/objectives.h"
 
 namespace liegraph {
@@ -42,6 +44,9 @@ inline constexpr double kInformationClampRelativeFloor = 1e-6;
 // eigenvalues are at least kInformationClampRelativeFloor × the largest one.
 Matrix6d ClampInformation(const Matrix6d& information);
 
+inline constexpr double kDirectFunctionTolerance = 1e-10;
+inline constexpr double kIterativeFunctionTolerance = 1e-7;
+
 struct SolveOptions {
   Objective objective = Objective::kSe3Log;
   PoseParametrization parametrization = PoseParametrization::kSe3;
@@ -56,8 +61,18 @@ struct SolveOptions {
 
   // Ceres: Levenberg–Marquardt with a sparse Cholesky on SuiteSparse.
   ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
-  ceres::LinearSolverType linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
+  // Unset: chosen per graph by ChooseLinearSolver() (sparse Cholesky unless
+  // its factorisation would be too expensive, then CGNR).
+  std::optional<ceres::LinearSolverType> linear_solver;
   ceres::SparseLinearAlgebraLibraryType sparse_library = ceres::SUITE_SPARSE;
+  // Iterative linear solvers (cgnr): each LM step's conjugate gradients stop
+  // when the residual of the normal equations has dropped by this factor
+  // (Ceres' `eta`), or after max_cg_iterations.
+  // Ceres' default. 1e-2 saves LM steps on a 10k-pose grid (2.0 instead of
+  // 6.7 s) but on the 100k grid CG then runs into max_cg_iterations and LM
+  // needs 45 steps (650 s instead of 170 s; bench/report.md).
+  double cg_tolerance = 1e-1;
+  int max_cg_iterations = 500;
   int num_threads = 0;  // 0: all hardware threads
   // Threads that SuiteSparse's OpenMP regions may use during the solve.
   // CHOLMOD's supernodal factorisation asks for 4 threads per supernode
@@ -68,7 +83,13 @@ struct SolveOptions {
   // thread and restored afterwards; 0 leaves the runtime alone.
   int openmp_threads = 1;
   int max_iterations = 100;  // 0 evaluates the start and stops
-  double function_tolerance = 1e-10;
+  // Stop when an LM step lowers the cost by less than this fraction of it.
+  // Unset: kDirectFunctionTolerance with a direct linear solver,
+  // kIterativeFunctionTolerance with an iterative one, whose inexact steps
+  // approach the minimum only linearly (100k-pose grid, CGNR: 1e-10 takes
+  // 20 steps and 170 s, 1e-7 takes 4 steps and 30 s, and the chi2 differs
+  // by 1e-7 relative).
+  std::optional<double> function_tolerance;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-10;
   // Levenberg–Marquardt / dogleg trust region: the radius of the first
@@ -103,6 +124,11 @@ struct SolveReport {
   int components = 1;
   int fixed_vertices = 0;
   int information_clamped = 0;  // edges changed by InformationFix::kClamp
+  // When the linear solver was left to liegraph: the estimate it was chosen
+  // from, and why (see linear_solver_choice.h); summary says which ran.
+  CholeskyEstimate cholesky_estimate;
+  std::string linear_solver_reason;
+  double function_tolerance = 0;  // the one used
   ceres::Solver::Summary summary;
 };
 

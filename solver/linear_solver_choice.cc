@@ -1,0 +1,74 @@
+#include "liegraph/solver/linear_solver_choice.h"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <cstdio>
+
+namespace liegraph {
+
+CholeskyEstimate EstimateCholesky(int vertices,
+                                  const std::vector<std::pair<int, int>>& edges,
+                                  int block_size) {
+  CholeskyEstimate estimate;
+  estimate.vertices = vertices;
+  if (vertices <= 0) return estimate;
+
+  // The symmetric block pattern, then AMD on it.
+  std::vector<Eigen::Triplet<double, int>> entries;
+  entries.reserve(2 * edges.size() + vertices);
+  for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
+  for (const auto& [a, b] : edges) {
+    if (a == b || a < 0 || b < 0 || a >= vertices || b >= vertices) continue;
+    entries.emplace_back(a, b, 1.0);
+    entries.emplace_back(b, a, 1.0);
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(vertices, vertices);
+  pattern.setFromTriplets(entries.begin(), entries.end());
+  // AMDOrdering gives the inverse of the permutation P that reorders the
+  // matrix as P·A·Pᵀ (the convention of Eigen's SimplicialCholesky).
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse_order;
+  Eigen::AMDOrdering<int>()(pattern, inverse_order);
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> reordered;
+  reordered = pattern.twistedBy(inverse_order.inverse());
+
+  // Column counts of L from the elimination tree: row k of L is the set of
+  // vertices reachable in the tree from the non-zeros of A(0:k−1, k).
+  std::vector<int> parent(vertices, -1), mark(vertices, -1);
+  std::vector<double> below_diagonal(vertices, 0.0);
+  for (int k = 0; k < vertices; ++k) {
+    mark[k] = k;
+    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(
+             reordered, k);
+         it; ++it) {
+      for (int i = it.index(); i < k && mark[i] != k; i = parent[i]) {
+        if (parent[i] == -1) parent[i] = k;
+        below_diagonal[i] += 1;
+        mark[i] = k;
+      }
+    }
+  }
+  const double b = block_size;
+  for (int j = 0; j < vertices; ++j) {
+    const double column = below_diagonal[j] + 1;  // blocks, with the diagonal
+    estimate.factor_blocks += column;
+    estimate.flops += b * (b * column) * (b * column);
+  }
+  return estimate;
+}
+
+ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
+                                           std::string* reason) {
+  const bool direct = estimate.flops <= kMaxSparseCholeskyFlops;
+  if (reason != nullptr) {
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "sparse Cholesky would need %.2g flops per step (%.3g "
+                  "blocks in L); %s %.0e",
+                  estimate.flops, estimate.factor_blocks,
+                  direct ? "at most" : "above", kMaxSparseCholeskyFlops);
+    *reason = line;
+  }
+  return direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
+}
+
+}  // namespace liegraph

@@ -1,0 +1,47 @@
+// Which linear solver each Levenberg–Marquardt step uses, when the caller
+// leaves it to liegraph. A sparse Cholesky factorisation of JᵀJ is exact and
+// fastest on graphs whose elimination stays sparse (trajectories with loop
+// closures: sphere2500, torus3D, parking-garage). On graphs with large
+// vertex separators (3-D lattices) its fill grows like n² and its work like
+// n³ᐟ²·…; there conjugate gradients on the normal equations win by orders
+// of magnitude. The choice is made from a symbolic analysis of the graph:
+// the work the factorisation would do, counted before any of it is done.
+#ifndef LIEGRAPH_SOLVER_LINEAR_SOLVER_CHOICE_H_
+#define LIEGRAPH_SOLVER_LINEAR_SOLVER_CHOICE_H_
+
+#include <ceres/types.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace liegraph {
+
+// The sparse Cholesky factor L of a block matrix with one b×b block per
+// vertex and a non-zero block per edge, under the AMD fill-reducing order
+// (as CHOLMOD orders JᵀJ).
+struct CholeskyEstimate {
+  int vertices = 0;
+  double factor_blocks = 0;  // non-zero b×b blocks of L, diagonal included
+  double flops = 0;          // of the scalar factorisation, Σ_j (b·c_j)²·b
+};
+
+// `edges` index vertices 0 … vertices−1 (edges to held-constant vertices
+// left out: they add no fill). Self-loops and repeated edges are ignored.
+CholeskyEstimate EstimateCholesky(int vertices,
+                                  const std::vector<std::pair<int, int>>& edges,
+                                  int block_size = 6);
+
+// Factorisations above this many flops go to conjugate gradients. At ~10
+// Gflop/s (CHOLMOD on OpenBLAS, one core) that is ~2 s per LM step, where
+// CGNR is already faster on every measured lattice (bench/report.md).
+inline constexpr double kMaxSparseCholeskyFlops = 2e10;
+
+// SPARSE_NORMAL_CHOLESKY, or CGNR when the estimate exceeds
+// kMaxSparseCholeskyFlops; `reason` (if not null) says why in one line.
+ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
+                                           std::string* reason);
+
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_LINEAR_SOLVER_CHOICE_H_

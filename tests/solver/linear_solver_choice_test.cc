@@ -1,0 +1,156 @@
+// EstimateCholesky() against exact fill counts (chains, trees, cliques) and
+// against Eigen's own symbolic-plus-numeric factorisation of random graphs
+// under the same AMD order; ChooseLinearSolver() on generated graphs; and
+// Solve() reporting the choice and the function tolerance it implies.
+#include "liegraph/solver/linear_solver_choice.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <random>
+
+#include "liegraph/datasets/generate.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+namespace {
+
+using Edges = std::vector<std::pair<int, int>>;
+
+// Σ_j b·(b·c_j)² for column counts c_j (in blocks, diagonal included).
+double Flops(const std::vector<int>& column_counts, int b = 6) {
+  double flops = 0;
+  for (int c : column_counts) flops += b * double(b * c) * double(b * c);
+  return flops;
+}
+
+TEST(EstimateCholesky, AChainHasNoFill) {
+  const int n = 50;
+  Edges chain;
+  for (int k = 0; k + 1 < n; ++k) chain.emplace_back(k, k + 1);
+  const CholeskyEstimate estimate = EstimateCholesky(n, chain);
+  EXPECT_EQ(estimate.vertices, n);
+  EXPECT_EQ(estimate.factor_blocks, 2 * n - 1);
+  std::vector<int> counts(n - 1, 2);
+  counts.push_back(1);
+  EXPECT_DOUBLE_EQ(estimate.flops, Flops(counts));
+}
+
+TEST(EstimateCholesky, AStarHasNoFillAndRepeatedEdgesCountOnce) {
+  const int n = 30;
+  Edges star;
+  for (int k = 1; k < n; ++k) {
+    star.emplace_back(0, k);
+    star.emplace_back(k, 0);  // the same coupling again
+    star.emplace_back(k, k);  // a self-loop adds nothing
+  }
+  EXPECT_EQ(EstimateCholesky(n, star).factor_blocks, 2 * n - 1);
+}
+
+TEST(EstimateCholesky, ACliqueFillsTheWholeTriangle) {
+  const int m = 12;
+  Edges clique;
+  for (int a = 0; a < m; ++a)
+    for (int b = a + 1; b < m; ++b) clique.emplace_back(a, b);
+  const CholeskyEstimate estimate = EstimateCholesky(m, clique, 3);
+  EXPECT_EQ(estimate.factor_blocks, m * (m + 1) / 2);
+  std::vector<int> counts;
+  for (int c = m; c >= 1; --c) counts.push_back(c);
+  EXPECT_DOUBLE_EQ(estimate.flops, Flops(counts, 3));
+}
+
+TEST(EstimateCholesky, MatchesEigensFactorUnderTheSameOrder) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    const int n = 200;
+    Edges edges;
+    for (int k = 0; k + 1 < n; ++k) edges.emplace_back(k, k + 1);
+    std::uniform_int_distribution<int> vertex(0, n - 1);
+    for (int k = 0; k < 40 + 40 * trial; ++k)
+      edges.emplace_back(vertex(rng), vertex(rng));
+    // A diagonally dominant matrix with this pattern: its numeric Cholesky
+    // factor has exactly the symbolic pattern.
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd degree = Eigen::VectorXd::Ones(n);
+    for (const auto& [a, b] : edges) {
+      if (a == b) continue;
+      entries.emplace_back(a, b, -0.5);
+      entries.emplace_back(b, a, -0.5);
+      degree[a] += 1;
+      degree[b] += 1;
+    }
+    for (int v = 0; v < n; ++v) entries.emplace_back(v, v, degree[v]);
+    Eigen::SparseMatrix<double> matrix(n, n);
+    matrix.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                         Eigen::AMDOrdering<int>>
+        cholesky(matrix);
+    ASSERT_EQ(cholesky.info(), Eigen::Success);
+    const Eigen::SparseMatrix<double> factor = cholesky.matrixL();
+    EXPECT_EQ(EstimateCholesky(n, edges, 1).factor_blocks, factor.nonZeros())
+        << "trial " << trial;
+  }
+}
+
+GeneratedGraph Grid(const std::string& shape, int poses) {
+  GenerateOptions options;
+  options.shape = shape;
+  options.poses = poses;
+  GeneratedGraph generated;
+  EXPECT_TRUE(Generate(options, &generated).ok());
+  return generated;
+}
+
+Edges Couplings(const PoseGraph& graph) {
+  Edges edges;
+  for (const Edge& edge : graph.edges)
+    edges.emplace_back(graph.IndexOf(edge.from), graph.IndexOf(edge.to));
+  return edges;
+}
+
+TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
+  GeneratedGraph sphere = Grid("sphere", 2500);
+  sphere.graph.RebuildIndex();
+  std::string reason;
+  EXPECT_EQ(ChooseLinearSolver(EstimateCholesky(2500, Couplings(sphere.graph)),
+                               &reason),
+            ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_THAT(reason, ::testing::HasSubstr("at most"));
+
+  GeneratedGraph grid = Grid("grid", 10000);
+  grid.graph.RebuildIndex();
+  const CholeskyEstimate estimate =
+      EstimateCholesky(10000, Couplings(grid.graph));
+  EXPECT_GT(estimate.flops, kMaxSparseCholeskyFlops);
+  EXPECT_EQ(ChooseLinearSolver(estimate, &reason), ceres::CGNR);
+  EXPECT_THAT(reason, ::testing::HasSubstr("above"));
+}
+
+TEST(SolveChoosesTheLinearSolver, AndTheFunctionToleranceThatGoesWithIt) {
+  const GeneratedGraph sphere = Grid("sphere", 400);
+  SolveOptions options;
+  options.num_threads = 1;
+  SolveReport report;
+  ASSERT_TRUE(Solve(sphere.graph, options, &report).ok());
+  EXPECT_EQ(report.summary.linear_solver_type_used,
+            ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_GT(report.cholesky_estimate.flops, 0);
+  EXPECT_THAT(report.linear_solver_reason, ::testing::HasSubstr("flops"));
+  EXPECT_EQ(report.function_tolerance, kDirectFunctionTolerance);
+
+  options.linear_solver = ceres::CGNR;
+  ASSERT_TRUE(Solve(sphere.graph, options, &report).ok());
+  EXPECT_EQ(report.summary.linear_solver_type_used, ceres::CGNR);
+  EXPECT_EQ(report.linear_solver_reason, "given");
+  EXPECT_EQ(report.function_tolerance, kIterativeFunctionTolerance);
+
+  options.function_tolerance = 1e-9;
+  ASSERT_TRUE(Solve(sphere.graph, options, &report).ok());
+  EXPECT_EQ(report.function_tolerance, 1e-9);
+  EXPECT_EQ(report.summary.linear_solver_type_used, ceres::CGNR);
+}
+
+}  // namespace
+}  // namespace liegraph
