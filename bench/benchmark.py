@@ -260,7 +260,7 @@ def run_matrix(tools, datasets, args):
 def lever_variants():
     """(name, flags added to the default configuration, environment)."""
     return [
-        ("default (se3, analytic, chordal init, LM, radius 1e8, 1 OpenMP thread, OpenBLAS, linear solver auto)", [], None),
+        ("default (se3, analytic, chordal init, LM, radius 1e8, 1 OpenMP thread, OpenBLAS, linear solver auto, huge pages)", [], None),
         ("Ceres-example configuration (quaternion, autodiff, init file, radius 1e4)",
          ["--init=file", "--parametrization=quaternion", "--jacobians=autodiff"] + BASELINE_EXTRA, None),
         ("Ceres-example flags with liegraph's radius 1e8",
@@ -279,12 +279,12 @@ def lever_variants():
         ("CGNR (conjugate gradients, Jacobi)", ["--linear_solver=cgnr"], None),
         ("CXSparse Cholesky", ["--sparse_library=cx_sparse"], None),
         ("CHOLMOD's own OpenMP threads (--openmp_threads=0, the old behaviour)", ["--openmp_threads=0"], None),
-        ("--openmp_threads=2", ["--openmp_threads=2"], None),
         ("OMP_NUM_THREADS=1 with --openmp_threads=0", ["--openmp_threads=0"], {"OMP_NUM_THREADS": "1"}),
         ("BLAS: ATLAS preloaded (what Debian's Ceres links; the old behaviour)", [], {"LD_PRELOAD": ATLAS}),
         ("BLAS: reference preloaded", [], {"LD_PRELOAD": REFERENCE_BLAS}),
-        ("malloc: glibc's default mmap/trim thresholds (the old behaviour)", [],
-         {"GLIBC_TUNABLES": "glibc.malloc.mmap_threshold=131072:glibc.malloc.trim_threshold=131072:glibc.malloc.top_pad=0"}),
+        ("heap: keep freed memory, no huge pages (--heap=keep)", ["--heap=keep"], None),
+        ("heap: glibc's malloc defaults (--heap=glibc, the old behaviour)", ["--heap=glibc"], None),
+        ("CHOLMOD's OpenMP through dynamic adjustment (--openmp_threads=2)", ["--openmp_threads=2"], None),
     ]
 
 

@@ -1,5 +1,7 @@
 # solver/: objectives (residuals with analytic and autodiff Jacobians),
-# initialisation, metrics, and Solve(): the one place a ceres::Problem is built.
+# initialisation, metrics, the choice of linear solver, and Solve(): the one
+# place a ceres::Problem is built. It links the serial OpenBLAS ahead of
+# Ceres' BLAS (see the top-level CMakeLists.txt).
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc solve.cc
           blas.cc linear_solver_choice.cc

@@ -7,10 +7,14 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 #include <malloc.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -83,6 +87,10 @@ DEFINE_double(max_trust_region_radius,
 DEFINE_bool(ceres_report, false,
             "print Ceres' full solver report (time per phase) to stderr");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
+DEFINE_string(heap, "huge_pages",
+              "huge_pages: keep freed memory and ask for transparent huge "
+              "pages on the heap | keep: only keep freed memory | glibc: "
+              "malloc's defaults");
 
 namespace liegraph {
 namespace {
@@ -145,6 +153,9 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
                                                      &options->sparse_library))
     return UnknownValue("sparse_library", FLAGS_sparse_library,
                         {"suite_sparse", "eigen_sparse"});
+  if (FLAGS_heap != "huge_pages" && FLAGS_heap != "keep" &&
+      FLAGS_heap != "glibc")
+    return UnknownValue("heap", FLAGS_heap, {"huge_pages", "keep", "glibc"});
   if (!(FLAGS_loss_scale > 0)) return "--loss_scale must be > 0";
   if (FLAGS_max_iterations < 0) return "--max_iterations must be >= 0";
   if (FLAGS_num_threads < 0) return "--num_threads must be >= 0";
@@ -424,17 +435,49 @@ int Run() {
   return report.usable ? kSolved : kSolverFailed;
 }
 
+// A solve touches tens of megabytes of fresh heap (the graph, the chordal
+// system, Ceres' Jacobian and normal equations), and on this kind of
+// virtual machine each 4 KiB page fault costs several microseconds:
+// ~7000 faults were a fifth of a parking-garage solve. So: keep freed
+// memory in the heap instead of returning it to the kernel (LM allocates
+// and frees the same large buffers every iteration), grow the heap once by
+// 80 MiB and ask for transparent huge pages on it (faults 7270 -> 1170,
+// wall 0.27 -> 0.21 s; bench/report.md, "--heap" levers). Memory is still
+// only committed when touched.
+// --heap, read from argv directly: this runs before gflags parses it (which
+// then checks the value).
+std::string HeapMode(int argc, char** argv) {
+  std::string mode = "huge_pages";
+  for (int k = 1; k < argc; ++k) {
+    std::string arg = argv[k];
+    arg.erase(0, arg.find_first_not_of('-'));
+    if (arg.rfind("heap=", 0) == 0) mode = arg.substr(5);
+  }
+  return mode;
+}
+
+void TuneTheHeap(int argc, char** argv) {
+  const std::string mode = HeapMode(argc, argv);
+  if (mode != "huge_pages" && mode != "keep") return;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+  if (mode != "huge_pages") return;
+  const uintptr_t start = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* volatile grow = std::malloc(16 << 20);  // volatile: not elided
+  const uintptr_t end = reinterpret_cast<uintptr_t>(sbrk(0));
+  const uintptr_t huge_page = 2 << 20;
+  const uintptr_t begin = (start + huge_page - 1) & ~(huge_page - 1);
+  if (end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  std::free(grow);
+}
+
 }  // namespace
 }  // namespace liegraph
 
 int main(int argc, char** argv) {
-  // Each LM iteration allocates and frees the same large buffers (the
-  // normal equations, CHOLMOD's workspace). With glibc's defaults they are
-  // fresh mmap()s each time, and the page faults of touching them again
-  // cost ~15 % of a parking-garage solve here. Keep freed memory in the heap.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_TOP_PAD, 64 << 20);
+  liegraph::TuneTheHeap(argc, argv);
   gflags::SetUsageMessage(
       "optimises a 3D pose graph\n"
       "  liegraph_solve                       solve the embedded default (a "

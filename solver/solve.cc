@@ -24,37 +24,53 @@ void omp_set_dynamic(int dynamic) __attribute__((weak));
 int omp_get_dynamic() __attribute__((weak));
 void omp_set_num_threads(int threads) __attribute__((weak));
 int omp_get_max_threads() __attribute__((weak));
+void omp_set_max_active_levels(int levels) __attribute__((weak));
+int omp_get_max_active_levels() __attribute__((weak));
 }
 
 namespace liegraph {
 namespace {
 
 // Caps the threads of the OpenMP parallel regions started from this thread
-// (including those with an explicit num_threads clause, which dynamic
-// adjustment bounds by the nthreads ICV) and restores the previous setting
-// when destroyed.
+// (including those with an explicit num_threads clause) and restores the
+// previous setting when destroyed. One thread: no region may be active
+// (max-active-levels 0), so each runs on the calling thread at no cost.
+// More: dynamic adjustment bounded by the nthreads ICV (libgomp then reads
+// /proc/loadavg at every region, which is why one thread does not use it:
+// that was 9 % of a parking-garage solve).
 class OpenMpThreadCap {
  public:
-  explicit OpenMpThreadCap(int threads)
-      : active_(threads > 0 && omp_set_dynamic != nullptr &&
-                omp_get_dynamic != nullptr && omp_set_num_threads != nullptr &&
-                omp_get_max_threads != nullptr) {
-    if (!active_) return;
-    dynamic_ = omp_get_dynamic();
-    max_threads_ = omp_get_max_threads();
-    omp_set_dynamic(1);
-    omp_set_num_threads(threads);
+  explicit OpenMpThreadCap(int threads) {
+    if (threads == 1 && omp_set_max_active_levels != nullptr &&
+        omp_get_max_active_levels != nullptr) {
+      mode_ = Mode::kInactive;
+      max_active_levels_ = omp_get_max_active_levels();
+      omp_set_max_active_levels(0);
+    } else if (threads > 0 && omp_set_dynamic != nullptr &&
+               omp_get_dynamic != nullptr && omp_set_num_threads != nullptr &&
+               omp_get_max_threads != nullptr) {
+      mode_ = Mode::kDynamic;
+      dynamic_ = omp_get_dynamic();
+      max_threads_ = omp_get_max_threads();
+      omp_set_dynamic(1);
+      omp_set_num_threads(threads);
+    }
   }
   ~OpenMpThreadCap() {
-    if (!active_) return;
-    omp_set_num_threads(max_threads_);
-    omp_set_dynamic(dynamic_);
+    if (mode_ == Mode::kInactive) {
+      omp_set_max_active_levels(max_active_levels_);
+    } else if (mode_ == Mode::kDynamic) {
+      omp_set_num_threads(max_threads_);
+      omp_set_dynamic(dynamic_);
+    }
   }
   OpenMpThreadCap(const OpenMpThreadCap&) = delete;
   OpenMpThreadCap& operator=(const OpenMpThreadCap&) = delete;
 
  private:
-  bool active_;
+  enum class Mode { kNone, kInactive, kDynamic };
+  Mode mode_ = Mode::kNone;
+  int max_active_levels_ = 1;
   int dynamic_ = 0;
   int max_threads_ = 1;
 };

@@ -78,9 +78,10 @@ struct SolveOptions {
   // CHOLMOD's supernodal factorisation asks for 4 threads per supernode
   // whatever the machine; on 2 cores that fork/join costs more than it
   // gains (wall time with 1 instead of 4: sphere2500 0.65 -> 0.53 s,
-  // torus3D 1.68 -> 1.31 s, bench/report.md).
-  // Applied through the OpenMP runtime's dynamic adjustment on the calling
-  // thread and restored afterwards; 0 leaves the runtime alone.
+  // torus3D 1.68 -> 1.31 s, bench/report.md). 1 makes every region
+  // inactive (max-active-levels 0); more is applied through the runtime's
+  // dynamic adjustment. Set on the calling thread and restored afterwards;
+  // 0 leaves the runtime alone.
   int openmp_threads = 1;
   int max_iterations = 100;  // 0 evaluates the start and stops
   // Stop when an LM step lowers the cost by less than this fraction of it.
