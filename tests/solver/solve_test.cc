@@ -15,6 +15,14 @@
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/metrics.h"
 
+// The OpenMP runtime CHOLMOD brings in (weak: absent without it).
+extern "C" {
+int omp_get_max_active_levels() __attribute__((weak));
+void omp_set_max_active_levels(int levels) __attribute__((weak));
+int omp_get_dynamic() __attribute__((weak));
+int omp_get_max_threads() __attribute__((weak));
+}
+
 namespace liegraph {
 namespace {
 
@@ -298,6 +306,26 @@ TEST(SolveNames, RoundTrip) {
   InformationFix fix;
   EXPECT_TRUE(ParseInformationFix("clamp", &fix));
   EXPECT_FALSE(ParseInformationFix("ignore", &fix));
+}
+
+// Solve() caps CHOLMOD's OpenMP regions for the solve only: the runtime's
+// settings are the caller's again afterwards.
+TEST(SolveOpenMp, RestoresTheRuntimeSettings) {
+  if (omp_get_max_active_levels == nullptr)
+    GTEST_SKIP() << "no OpenMP runtime loaded";
+  const GeneratedGraph generated = MakeGraph("sphere", 100, 0.01, 0.05, 3);
+  omp_set_max_active_levels(3);
+  const int dynamic = omp_get_dynamic(), threads = omp_get_max_threads();
+  for (int cap : {1, 2, 0}) {
+    SolveOptions options;
+    options.openmp_threads = cap;
+    options.num_threads = 1;
+    const SolveReport report = SolveOrDie(generated.graph, options);
+    EXPECT_TRUE(report.usable);
+    EXPECT_EQ(omp_get_max_active_levels(), 3) << "cap " << cap;
+    EXPECT_EQ(omp_get_dynamic(), dynamic) << "cap " << cap;
+    EXPECT_EQ(omp_get_max_threads(), threads) << "cap " << cap;
+  }
 }
 
 }  // namespace
