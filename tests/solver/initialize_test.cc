@@ -15,28 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/pose_graph.h"
 #include "liegraph/manifold/se3.h"
 #include "liegraph/solver/metrics.h"
-
-#if __has_include("liegraph/datasets/g2o.h")
-#include "liegraph/datasets/g2o.h"
-#define LIEGRAPH_HAVE_G2O_READER 1
-#endif
+#include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
 namespace {
 
 using LinearSolver = ChordalOptions::LinearSolver;
 
-SE3d RandomPose(std::mt19937* rng, double rotation_scale,
-                double translation_scale) {
-  std::normal_distribution<double> normal;
-  Vector6<double> xi;
-  for (int k = 0; k < 3; ++k) xi(k) = translation_scale * normal(*rng);
-  for (int k = 3; k < 6; ++k) xi(k) = rotation_scale * normal(*rng);
-  return se3::Exp(xi);
-}
+using ::liegraph::testing::RandomPose;
 
 // Symmetric positive definite, every entry non-zero, blocks of different
 // scales so that κ and τ vary from edge to edge.
@@ -590,7 +580,6 @@ TEST(InitializeChordalTest, AllVerticesAnchored) {
 // The public benchmarks (for the record: chordal objective after
 // initialisation vs SE-Sync's certified optima).
 
-#ifdef LIEGRAPH_HAVE_G2O_READER
 struct Benchmark {
   const char* file;
   double optimum;  // SE-Sync's certified global optimum of the objective
@@ -640,11 +629,6 @@ TEST(InitializeChordalDatasetTest, PublicBenchmarks) {
     EXPECT_LT(objective, 1.5 * benchmark.optimum);
   }
 }
-#else
-TEST(InitializeChordalDatasetTest, PublicBenchmarks) {
-  GTEST_SKIP() << "liegraph/datasets/g2o.h is not available yet";
-}
-#endif
 
 }  // namespace
 }  // namespace liegraph

@@ -12,20 +12,14 @@
 
 #include "liegraph/datasets/pose_graph.h"
 #include "liegraph/manifold/se3.h"
+#include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-SE3d RandomPose(std::mt19937* rng, double rotation_scale,
-                double translation_scale) {
-  std::normal_distribution<double> normal;
-  Vector6<double> xi;
-  for (int k = 0; k < 3; ++k) xi(k) = translation_scale * normal(*rng);
-  for (int k = 3; k < 6; ++k) xi(k) = rotation_scale * normal(*rng);
-  return se3::Exp(xi);
-}
+using ::liegraph::testing::RandomPose;
 
 // A symmetric positive-definite 6×6 matrix with every entry non-zero.
 Matrix6d RandomInformation(std::mt19937* rng) {

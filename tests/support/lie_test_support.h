@@ -44,6 +44,17 @@ inline Vector6<double> RandomTwist(std::mt19937_64* rng, double max_angle = kPi,
   return xi;
 }
 
+// exp of a Gaussian twist: translation and rotation parts with standard
+// deviations translation_scale and rotation_scale (the solver tests' draw).
+inline SE3d RandomPose(std::mt19937* rng, double rotation_scale,
+                       double translation_scale) {
+  std::normal_distribution<double> normal;
+  Vector6<double> xi;
+  for (int k = 0; k < 3; ++k) xi(k) = translation_scale * normal(*rng);
+  for (int k = 3; k < 6; ++k) xi(k) = rotation_scale * normal(*rng);
+  return se3::Exp(xi);
+}
+
 inline SE3d RandomPose(std::mt19937_64* rng) {
   return se3::Exp(RandomTwist(rng));
 }
