@@ -63,7 +63,9 @@ DEFINE_string(linear_solver, "auto",
               "auto (sparse_normal_cholesky, or cgnr when the factorisation "
               "would cost more than 2e10 flops) or a Ceres linear solver: "
               "sparse_normal_cholesky | cgnr | dense_qr | ...");
-DEFINE_string(sparse_library, "suite_sparse", "suite_sparse | eigen_sparse");
+DEFINE_string(sparse_library, "auto",
+              "auto (eigen_sparse up to 5e7 flops per factorisation, else "
+              "suite_sparse) | suite_sparse | eigen_sparse | cx_sparse");
 DEFINE_double(cg_tolerance, liegraph::SolveOptions().cg_tolerance,
               "cgnr: relative residual at which each step's conjugate "
               "gradients stop (Ceres' eta)");
@@ -149,10 +151,16 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
         {"auto", "sparse_normal_cholesky", "sparse_schur", "iterative_schur",
          "cgnr", "dense_qr", "dense_normal_cholesky", "dense_schur"});
   }
-  if (!ceres::StringToSparseLinearAlgebraLibraryType(FLAGS_sparse_library,
-                                                     &options->sparse_library))
+  ceres::SparseLinearAlgebraLibraryType library;
+  if (FLAGS_sparse_library == "auto") {
+    options->sparse_library.reset();
+  } else if (ceres::StringToSparseLinearAlgebraLibraryType(FLAGS_sparse_library,
+                                                           &library)) {
+    options->sparse_library = library;
+  } else {
     return UnknownValue("sparse_library", FLAGS_sparse_library,
-                        {"suite_sparse", "eigen_sparse"});
+                        {"auto", "suite_sparse", "eigen_sparse", "cx_sparse"});
+  }
   if (FLAGS_heap != "huge_pages" && FLAGS_heap != "keep" &&
       FLAGS_heap != "glibc")
     return UnknownValue("heap", FLAGS_heap, {"huge_pages", "keep", "glibc"});

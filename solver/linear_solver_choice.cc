@@ -71,4 +71,18 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
   return direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
 }
 
+ceres::SparseLinearAlgebraLibraryType ChooseSparseLibrary(
+    const CholeskyEstimate& estimate, std::string* reason) {
+  const bool small = estimate.flops <= kMaxSimplicialFlops;
+  if (reason != nullptr) {
+    char line[120];
+    std::snprintf(
+        line, sizeof(line), "%s: %s %.0e flops",
+        small ? "Eigen's simplicial Cholesky" : "CHOLMOD (supernodal)",
+        small ? "at most" : "above", kMaxSimplicialFlops);
+    *reason = line;
+  }
+  return small ? ceres::EIGEN_SPARSE : ceres::SUITE_SPARSE;
+}
+
 }  // namespace liegraph

@@ -300,10 +300,8 @@ Status Solve(const PoseGraph& input, const SolveOptions& options,
   ceres::Solver::Options solver_options;
   solver_options.minimizer_type = ceres::TRUST_REGION;
   solver_options.trust_region_strategy_type = options.trust_region;
-  if (options.linear_solver.has_value()) {
-    solver_options.linear_solver_type = *options.linear_solver;
-    result.linear_solver_reason = "given";
-  } else {
+  if (!options.linear_solver.has_value() ||
+      !options.sparse_library.has_value()) {
     std::vector<int> free_index(graph.vertices.size(), 0);
     for (int k : anchors) free_index[k] = -1;
     int free = 0;
@@ -317,12 +315,26 @@ Status Solve(const PoseGraph& input, const SolveOptions& options,
       if (i >= 0 && j >= 0) couplings.emplace_back(i, j);
     }
     result.cholesky_estimate = EstimateCholesky(free, couplings);
+  }
+  if (options.linear_solver.has_value()) {
+    solver_options.linear_solver_type = *options.linear_solver;
+    result.linear_solver_reason = "given";
+  } else {
     solver_options.linear_solver_type = ChooseLinearSolver(
         result.cholesky_estimate, &result.linear_solver_reason);
   }
+  ceres::SparseLinearAlgebraLibraryType library;
+  if (options.sparse_library.has_value()) {
+    library = *options.sparse_library;
+  } else {
+    std::string why;
+    library = ChooseSparseLibrary(result.cholesky_estimate, &why);
+    if (solver_options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY)
+      result.linear_solver_reason += "; " + why;
+  }
   solver_options.sparse_linear_algebra_library_type =
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(options.sparse_library)
-          ? options.sparse_library
+      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(library)
+          ? library
           : ceres::EIGEN_SPARSE;
   solver_options.num_threads =
       options.num_threads > 0

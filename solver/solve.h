@@ -59,12 +59,14 @@ struct SolveOptions {
   // refusing a disconnected graph.
   bool fix_each_component = false;
 
-  // Ceres: Levenberg–Marquardt with a sparse Cholesky on SuiteSparse.
+  // Ceres: Levenberg–Marquardt with a sparse Cholesky.
   ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
   // Unset: chosen per graph by ChooseLinearSolver() (sparse Cholesky unless
   // its factorisation would be too expensive, then CGNR).
   std::optional<ceres::LinearSolverType> linear_solver;
-  ceres::SparseLinearAlgebraLibraryType sparse_library = ceres::SUITE_SPARSE;
+  // Unset: chosen per graph by ChooseSparseLibrary() (Eigen's simplicial
+  // Cholesky for small factorisations, CHOLMOD's supernodal one otherwise).
+  std::optional<ceres::SparseLinearAlgebraLibraryType> sparse_library;
   // Iterative linear solvers (cgnr): each LM step's conjugate gradients stop
   // when the residual of the normal equations has dropped by this factor
   // (Ceres' `eta`), or after max_cg_iterations.

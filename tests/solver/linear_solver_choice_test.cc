@@ -128,6 +128,36 @@ TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
   EXPECT_THAT(reason, ::testing::HasSubstr("above"));
 }
 
+TEST(ChooseSparseLibrary, SimplicialForSmallFactorisationsSupernodalAbove) {
+  CholeskyEstimate estimate;
+  std::string reason;
+  estimate.flops = kMaxSimplicialFlops;
+  EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::EIGEN_SPARSE);
+  EXPECT_THAT(reason, ::testing::HasSubstr("Eigen"));
+  estimate.flops = 1.01 * kMaxSimplicialFlops;
+  EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::SUITE_SPARSE);
+  EXPECT_THAT(reason, ::testing::HasSubstr("CHOLMOD"));
+}
+
+TEST(SolveChoosesTheSparseLibrary, UnlessOneIsGiven) {
+  const GeneratedGraph small = Grid("sphere", 400);
+  SolveOptions options;
+  options.num_threads = 1;
+  SolveReport report;
+  ASSERT_TRUE(Solve(small.graph, options, &report).ok());
+  ASSERT_LE(report.cholesky_estimate.flops, kMaxSimplicialFlops);
+  EXPECT_EQ(report.summary.sparse_linear_algebra_library_type,
+            ceres::EIGEN_SPARSE);
+  EXPECT_THAT(report.linear_solver_reason, ::testing::HasSubstr("Eigen"));
+  const double chi2 = report.g2o_chi2_final;
+
+  options.sparse_library = ceres::SUITE_SPARSE;
+  ASSERT_TRUE(Solve(small.graph, options, &report).ok());
+  EXPECT_EQ(report.summary.sparse_linear_algebra_library_type,
+            ceres::SUITE_SPARSE);
+  EXPECT_NEAR(report.g2o_chi2_final, chi2, 1e-8 * chi2);
+}
+
 TEST(SolveChoosesTheLinearSolver, AndTheFunctionToleranceThatGoesWithIt) {
   const GeneratedGraph sphere = Grid("sphere", 400);
   SolveOptions options;

@@ -105,18 +105,22 @@ double Relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).norm() / std::max(1.0, b.norm());
 }
 
-TEST(EdgeCosts, AnalyticEqualsAutodiffForBlocksWithNegativeOrNonUnitQuaternions) {
+TEST(EdgeCosts,
+     AnalyticEqualsAutodiffForBlocksWithNegativeOrNonUnitQuaternions) {
   // Ceres' quaternion manifold keeps whatever sign Plus produces: the
   // ambient Jacobian must be the derivative w.r.t. the stored numbers.
   for (Objective objective : kObjectives) {
     for (const EdgeCase& c : EdgeCases()) {
       SCOPED_TRACE(ToString(objective) + ", " + c.name);
       Pose xi = ToPose(c.gi), xj = ToPose(c.gj);
-      xi.tail<4>() *= -1.0;  // the same rotation, w < 0
+      xi.tail<4>() *= -1.0;        // the same rotation, w < 0
       xj.tail<4>() *= 1.0 + 1e-9;  // the same rotation, not exactly unit
-      const auto analytic = MakeEdgeCost(objective, Jacobians::kAnalytic, c.measurement, c.information);
-      const auto autodiff = MakeEdgeCost(objective, Jacobians::kAutodiff, c.measurement, c.information);
-      const Evaluation a = Evaluate(*analytic, xi, xj), d = Evaluate(*autodiff, xi, xj);
+      const auto analytic = MakeEdgeCost(objective, Jacobians::kAnalytic,
+                                         c.measurement, c.information);
+      const auto autodiff = MakeEdgeCost(objective, Jacobians::kAutodiff,
+                                         c.measurement, c.information);
+      const Evaluation a = Evaluate(*analytic, xi, xj),
+                       d = Evaluate(*autodiff, xi, xj);
       EXPECT_LT(Relative(a.residual, d.residual), 1e-12);
       EXPECT_LT(Relative(a.d_i, d.d_i), 1e-9);
       EXPECT_LT(Relative(a.d_j, d.d_j), 1e-9);
