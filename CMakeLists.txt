@@ -30,9 +30,9 @@ find_package(Threads REQUIRED)
 # Most of a solve is CHOLMOD's supernodal factorisation, i.e. BLAS dgemm/dsyrk.
 # Debian's Ceres puts ATLAS's libf77blas on every link line, and its symbols
 # win over whatever libblas.so.3 the system selects; liegraph::solver links
-# the serial OpenBLAS ahead of Ceres so that CHOLMOD uses it (sphere2500
-# 0.53 -> 0.43 s, a 10k-pose grid 2x faster; bench/report.md). Set to an
-# empty string to keep Ceres' BLAS.
+# the serial OpenBLAS ahead of Ceres so that CHOLMOD uses it (ATLAS instead:
+# sphere2500 0.30 -> 0.39 s, torus3D 0.76 -> 1.05 s; bench/report.md, BLAS
+# levers). Turn the option off to keep Ceres' BLAS.
 option(LIEGRAPH_USE_OPENBLAS "Link the serial OpenBLAS ahead of Ceres' BLAS" ON)
 set(LIEGRAPH_BLAS_LIBRARY "")
 set(LIEGRAPH_BLAS_LINK "")

@@ -449,9 +449,9 @@ int Run() {
 // ~7000 faults were a fifth of a parking-garage solve. So: keep freed
 // memory in the heap instead of returning it to the kernel (LM allocates
 // and frees the same large buffers every iteration), grow the heap once by
-// 80 MiB and ask for transparent huge pages on it (faults 7270 -> 1170,
-// wall 0.27 -> 0.21 s; bench/report.md, "--heap" levers). Memory is still
-// only committed when touched.
+// 80 MiB and ask for transparent huge pages on it (parking-garage faults
+// 7270 -> 1170; bench/report.md, "heap" levers: malloc's defaults cost
+// 0.17 -> 0.32 s there). Memory is still only committed when touched.
 // --heap, read from argv directly: this runs before gflags parses it (which
 // then checks the value).
 std::string HeapMode(int argc, char** argv) {

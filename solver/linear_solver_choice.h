@@ -45,9 +45,9 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
 // Below this many flops the factorisation is so small that CHOLMOD's
 // supernodal machinery (an OpenMP region and BLAS calls per supernode)
 // costs more than it saves, and Eigen's simplicial Cholesky is faster:
-// parking-garage (2.4e7 flops) 0.204 -> 0.186 s, a generated 2000-pose
+// parking-garage (2.4e7 flops) 0.204 -> 0.18 s, a generated 2000-pose
 // random graph (1.6e7) 0.11 -> 0.08 s; a 1000-pose sphere (9.9e7) is
-// already 0.08 s with CHOLMOD against 0.13 s (bench/report.md).
+// already 0.08 s with CHOLMOD against 0.13 s (bench/analysis.md).
 inline constexpr double kMaxSimplicialFlops = 5e7;
 
 // EIGEN_SPARSE up to kMaxSimplicialFlops, SUITE_SPARSE above; `reason` (if

@@ -71,27 +71,28 @@ struct SolveOptions {
   // when the residual of the normal equations has dropped by this factor
   // (Ceres' `eta`), or after max_cg_iterations.
   // Ceres' default. 1e-2 saves LM steps on a 10k-pose grid (2.0 instead of
-  // 6.7 s) but on the 100k grid CG then runs into max_cg_iterations and LM
-  // needs 45 steps (650 s instead of 170 s; bench/report.md).
+  // 6.7 s at function tolerance 1e-10) but on the 100k grid CG then runs
+  // into max_cg_iterations and LM needs 45 steps (650 s instead of 170 s);
+  // measured 2026-12-12 while choosing the defaults, not in the report.
   double cg_tolerance = 1e-1;
   int max_cg_iterations = 500;
   int num_threads = 0;  // 0: all hardware threads
   // Threads that SuiteSparse's OpenMP regions may use during the solve.
   // CHOLMOD's supernodal factorisation asks for 4 threads per supernode
   // whatever the machine; on 2 cores that fork/join costs more than it
-  // gains (wall time with 1 instead of 4: sphere2500 0.65 -> 0.53 s,
-  // torus3D 1.68 -> 1.31 s, bench/report.md). 1 makes every region
-  // inactive (max-active-levels 0); more is applied through the runtime's
-  // dynamic adjustment. Set on the calling thread and restored afterwards;
-  // 0 leaves the runtime alone.
+  // gains (bench/report.md, "CHOLMOD's own OpenMP threads" levers: 4
+  // threads cost sphere2500 0.30 -> 0.46 s, torus3D 0.76 -> 0.95 s). 1 makes
+  // every region inactive (max-active-levels 0); more is applied through the
+  // runtime's dynamic adjustment. Set on the calling thread and restored
+  // afterwards; 0 leaves the runtime alone.
   int openmp_threads = 1;
   int max_iterations = 100;  // 0 evaluates the start and stops
   // Stop when an LM step lowers the cost by less than this fraction of it.
   // Unset: kDirectFunctionTolerance with a direct linear solver,
   // kIterativeFunctionTolerance with an iterative one, whose inexact steps
   // approach the minimum only linearly (100k-pose grid, CGNR: 1e-10 takes
-  // 20 steps and 170 s, 1e-7 takes 4 steps and 30 s, and the chi2 differs
-  // by 1e-7 relative).
+  // 20 steps and 161 s, 1e-7 takes 4 steps and 37.5 s, and the chi2 differs
+  // by 1e-7 relative; bench/report.md, scale).
   std::optional<double> function_tolerance;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-10;
