@@ -13,20 +13,31 @@
 #include <string>
 #include <utility>
 
+#include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/metrics.h"
 
 namespace liegraph {
 namespace {
 
-// kAutomatic uses conjugate gradients on graphs with at least
-// kMinCgFreeVertices free vertices and an average degree (2 × usable edges /
-// vertices) of at least kMinCgAverageDegree: large, well-connected graphs such
-// as 3D lattices, whose Cholesky factor fills in badly (generated grids of
-// 2000 / 5000 / 20000 poses: SimplicialLDLT 0.17 / 1.0 / 35 s, CG 0.05 / 0.16
-// / 0.8 s). Everything else gets the sparse Cholesky: small graphs (the public
-// benchmarks take ≤ 0.1 s) and chains or surfaces, on which Jacobi-CG needs
-// many iterations (parking-garage: 0.17 s against 0.01 s).
-constexpr int kMinCgFreeVertices = 2000;
+// kAutomatic uses conjugate gradients when the sparse Cholesky of the 3N×3N
+// rotation system would be expensive: when its AMD-ordered factor needs more
+// than kCgAboveCholeskyFlops, or more than kCgAboveCholeskyFlopsIfDense on a
+// well-connected graph (average degree ≥ kMinCgAverageDegree: lattices, on
+// which Jacobi-CG converges in 100–250 iterations). Measured 2026-12-12,
+// best of 3, Cholesky / CG seconds at the factor's flops:
+//   parking-garage (degree 7.6)  3e6   0.011 / 0.126   (chain-like: CG slow)
+//   sphere2500                   7e7   0.047 / 0.084
+//   torus3D                      1.6e8 0.126 / 0.133
+//   generated sphere, 10k poses  7.7e8 0.32  / 0.54
+//   generated corridor, 20k      1.2e9 0.67  / 1.57
+//   generated torus, 10k         1.1e9 0.52  / 0.42
+//   generated grids 1k/2k/5k/10k 6.9e7 / 3.2e8 / 2.8e9 / 1.5e10 flops:
+//                                0.030 / 0.16 / 1.37 / 9.8 against
+//                                0.015 / 0.040 / 0.145 / 0.32
+// Flops alone do not separate the two: CG also needs a well-conditioned
+// system, which lattices have and chains and surfaces do not.
+constexpr double kCgAboveCholeskyFlops = 2e9;
+constexpr double kCgAboveCholeskyFlopsIfDense = 1e8;
 constexpr double kMinCgAverageDegree = 5.0;
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -412,10 +423,19 @@ Status InitializeChordal(const PoseGraph& graph,
   const int f = static_cast<int>(free_vertices.size());
   bool use_cg = false;
   switch (options.linear_solver) {
-    case ChordalOptions::LinearSolver::kAutomatic:
-      use_cg = f >= kMinCgFreeVertices &&
-               2.0 * usable_edges >= kMinCgAverageDegree * n;
+    case ChordalOptions::LinearSolver::kAutomatic: {
+      std::vector<std::pair<int, int>> couplings;
+      couplings.reserve(usable_edges);
+      for (int e = 0; e < m; ++e) {
+        const int i = free_index[ends.from[e]], j = free_index[ends.to[e]];
+        if (usable[e] && i >= 0 && j >= 0) couplings.emplace_back(i, j);
+      }
+      const double flops = EstimateCholesky(f, couplings, 3).flops;
+      const bool dense = 2.0 * usable_edges >= kMinCgAverageDegree * n;
+      use_cg = flops > kCgAboveCholeskyFlops ||
+               (dense && flops > kCgAboveCholeskyFlopsIfDense);
       break;
+    }
     case ChordalOptions::LinearSolver::kSparseCholesky:
       break;
     case ChordalOptions::LinearSolver::kConjugateGradient:

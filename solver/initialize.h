@@ -33,9 +33,10 @@ Status InitializeOdometry(const PoseGraph& graph,
 // How InitializeChordal solves its two linear systems.
 struct ChordalOptions {
   enum class LinearSolver {
-    // Conjugate gradients for large, well-connected graphs (≥ 2000 free
-    // vertices and an average degree ≥ 5, e.g. 3D lattices, whose Cholesky
-    // factor fills in badly), the sparse Cholesky otherwise.
+    // Conjugate gradients when the sparse Cholesky would be expensive (its
+    // factor needs > 2e9 flops, or > 1e8 on a graph of average degree ≥ 5
+    // such as a 3-D lattice, on which CG converges fast), the sparse
+    // Cholesky otherwise (see initialize.cc for the measurements).
     kAutomatic,
     // Eigen::SimplicialLDLT (AMD order): exact.
     kSparseCholesky,

@@ -441,6 +441,26 @@ TEST(InitializeChordalTest, AutomaticSolverChoice) {
           .ok());
   EXPECT_FALSE(report.rotation_used_cg);
   EXPECT_FALSE(report.translation_used_cg);
+  // Large and of high degree (6) but banded, like a corridor walked with
+  // many short loop closures: no fill, so the sparse Cholesky, on which
+  // Jacobi-CG would be slow.
+  TestGraph band;
+  for (int k = 0; k < 3000; ++k) {
+    Vertex vertex;
+    vertex.id = k;
+    band.truth.push_back(SE3d(RandomPose(&rng, 3.0, 0).rotation(),
+                              Eigen::Vector3d(0.5 * k, 0, 0)));
+    vertex.pose = band.truth.back();
+    band.graph.vertices.push_back(vertex);
+  }
+  for (int k = 0; k < 3000; ++k)
+    for (int step = 1; step <= 3 && k + step < 3000; ++step)
+      AddEdge(&band, k, k + step, &rng, 0.01, 0.01);
+  ASSERT_TRUE(
+      InitializeChordal(band.graph, {0}, ChordalOptions(), &poses, &report)
+          .ok());
+  EXPECT_FALSE(report.rotation_used_cg);
+  EXPECT_FALSE(report.translation_used_cg);
 }
 
 TEST(InitializeChordalTest, ConjugateGradientsThatDoNotConvergeAreAnError) {
