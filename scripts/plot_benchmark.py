@@ -20,7 +20,9 @@ PARAMETRIZATIONS = ["se3", "se3_left", "so3xr3", "quaternion"]
 COLORS = {"se3": "tab:blue", "se3_left": "tab:orange", "so3xr3": "tab:green", "quaternion": "tab:red",
           "quaternion/autodiff": "black"}
 DPI = 72
-SAME_COST_RELATIVE = 1e-6
+# The runner's definition of a basin success (one place for both).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench"))
+from benchmark import basin_success  # noqa: E402
 
 
 def save(fig, path):
@@ -61,14 +63,6 @@ def plot_convergence(results, out_dir):
         by_iteration.legend(fontsize=6, ncol=2)
         fig.suptitle(f"{dataset}: convergence", fontsize=10)
         save(fig, os.path.join(out_dir, f"convergence-{dataset}.png"))
-
-
-def basin_success(entry, line):
-    r = entry["results"][line]
-    ref = entry["reference"]
-    if ref is None or r.get("final_cost") is None or r.get("error") or not r.get("usable"):
-        return False
-    return r["final_cost"] <= ref * (1 + SAME_COST_RELATIVE) + 1e-12
 
 
 def plot_basin(results, out_dir):
