@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -116,6 +117,24 @@ bool ParseFlag(const std::string& flag, const std::string& value,
   return false;
 }
 
+// "auto" leaves `out` unset (liegraph chooses); otherwise a Ceres enum name.
+template <typename Enum>
+bool ParseAutoOr(const char* flag, const std::string& value,
+                 bool (*parse)(std::string, Enum*),
+                 const std::vector<std::string>& expected,
+                 std::optional<Enum>* out, std::string* error) {
+  Enum parsed;
+  if (value == "auto") {
+    out->reset();
+  } else if (parse(value, &parsed)) {
+    *out = parsed;
+  } else {
+    *error = UnknownValue(flag, value, expected);
+    return false;
+  }
+  return true;
+}
+
 std::string SolveOptionsFromFlags(SolveOptions* options) {
   std::string error;
   if (!ParseFlag("objective", FLAGS_objective, ParseObjective,
@@ -139,28 +158,16 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
                                               &options->trust_region))
     return UnknownValue("trust_region", FLAGS_trust_region,
                         {"levenberg_marquardt", "dogleg"});
-  ceres::LinearSolverType linear_solver;
-  if (FLAGS_linear_solver == "auto") {
-    options->linear_solver.reset();
-  } else if (ceres::StringToLinearSolverType(FLAGS_linear_solver,
-                                             &linear_solver)) {
-    options->linear_solver = linear_solver;
-  } else {
-    return UnknownValue(
-        "linear_solver", FLAGS_linear_solver,
-        {"auto", "sparse_normal_cholesky", "sparse_schur", "iterative_schur",
-         "cgnr", "dense_qr", "dense_normal_cholesky", "dense_schur"});
-  }
-  ceres::SparseLinearAlgebraLibraryType library;
-  if (FLAGS_sparse_library == "auto") {
-    options->sparse_library.reset();
-  } else if (ceres::StringToSparseLinearAlgebraLibraryType(FLAGS_sparse_library,
-                                                           &library)) {
-    options->sparse_library = library;
-  } else {
-    return UnknownValue("sparse_library", FLAGS_sparse_library,
-                        {"auto", "suite_sparse", "eigen_sparse", "cx_sparse"});
-  }
+  if (!ParseAutoOr(
+          "linear_solver", FLAGS_linear_solver, ceres::StringToLinearSolverType,
+          {"auto", "sparse_normal_cholesky", "sparse_schur", "iterative_schur",
+           "cgnr", "dense_qr", "dense_normal_cholesky", "dense_schur"},
+          &options->linear_solver, &error) ||
+      !ParseAutoOr("sparse_library", FLAGS_sparse_library,
+                   ceres::StringToSparseLinearAlgebraLibraryType,
+                   {"auto", "suite_sparse", "eigen_sparse", "cx_sparse"},
+                   &options->sparse_library, &error))
+    return error;
   if (FLAGS_heap != "huge_pages" && FLAGS_heap != "keep" &&
       FLAGS_heap != "glibc")
     return UnknownValue("heap", FLAGS_heap, {"huge_pages", "keep", "glibc"});
@@ -458,8 +465,13 @@ std::string HeapMode(int argc, char** argv) {
   std::string mode = "huge_pages";
   for (int k = 1; k < argc; ++k) {
     std::string arg = argv[k];
+    if (arg == "--") break;  // gflags stops there too
     arg.erase(0, arg.find_first_not_of('-'));
-    if (arg.rfind("heap=", 0) == 0) mode = arg.substr(5);
+    if (arg.rfind("heap=", 0) == 0) {
+      mode = arg.substr(5);
+    } else if (arg == "heap" && k + 1 < argc) {
+      mode = argv[++k];  // "--heap glibc"
+    }
   }
   return mode;
 }

@@ -32,9 +32,10 @@ CholeskyEstimate EstimateCholesky(int vertices,
                                   const std::vector<std::pair<int, int>>& edges,
                                   int block_size = 6);
 
-// Factorisations above this many flops go to conjugate gradients. At ~10
-// Gflop/s (CHOLMOD on OpenBLAS, one core) that is ~2 s per LM step, where
-// CGNR is already faster on every measured lattice (bench/report.md).
+// Factorisations above this many flops go to conjugate gradients. CHOLMOD
+// on OpenBLAS does ~25 Gflop/s here (10k-pose grid: 1.1e11 flops, 4.5 s
+// per LM step), so that is ~1 s per step, where CGNR is already faster on
+// every measured lattice (bench/report.md, scale).
 inline constexpr double kMaxSparseCholeskyFlops = 2e10;
 
 // SPARSE_NORMAL_CHOLESKY, or CGNR when the estimate exceeds

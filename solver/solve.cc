@@ -300,8 +300,13 @@ Status Solve(const PoseGraph& input, const SolveOptions& options,
   ceres::Solver::Options solver_options;
   solver_options.minimizer_type = ceres::TRUST_REGION;
   solver_options.trust_region_strategy_type = options.trust_region;
-  if (!options.linear_solver.has_value() ||
-      !options.sparse_library.has_value()) {
+  // The estimate is needed to choose the linear solver, or the library of a
+  // sparse Cholesky (given or to be chosen).
+  const bool needs_estimate =
+      !options.linear_solver.has_value() ||
+      (!options.sparse_library.has_value() &&
+       *options.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY);
+  if (needs_estimate) {
     std::vector<int> free_index(graph.vertices.size(), 0);
     for (int k : anchors) free_index[k] = -1;
     int free = 0;
