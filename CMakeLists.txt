@@ -75,6 +75,7 @@ if(LIEGRAPH_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
 add_subdirectory(manifold)
+add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(solver)
 

@@ -4,12 +4,13 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-foreach(folder manifold datasets solver)
+# Only the public headers: each folder's internal/ stays behind.
+foreach(folder manifold core datasets solver)
   file(GLOB headers "${PROJECT_SOURCE_DIR}/${folder}/*.h")
   install(FILES ${headers} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/liegraph/${folder}")
 endforeach()
 
-install(TARGETS liegraph_lie liegraph_manifolds liegraph_datasets liegraph_solver
+install(TARGETS liegraph_lie liegraph_manifolds liegraph_core liegraph_datasets liegraph_solver
         EXPORT LieGraphTargets
         ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
         LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"

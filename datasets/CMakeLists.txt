@@ -1,30 +1,29 @@
-# datasets/: pose-graph data (pose_graph.h), g2o reading and writing, TUM
-# export, synthetic graphs with ground truth. Eigen and the Lie core only.
+# datasets/: pose graphs in and out of files, and made up: g2o reading and
+# writing, TUM export, synthetic graphs with ground truth. On the graph core
+# (no Ceres). Public headers here; internal/ is not installed.
 #
-#   pose_graph.h/.cc      the data model; connected components
-#   g2o.h                 the g2o/TUM API (g2o_read.cc, g2o_write.cc)
-#   generate.h/.cc        synthetic graphs: noise, outliers, ground truth
-#   trajectories.h/.cc    the shapes' true paths and loop closures
-#   text_fields.h/.cc     line splitting, strict number parsing/formatting
-#   information.h/.cc     information-matrix packing, positive definiteness
-#   atomic_file.h/.cc     temporary file + rename
-#   graph_equality.h/.cc  exact graph comparison (tests, fuzzing)
-#   random.h/.cc          reproducible uniform/Gaussian/rotation draws
-#   liegraph_generate.cc  the generator tool (LIEGRAPH_BUILD_TOOLS, gflags)
-#   fuzz_g2o.cc           libFuzzer target for ParseG2o (LIEGRAPH_FUZZ)
+#   g2o.h                          the g2o/TUM API (g2o_read.cc, g2o_write.cc)
+#   generate.h/.cc                 synthetic graphs: noise, outliers, truth
+#   atomic_file.h/.cc              temporary file + rename
+#   internal/trajectories.h        the shapes' true paths and loop closures
+#   internal/text_fields.h         line splitting, strict numbers
+#   internal/upper_triangle.h      EDGE_SE3:QUAT information packing
+#   internal/graph_equality.h      exact graph comparison (tests, fuzzing)
+#   internal/random.h              reproducible uniform/Gaussian/rotations
+#   liegraph_generate.cc           the generator tool (gflags)
+#   fuzz_g2o.cc                    libFuzzer target for ParseG2o (LIEGRAPH_FUZZ)
 set(LIEGRAPH_DATASETS_SOURCES
     atomic_file.cc
     g2o_read.cc
     g2o_write.cc
     generate.cc
     graph_equality.cc
-    information.cc
-    pose_graph.cc
     random.cc
     text_fields.cc
-    trajectories.cc)
+    trajectories.cc
+    upper_triangle.cc)
 liegraph_library(datasets SOURCES ${LIEGRAPH_DATASETS_SOURCES}
-                 DEPS liegraph::lie)
+                 DEPS liegraph::core)
 
 if(LIEGRAPH_BUILD_TOOLS)
   add_executable(liegraph_generate liegraph_generate.cc)
@@ -38,7 +37,10 @@ if(LIEGRAPH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LIEGRAPH_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
   endif()
-  add_executable(liegraph_fuzz_g2o fuzz_g2o.cc ${LIEGRAPH_DATASETS_SOURCES})
+  get_target_property(core_sources liegraph_core SOURCES)
+  list(TRANSFORM core_sources PREPEND "${PROJECT_SOURCE_DIR}/core/")
+  add_executable(liegraph_fuzz_g2o fuzz_g2o.cc ${LIEGRAPH_DATASETS_SOURCES}
+                 ${core_sources})
   target_link_libraries(liegraph_fuzz_g2o PRIVATE liegraph::lie)
   target_compile_options(liegraph_fuzz_g2o PRIVATE
       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined

@@ -18,7 +18,7 @@ std::string ErrnoText(int error) {
 }
 
 Status CannotWrite(const std::string& path, const std::string& reason) {
-  return Status::Error(path + ": cannot write: " + reason);
+  return IoError(path + ": cannot write: " + reason);
 }
 
 // Creates a new, exclusively owned file next to `path`; returns its

@@ -6,14 +6,14 @@
 
 #include <string>
 
-#include "liegraph/datasets/status.h"
+#include "liegraph/core/status.h"
 
 namespace liegraph {
 
 // Writes `contents` to `path` atomically (no fsync: atomic against failures
 // of this process, not against power loss). On failure the previous file,
 // if any, is untouched, no temporary file is left behind, and the error is
-// "path: cannot write: reason".
+// the I/O error "path: cannot write: reason".
 Status WriteFileAtomically(const std::string& path,
                            const std::string& contents);
 

@@ -9,8 +9,9 @@
 #include <sstream>
 #include <string>
 
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/graph_equality.h"
+#include "liegraph/datasets/internal/graph_equality.h"
 
 namespace {
 
@@ -25,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::istringstream in(text);
   liegraph::PoseGraph graph;
-  graph.source = "untouched";
+  liegraph::PoseGraphBuilder("untouched").Build(&graph);
   liegraph::G2oReadReport report;
   const liegraph::Status status =
       liegraph::ParseG2o(in, "fuzz.g2o", &graph, &report);
@@ -34,16 +35,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       Fail("error does not name the input: " + status.message());
     if (status.message().find('\n') != std::string::npos)
       Fail("error spans several lines");
-    if (graph.source != "untouched" || !graph.vertices.empty())
+    if (graph.source() != "untouched" || !graph.vertices().empty())
       Fail("graph changed on error");
     return 0;
   }
-  if (graph.vertices.empty() || graph.edges.empty())
+  if (graph.vertices().empty() || graph.edges().empty())
     Fail("accepted an empty graph");
-  for (const liegraph::Edge& edge : graph.edges)
-    if (graph.IndexOf(edge.from) < 0 || graph.IndexOf(edge.to) < 0 ||
-        edge.from == edge.to)
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    const liegraph::Edge& edge = graph.edges()[e];
+    if (graph.IndexOf(edge.from) != graph.ends(e).from ||
+        graph.IndexOf(edge.to) != graph.ends(e).to || edge.from == edge.to)
       Fail("accepted a bad edge");
+  }
   if (report.components < 1) Fail("no components reported");
 
   std::istringstream written(liegraph::FormatG2o(graph));

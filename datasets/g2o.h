@@ -27,8 +27,10 @@
 //   is read.
 // - An information matrix whose 3×3 blocks are positive definite but whose
 //   full 6×6 matrix is not is accepted: the edge is flagged
-//   (Edge::information_not_positive_definite), counted in the report and
-//   summarised in one warning.
+//   (Edge::information_positive_definite is false), counted in the report
+//   and summarised in one warning.
+// - The graph is made by PoseGraphBuilder (core/pose_graph_builder.h), whose
+//   rules and messages the reader shares.
 #ifndef LIEGRAPH_DATASETS_G2O_H_
 #define LIEGRAPH_DATASETS_G2O_H_
 
@@ -36,8 +38,8 @@
 #include <string>
 #include <vector>
 
-#include "liegraph/datasets/pose_graph.h"
-#include "liegraph/datasets/status.h"
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
 
 namespace liegraph {
 
@@ -56,20 +58,20 @@ Status ReadG2o(const std::string& path, PoseGraph* graph,
                G2oReadReport* report = nullptr);
 
 // Reads g2o text from `in`; `name` stands for the file in messages and
-// becomes graph->source. On success graph->index is built.
+// becomes graph->source().
 Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
                 G2oReadReport* report = nullptr);
 
 // The g2o text of `graph`: every VERTEX_SE3:QUAT in vertex order, one
-// "FIX id" line per fixed id (ascending), then every EDGE_SE3:QUAT in edge
-// order with the upper triangle of its information. Numbers have 17
+// "FIX id" line per fixed vertex (ids ascending), then every EDGE_SE3:QUAT in
+// edge order with the upper triangle of its information. Numbers have 17
 // significant digits (%.17g, locale-independent), so parsing the text gives
 // back exactly the same doubles.
 std::string FormatG2o(const PoseGraph& graph);
 
-// Writes FormatG2o(graph) atomically (see atomic_file.h). Refuses, with
-// "path: cannot write: reason", a graph with non-finite numbers or a fixed
-// id that is not a vertex, which the reader would reject.
+// Writes FormatG2o(graph) atomically (see atomic_file.h). Errors: "path:
+// cannot write: reason", an I/O error, or invalid input for a graph whose
+// poses (moved by WithPoses) are not finite.
 Status WriteG2o(const PoseGraph& graph, const std::string& path);
 
 // The TUM trajectory text: "stamp tx ty tz qx qy qz qw" per vertex, stamp =

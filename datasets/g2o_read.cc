@@ -11,9 +11,11 @@
 #include <unordered_map>
 #include <utility>
 
+#include "liegraph/core/graph_algorithms.h"
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/information.h"
-#include "liegraph/datasets/text_fields.h"
+#include "liegraph/datasets/internal/text_fields.h"
+#include "liegraph/datasets/internal/upper_triangle.h"
 
 namespace liegraph {
 namespace {
@@ -55,7 +57,7 @@ double QuaternionNorm(const Eigen::Quaterniond& q) {
 
 class G2oParser {
  public:
-  explicit G2oParser(const std::string& name) : name_(name) {}
+  explicit G2oParser(const std::string& name) : name_(name), builder_(name) {}
 
   Status ParseLine(std::string_view text, int line) {
     const std::vector<std::string_view> fields = SplitFields(text);
@@ -71,12 +73,13 @@ class G2oParser {
   // Resolves references and checks the whole graph; fills *graph only on
   // success. *report gets the warnings in either case.
   Status Finish(PoseGraph* graph, G2oReadReport* report) {
-    Status status = CheckGraph();
+    PoseGraph parsed;
+    Status status = CheckGraph(&parsed);
     FinishWarnings();
     report->warnings = std::move(warnings_);
     report->information_not_positive_definite = not_positive_definite_;
     report->components = components_;
-    if (status.ok()) *graph = std::move(graph_);
+    if (status.ok()) *graph = std::move(parsed);
     return status;
   }
 
@@ -85,7 +88,7 @@ class G2oParser {
     return name_ + ":" + std::to_string(line) + ": ";
   }
   Status ErrorAt(int line, const std::string& reason) const {
-    return Status::Error(At(line) + reason);
+    return InvalidInputError(At(line) + reason);
   }
 
   Status ParseId(std::string_view field, const char* what, int line,
@@ -138,18 +141,12 @@ class G2oParser {
                                " values after the tag (id x y z qx qy qz "
                                "qw), found " +
                                std::to_string(fields.size() - 1));
-    Vertex vertex;
-    Status status = ParseId(fields[1], "vertex id", line, &vertex.id);
-    if (!status.ok()) return status;
-    status = ParsePose(fields, 2, line, &vertex.pose);
-    if (!status.ok()) return status;
-    const auto inserted = vertex_line_.emplace(vertex.id, line);
-    if (!inserted.second)
-      return ErrorAt(line, "duplicate vertex id " + std::to_string(vertex.id) +
-                               " (first at line " +
-                               std::to_string(inserted.first->second) + ")");
-    graph_.vertices.push_back(vertex);
-    return Status::Ok();
+    int64_t id = 0;
+    SE3d pose;
+    Status status = ParseId(fields[1], "vertex id", line, &id);
+    if (status.ok()) status = ParsePose(fields, 2, line, &pose);
+    if (status.ok()) status = builder_.AddVertex(id, pose, line);
+    return status;
   }
 
   Status ParseEdge(const std::vector<std::string_view>& fields, int line) {
@@ -159,12 +156,11 @@ class G2oParser {
                                " values after the tag (i j x y z qx qy qz qw "
                                "and 21 information entries), found " +
                                std::to_string(fields.size() - 1));
-    Edge edge;
-    edge.line = line;
-    Status status = ParseId(fields[1], "edge vertex id", line, &edge.from);
-    if (status.ok())
-      status = ParseId(fields[2], "edge vertex id", line, &edge.to);
-    if (status.ok()) status = ParsePose(fields, 3, line, &edge.measurement);
+    int64_t from = 0, to = 0;
+    SE3d measurement;
+    Status status = ParseId(fields[1], "edge vertex id", line, &from);
+    if (status.ok()) status = ParseId(fields[2], "edge vertex id", line, &to);
+    if (status.ok()) status = ParsePose(fields, 3, line, &measurement);
     if (!status.ok()) return status;
     std::array<double, kUpperTriangleSize> upper{};
     for (int k = 0; k < kUpperTriangleSize; ++k) {
@@ -173,27 +169,8 @@ class G2oParser {
           &upper[k]);
       if (!status.ok()) return status;
     }
-    if (edge.from == edge.to)
-      return ErrorAt(line, "edge " + std::to_string(edge.from) + " -> " +
-                               std::to_string(edge.to) + " is a self-loop");
-    edge.information = InformationFromUpperTriangle(upper);
-    if (!IsPositiveDefinite(
-            Eigen::Matrix3d(edge.information.topLeftCorner<3, 3>())))
-      return ErrorAt(line,
-                     "the translation block of the information matrix is "
-                     "not positive definite");
-    if (!IsPositiveDefinite(
-            Eigen::Matrix3d(edge.information.bottomRightCorner<3, 3>())))
-      return ErrorAt(line,
-                     "the rotation block of the information matrix is not "
-                     "positive definite");
-    if (!IsPositiveDefinite(edge.information)) {
-      edge.information_not_positive_definite = true;
-      if (not_positive_definite_ == 0) first_not_positive_definite_ = line;
-      ++not_positive_definite_;
-    }
-    graph_.edges.push_back(edge);
-    return Status::Ok();
+    return builder_.AddEdge(from, to, measurement,
+                            InformationFromUpperTriangle(upper), line);
   }
 
   Status ParseFix(const std::vector<std::string_view>& fields, int line) {
@@ -203,7 +180,7 @@ class G2oParser {
       int64_t id = 0;
       Status status = ParseId(fields[k], "FIX id", line, &id);
       if (!status.ok()) return status;
-      fix_lines_.emplace_back(id, line);
+      builder_.Fix(id, line);
     }
     return Status::Ok();
   }
@@ -219,40 +196,21 @@ class G2oParser {
     unknown_tags_.push_back({key, 1, line});
   }
 
-  Status CheckGraph() {
-    if (graph_.vertices.empty())
-      return Status::Error(name_ + ": no " + std::string(kVertexTag) +
-                           " vertices");
-    if (graph_.edges.empty())
-      return Status::Error(name_ + ": no " + std::string(kEdgeTag) + " edges");
-    graph_.RebuildIndex();
-    // The first unresolved reference in file order, edges and FIX alike.
-    int error_line = std::numeric_limits<int>::max();
-    std::string error;
-    for (const Edge& edge : graph_.edges) {
-      for (const int64_t id : {edge.from, edge.to}) {
-        if (graph_.IndexOf(id) < 0) {
-          error_line = edge.line;
-          error = "edge " + std::to_string(edge.from) + " -> " +
-                  std::to_string(edge.to) + ": unknown vertex " +
-                  std::to_string(id);
-          break;
-        }
-      }
-      if (!error.empty()) break;
+  Status CheckGraph(PoseGraph* graph) {
+    if (builder_.num_vertices() == 0)
+      return InvalidInputError(name_ + ": no " + std::string(kVertexTag) +
+                               " vertices");
+    if (builder_.num_edges() == 0)
+      return InvalidInputError(name_ + ": no " + std::string(kEdgeTag) +
+                               " edges");
+    const Status status = builder_.Build(graph);
+    if (!status.ok()) return status;
+    for (const Edge& edge : graph->edges()) {
+      if (edge.information_positive_definite) continue;
+      if (not_positive_definite_++ == 0)
+        first_not_positive_definite_ = edge.line;
     }
-    for (const auto& [id, line] : fix_lines_) {
-      if (line >= error_line) break;
-      if (graph_.IndexOf(id) < 0) {
-        error_line = line;
-        error = "FIX of unknown vertex " + std::to_string(id);
-        break;
-      }
-    }
-    if (!error.empty()) return ErrorAt(error_line, error);
-    for (const auto& fix : fix_lines_) graph_.fixed.insert(fix.first);
-    graph_.source = name_;
-    components_ = ConnectedComponents(graph_, nullptr);
+    components_ = ConnectedComponents(graph->topology());
     return Status::Ok();
   }
 
@@ -288,10 +246,8 @@ class G2oParser {
   };
 
   const std::string name_;
-  PoseGraph graph_;
-  std::unordered_map<int64_t, int> vertex_line_;
-  std::vector<std::pair<int64_t, int>> fix_lines_;  // (id, line)
-  std::vector<UnknownTag> unknown_tags_;            // in order of appearance
+  PoseGraphBuilder builder_;
+  std::vector<UnknownTag> unknown_tags_;  // in order of appearance
   std::unordered_map<std::string, size_t> unknown_tag_position_;
   std::vector<std::string> warnings_;
   int quaternion_warnings_ = 0;
@@ -310,14 +266,14 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
   int line = 0;
   while (std::getline(in, text)) {
     if (line == std::numeric_limits<int>::max()) {
-      status = Status::Error(name + ": too many lines");
+      status = InvalidInputError(name + ": too many lines");
       break;
     }
     status = parser.ParseLine(text, ++line);
     if (!status.ok()) break;
   }
   if (status.ok() && in.bad())
-    status = Status::Error(name + ": cannot read: input error");
+    status = InvalidInputError(name + ": cannot read: input error");
   PoseGraph parsed;
   G2oReadReport found;
   const Status finished = parser.Finish(&parsed, &found);
@@ -331,14 +287,14 @@ Status ReadG2o(const std::string& path, PoseGraph* graph,
                G2oReadReport* report) {
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored))
-    return Status::Error(
+    return InvalidInputError(
         path + ": cannot open: " +
         std::error_code(EISDIR, std::generic_category()).message());
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int error = errno != 0 ? errno : ENOENT;
-    return Status::Error(
+    return InvalidInputError(
         path + ": cannot open: " +
         std::error_code(error, std::generic_category()).message());
   }

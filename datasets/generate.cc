@@ -8,8 +8,9 @@
 #include <sstream>
 #include <utility>
 
-#include "liegraph/datasets/random.h"
-#include "liegraph/datasets/trajectories.h"
+#include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/datasets/internal/random.h"
+#include "liegraph/datasets/internal/trajectories.h"
 
 namespace liegraph {
 namespace {
@@ -38,37 +39,35 @@ std::string Number(double value) {
   return std::string(buffer, result.ptr);
 }
 
-bool UsesRings(const std::string& shape) {
-  return shape == "sphere" || shape == "torus" || shape == "corridor";
+bool UsesRings(GeneratorShape shape) {
+  return shape == GeneratorShape::kSphere || shape == GeneratorShape::kTorus ||
+         shape == GeneratorShape::kCorridor;
 }
 
 Status ResolveLayout(const GenerateOptions& options, Layout* layout) {
-  const auto& shapes = GeneratorShapes();
-  if (std::find(shapes.begin(), shapes.end(), options.shape) == shapes.end())
-    return Status::Error("unknown shape '" + options.shape +
-                         "' (expected sphere, torus, grid, corridor or "
-                         "random)");
+  if (NameOf(options.shape) == "unknown")
+    return InvalidArgumentError("unknown shape");
   if (options.poses < 0 || options.rings < 0 || options.per_ring < 0)
-    return Status::Error("poses, rings and per_ring must be >= 0");
+    return InvalidArgumentError("poses, rings and per_ring must be >= 0");
   if (!UsesRings(options.shape)) {
     if (options.rings != 0 || options.per_ring != 0)
-      return Status::Error(
+      return InvalidArgumentError(
           "rings and per_ring apply only to sphere, torus and corridor");
     layout->poses = options.poses > 0 ? options.poses : 1000;
   } else {
     // sphere 50×50 (sphere2500), torus 100×50 (torus3D), corridor 10×100.
-    const int default_rings = options.shape == "torus"      ? 100
-                              : options.shape == "corridor" ? 10
-                                                            : 50;
-    const int default_per_ring = options.shape == "corridor" ? 100 : 50;
+    const bool torus = options.shape == GeneratorShape::kTorus;
+    const bool corridor = options.shape == GeneratorShape::kCorridor;
+    const int default_rings = torus ? 100 : corridor ? 10 : 50;
+    const int default_per_ring = corridor ? 100 : 50;
     const int64_t poses = options.poses;
     const int64_t rings = options.rings;
     int64_t per_ring = options.per_ring;
     if (poses > 0 && rings > 0 && per_ring > 0 && poses != rings * per_ring)
-      return Status::Error("poses (" + std::to_string(poses) +
-                           ") must equal rings x per_ring (" +
-                           std::to_string(rings * per_ring) +
-                           ") when all three are given");
+      return InvalidArgumentError("poses (" + std::to_string(poses) +
+                                  ") must equal rings x per_ring (" +
+                                  std::to_string(rings * per_ring) +
+                                  ") when all three are given");
     if (per_ring == 0) {
       if (poses > 0 && rings > 0)
         per_ring = (poses + rings - 1) / rings;
@@ -80,55 +79,63 @@ Status ResolveLayout(const GenerateOptions& options, Layout* layout) {
     }
     const int64_t total =
         poses > 0 ? poses : (rings > 0 ? rings : default_rings) * per_ring;
-    const int minimum_per_ring = options.shape == "corridor" ? 2 : 3;
+    const int minimum_per_ring = corridor ? 2 : 3;
     if (per_ring < minimum_per_ring)
-      return Status::Error(
+      return InvalidArgumentError(
           "per_ring must be >= " + std::to_string(minimum_per_ring) + " for " +
-          options.shape + " (got " + std::to_string(per_ring) + ")");
+          std::string(NameOf(options.shape)) + " (got " +
+          std::to_string(per_ring) + ")");
     if (total > kMaximumPoses)
-      return Status::Error("too many poses: " + std::to_string(total) +
-                           " (at most " + std::to_string(kMaximumPoses) + ")");
+      return InvalidArgumentError("too many poses: " + std::to_string(total) +
+                                  " (at most " + std::to_string(kMaximumPoses) +
+                                  ")");
     layout->poses = static_cast<int>(total);
     layout->per_ring = static_cast<int>(per_ring);
   }
   if (layout->poses < kMinimumPoses)
-    return Status::Error("poses must be >= 2 (got " +
-                         std::to_string(layout->poses) + ")");
+    return InvalidArgumentError("poses must be >= 2 (got " +
+                                std::to_string(layout->poses) + ")");
   if (layout->poses > kMaximumPoses)
-    return Status::Error("too many poses: " + std::to_string(layout->poses));
+    return InvalidArgumentError("too many poses: " +
+                                std::to_string(layout->poses));
   return Status::Ok();
 }
 
 Status CheckNoiseOptions(const GenerateOptions& options) {
   if (!(std::isfinite(options.rotation_sigma) && options.rotation_sigma > 0))
-    return Status::Error("rotation_sigma must be > 0 (got " +
-                         Number(options.rotation_sigma) + ")");
+    return InvalidArgumentError("rotation_sigma must be > 0 (got " +
+                                Number(options.rotation_sigma) + ")");
   if (!(std::isfinite(options.translation_sigma) &&
         options.translation_sigma > 0))
-    return Status::Error("translation_sigma must be > 0 (got " +
-                         Number(options.translation_sigma) + ")");
+    return InvalidArgumentError("translation_sigma must be > 0 (got " +
+                                Number(options.translation_sigma) + ")");
   if (!(options.outlier_ratio >= 0.0 && options.outlier_ratio <= 1.0))
-    return Status::Error("outlier_ratio must be in [0, 1] (got " +
-                         Number(options.outlier_ratio) + ")");
+    return InvalidArgumentError("outlier_ratio must be in [0, 1] (got " +
+                                Number(options.outlier_ratio) + ")");
   return Status::Ok();
 }
 
 Trajectory MakeTrajectory(const GenerateOptions& options,
                           const Layout& layout) {
   Random random(Random::StreamSeed(options.seed, kShapeStream));
-  if (options.shape == "sphere")
-    return SphereTrajectory(layout.poses, layout.per_ring);
-  if (options.shape == "torus")
-    return TorusTrajectory(layout.poses, layout.per_ring);
-  if (options.shape == "grid") return GridTrajectory(layout.poses);
-  if (options.shape == "corridor")
-    return CorridorTrajectory(layout.poses, layout.per_ring);
+  switch (options.shape) {
+    case GeneratorShape::kSphere:
+      return SphereTrajectory(layout.poses, layout.per_ring);
+    case GeneratorShape::kTorus:
+      return TorusTrajectory(layout.poses, layout.per_ring);
+    case GeneratorShape::kGrid:
+      return GridTrajectory(layout.poses);
+    case GeneratorShape::kCorridor:
+      return CorridorTrajectory(layout.poses, layout.per_ring);
+    case GeneratorShape::kRandom:
+      break;
+  }
   return RandomWalkTrajectory(layout.poses, &random);
 }
 
 std::string Description(const GenerateOptions& options, const Layout& layout) {
   std::ostringstream text;
-  text << "liegraph::Generate shape=" << options.shape
+  text << "liegraph::Generate shape=" << NameOf(options.shape)
        << " poses=" << layout.poses;
   if (layout.per_ring > 0) text << " per_ring=" << layout.per_ring;
   text << " seed=" << options.seed
@@ -190,22 +197,25 @@ Matrix6d InformationFromSigmas(double translation_sigma,
   return information;
 }
 
-// The ground truth graph: true vertices, and in file order the edges
-// k−1 → k followed by the closures j → k, with exact measurements.
-void BuildGroundTruth(const std::vector<SE3d>& truth,
-                      const std::vector<std::pair<int, int>>& loop_closures,
-                      const Matrix6d& information, GeneratedGraph* result) {
-  PoseGraph& exact = result->ground_truth;
+// One edge of the generated graphs, by vertex number.
+struct EdgeSpec {
+  int from = 0;
+  int to = 0;
+  SE3d measurement;
+};
+
+// In file order the edges k−1 → k, each followed by the closures j → k,
+// with exact measurements; *odometry marks the k−1 → k ones.
+std::vector<EdgeSpec> ExactEdges(
+    const std::vector<SE3d>& truth,
+    const std::vector<std::pair<int, int>>& loop_closures,
+    std::vector<bool>* odometry) {
+  std::vector<EdgeSpec> edges;
   const int n = static_cast<int>(truth.size());
-  for (int k = 0; k < n; ++k) exact.vertices.push_back({k, truth[k]});
-  auto add_edge = [&](int from, int to, bool odometry) {
-    Edge edge;
-    edge.from = from;
-    edge.to = to;
-    edge.measurement = (truth[from].Inverse() * truth[to]).Normalized();
-    edge.information = information;
-    exact.edges.push_back(edge);
-    result->edge_is_odometry.push_back(odometry);
+  auto add_edge = [&](int from, int to, bool is_odometry) {
+    edges.push_back(
+        {from, to, (truth[from].Inverse() * truth[to]).Normalized()});
+    odometry->push_back(is_odometry);
   };
   size_t next = 0;
   for (int k = 1; k < n; ++k) {
@@ -214,25 +224,28 @@ void BuildGroundTruth(const std::vector<SE3d>& truth,
          ++next)
       add_edge(loop_closures[next].first, k, false);
   }
+  return edges;
 }
 
 // Noisy copies of the exact measurements, six Gaussians per edge in order.
-void AddNoise(const GenerateOptions& options, GeneratedGraph* result) {
-  result->graph.edges = result->ground_truth.edges;
+std::vector<EdgeSpec> AddNoise(const GenerateOptions& options,
+                               std::vector<EdgeSpec> edges) {
   Random noise(Random::StreamSeed(options.seed, kNoiseStream));
-  for (Edge& edge : result->graph.edges)
+  for (EdgeSpec& edge : edges)
     edge.measurement = Perturb(edge.measurement, options.translation_sigma,
                                options.rotation_sigma, &noise);
+  return edges;
 }
 
-// Replaces a uniformly chosen round(ratio × #closures) loop closures.
-void ReplaceLoopClosuresByOutliers(const GenerateOptions& options, double scale,
-                                   GeneratedGraph* result) {
-  std::vector<Edge>& edges = result->graph.edges;
-  result->edge_is_outlier.assign(edges.size(), false);
+// Replaces a uniformly chosen round(ratio × #closures) loop closures;
+// returns which edges were replaced.
+std::vector<bool> ReplaceLoopClosuresByOutliers(
+    const GenerateOptions& options, double scale,
+    const std::vector<bool>& odometry, std::vector<EdgeSpec>* edges) {
+  std::vector<bool> outlier(edges->size(), false);
   std::vector<size_t> closures;
-  for (size_t e = 0; e < edges.size(); ++e)
-    if (!result->edge_is_odometry[e]) closures.push_back(e);
+  for (size_t e = 0; e < edges->size(); ++e)
+    if (!odometry[e]) closures.push_back(e);
   const size_t outliers = static_cast<size_t>(std::llround(
       options.outlier_ratio * static_cast<double>(closures.size())));
   Random random(Random::StreamSeed(options.seed, kOutlierStream));
@@ -242,31 +255,40 @@ void ReplaceLoopClosuresByOutliers(const GenerateOptions& options, double scale,
   }
   std::sort(closures.begin(), closures.begin() + outliers);
   for (size_t c = 0; c < outliers; ++c) {
-    result->edge_is_outlier[closures[c]] = true;
-    edges[closures[c]].measurement = RandomRelativePose(scale, &random);
+    outlier[closures[c]] = true;
+    (*edges)[closures[c]].measurement = RandomRelativePose(scale, &random);
   }
+  return outlier;
 }
 
 // The initial guess: the noisy odometry composed from the true first pose.
-void ComposeOdometry(GeneratedGraph* result) {
-  PoseGraph& graph = result->graph;
-  graph.vertices.push_back(result->ground_truth.vertices[0]);
-  for (size_t e = 0; e < graph.edges.size(); ++e) {
-    if (!result->edge_is_odometry[e]) continue;
-    const Edge& odometry = graph.edges[e];
-    graph.vertices.push_back(
-        {odometry.to,
-         (graph.vertices.back().pose * odometry.measurement).Normalized()});
-  }
+std::vector<SE3d> ComposeOdometry(const SE3d& first,
+                                  const std::vector<EdgeSpec>& edges,
+                                  const std::vector<bool>& odometry) {
+  std::vector<SE3d> poses = {first};
+  for (size_t e = 0; e < edges.size(); ++e)
+    if (odometry[e])
+      poses.push_back((poses.back() * edges[e].measurement).Normalized());
+  return poses;
+}
+
+// Vertices 0 … n − 1 at `poses`, the edges, vertex 0 fixed.
+PoseGraph MakeGraph(const std::string& source, const std::vector<SE3d>& poses,
+                    const std::vector<EdgeSpec>& edges,
+                    const Matrix6d& information) {
+  PoseGraphBuilder builder(source);
+  builder.Reserve(poses.size(), edges.size());
+  for (size_t k = 0; k < poses.size(); ++k)
+    builder.AddVertex(static_cast<int64_t>(k), poses[k]);
+  for (const EdgeSpec& edge : edges)
+    builder.AddEdge(edge.from, edge.to, edge.measurement, information);
+  builder.Fix(0);
+  PoseGraph graph;
+  builder.Build(&graph);  // valid by construction
+  return graph;
 }
 
 }  // namespace
-
-const std::vector<std::string>& GeneratorShapes() {
-  static const std::vector<std::string> shapes = {"sphere", "torus", "grid",
-                                                  "corridor", "random"};
-  return shapes;
-}
 
 Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
   Layout layout;
@@ -277,20 +299,20 @@ Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
   const Trajectory trajectory = MakeTrajectory(options, layout);
   const std::vector<SE3d> truth = RelativeToFirstPose(trajectory.poses);
   GeneratedGraph result;
-  BuildGroundTruth(
-      truth, trajectory.loop_closures,
-      InformationFromSigmas(options.translation_sigma, options.rotation_sigma),
-      &result);
-  AddNoise(options, &result);
-  ReplaceLoopClosuresByOutliers(options, TrajectoryScale(truth), &result);
-  ComposeOdometry(&result);
+  const std::vector<EdgeSpec> exact =
+      ExactEdges(truth, trajectory.loop_closures, &result.edge_is_odometry);
+  std::vector<EdgeSpec> noisy = AddNoise(options, exact);
+  result.edge_is_outlier = ReplaceLoopClosuresByOutliers(
+      options, TrajectoryScale(truth), result.edge_is_odometry, &noisy);
 
   const std::string description = Description(options, layout);
-  result.graph.source = description;
-  result.ground_truth.source = description + " (ground truth)";
-  result.graph.fixed = result.ground_truth.fixed = {0};
-  result.graph.RebuildIndex();
-  result.ground_truth.RebuildIndex();
+  const Matrix6d information =
+      InformationFromSigmas(options.translation_sigma, options.rotation_sigma);
+  result.graph = MakeGraph(
+      description, ComposeOdometry(truth[0], noisy, result.edge_is_odometry),
+      noisy, information);
+  result.ground_truth =
+      MakeGraph(description + " (ground truth)", truth, exact, information);
   *out = std::move(result);
   return Status::Ok();
 }

@@ -21,18 +21,32 @@
 #ifndef LIEGRAPH_DATASETS_GENERATE_H_
 #define LIEGRAPH_DATASETS_GENERATE_H_
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "liegraph/datasets/pose_graph.h"
-#include "liegraph/datasets/status.h"
+#include "liegraph/core/enum_names.h"
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
 
 namespace liegraph {
 
+enum class GeneratorShape { kSphere, kTorus, kGrid, kCorridor, kRandom };
+
+template <>
+struct EnumNames<GeneratorShape> {
+  static constexpr std::array<EnumName<GeneratorShape>, 5> kTable{{
+      {GeneratorShape::kSphere, "sphere"},
+      {GeneratorShape::kTorus, "torus"},
+      {GeneratorShape::kGrid, "grid"},
+      {GeneratorShape::kCorridor, "corridor"},
+      {GeneratorShape::kRandom, "random"},
+  }};
+};
+
 struct GenerateOptions {
-  // sphere | torus | grid | corridor | random.
-  std::string shape = "sphere";
+  GeneratorShape shape = GeneratorShape::kSphere;
   // Number of poses; 0: the shape's default (sphere 50×50, torus 100×50,
   // corridor 10×100, grid 1000, random 1000).
   int poses = 0;
@@ -59,12 +73,9 @@ struct GeneratedGraph {
   std::vector<bool> edge_is_odometry;
 };
 
-// Builds the graph; on error (e.g. "unknown shape 'cube' (expected …)",
-// "rotation_sigma must be > 0 (got 0)") *out is untouched.
+// Builds the graph; on error (an invalid argument such as "rotation_sigma
+// must be > 0 (got 0)") *out is untouched.
 Status Generate(const GenerateOptions& options, GeneratedGraph* out);
-
-// The shape names Generate accepts, in documentation order.
-const std::vector<std::string>& GeneratorShapes();
 
 }  // namespace liegraph
 

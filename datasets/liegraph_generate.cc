@@ -5,12 +5,10 @@
 //   liegraph_generate --shape=sphere --rings=50 --per_ring=50 --seed=7
 //       --output=sphere.g2o --ground_truth=sphere_truth.g2o
 //
-// Exit codes: 0 written; 2 bad flags (one line on stderr, no file touched);
-// 1 a file could not be written.
+// Exit status (tools/command_line.h): 0 written; 2 bad flags (one line on
+// stderr, no file touched); 3 a file could not be written.
 #include <gflags/gflags.h>
 
-#include <cmath>
-#include <cstdint>
 #include <iostream>
 #include <string>
 
@@ -18,7 +16,9 @@
 #include "liegraph/datasets/generate.h"
 #include "liegraph/tools/command_line.h"
 
-DEFINE_string(shape, "sphere", "sphere, torus, grid, corridor or random");
+DEFINE_string(shape, "sphere",
+              liegraph::ChoicesHelp<liegraph::GeneratorShape>("trajectory"));
+DEFINE_validator(shape, &liegraph::IsNameOf<liegraph::GeneratorShape>);
 DEFINE_int32(poses, 0, "number of poses (0: the shape's default)");
 DEFINE_int32(rings, 0,
              "sphere/torus: rings; corridor: passes (0: from --poses)");
@@ -32,60 +32,53 @@ DEFINE_double(outlier_ratio, 0.0,
 DEFINE_string(output, "", "g2o file for the noisy graph");
 DEFINE_string(ground_truth, "", "g2o file for the true poses and exact edges");
 
+namespace liegraph {
 namespace {
 
-constexpr int kBadFlags = 2;
-constexpr int kWriteFailed = 1;
+Status OptionsFromFlags(GenerateOptions* options) {
+  if (FLAGS_output.empty() && FLAGS_ground_truth.empty())
+    return InvalidArgumentError(
+        "nothing to write: give --output and/or --ground_truth");
+  if (FLAGS_output == FLAGS_ground_truth)
+    return InvalidArgumentError(
+        "--output and --ground_truth must be different files");
+  ParseName(FLAGS_shape, &options->shape);  // checked by its validator
+  options->poses = FLAGS_poses;
+  options->rings = FLAGS_rings;
+  options->per_ring = FLAGS_per_ring;
+  options->seed = FLAGS_seed;
+  options->rotation_sigma = FLAGS_rotation_sigma;
+  options->translation_sigma = FLAGS_translation_sigma;
+  options->outlier_ratio = FLAGS_outlier_ratio;
+  return Status::Ok();
+}
 
-int BadFlags(const std::string& message) {
-  std::cerr << "liegraph_generate: " << message << "\n";
-  return kBadFlags;
+int Run() {
+  GenerateOptions options;
+  GeneratedGraph generated;
+  Status status = OptionsFromFlags(&options);
+  if (status.ok()) status = Generate(options, &generated);
+  if (status.ok() && !FLAGS_output.empty())
+    status = WriteG2o(generated.graph, FLAGS_output);
+  if (status.ok() && !FLAGS_ground_truth.empty())
+    status = WriteG2o(generated.ground_truth, FLAGS_ground_truth);
+  if (!status.ok()) return ReportFailure(status);
+  int outliers = 0;
+  for (const bool outlier : generated.edge_is_outlier) outliers += outlier;
+  std::cout << NameOf(options.shape) << ": " << generated.graph.num_vertices()
+            << " poses, " << generated.graph.num_edges() << " edges ("
+            << outliers << " outliers)\n";
+  return kExitSuccess;
 }
 
 }  // namespace
+}  // namespace liegraph
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  liegraph::ParseCommandLine(
       "writes a synthetic 3D pose graph and its ground truth as g2o files\n"
       "  liegraph_generate --shape=sphere --output=graph.g2o "
-      "--ground_truth=truth.g2o");
-  const std::string argument_error = liegraph::CheckCommandLine(argc, argv);
-  if (!argument_error.empty()) return BadFlags(argument_error);
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-
-  if (FLAGS_output.empty() && FLAGS_ground_truth.empty())
-    return BadFlags("nothing to write: give --output and/or --ground_truth");
-  if (FLAGS_output == FLAGS_ground_truth)
-    return BadFlags("--output and --ground_truth must be different files");
-
-  liegraph::GenerateOptions options;
-  options.shape = FLAGS_shape;
-  options.poses = FLAGS_poses;
-  options.rings = FLAGS_rings;
-  options.per_ring = FLAGS_per_ring;
-  options.seed = FLAGS_seed;
-  options.rotation_sigma = FLAGS_rotation_sigma;
-  options.translation_sigma = FLAGS_translation_sigma;
-  options.outlier_ratio = FLAGS_outlier_ratio;
-  liegraph::GeneratedGraph generated;
-  const liegraph::Status status = liegraph::Generate(options, &generated);
-  if (!status.ok()) return BadFlags(status.message());
-
-  const auto write = [](const std::string& path,
-                        const liegraph::PoseGraph& graph) {
-    if (path.empty()) return true;
-    const liegraph::Status written = liegraph::WriteG2o(graph, path);
-    if (!written.ok())
-      std::cerr << "liegraph_generate: " << written.message() << "\n";
-    return written.ok();
-  };
-  if (!write(FLAGS_output, generated.graph) ||
-      !write(FLAGS_ground_truth, generated.ground_truth))
-    return kWriteFailed;
-  int outliers = 0;
-  for (const bool outlier : generated.edge_is_outlier) outliers += outlier;
-  std::cout << options.shape << ": " << generated.graph.vertices.size()
-            << " poses, " << generated.graph.edges.size() << " edges ("
-            << outliers << " outliers)\n";
-  return 0;
+      "--ground_truth=truth.g2o",
+      __FILE__, &argc, &argv);
+  return liegraph::Run();
 }

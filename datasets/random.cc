@@ -1,5 +1,5 @@
 // Uniform, Gaussian and rotation draws on top of std::mt19937_64.
-#include "liegraph/datasets/random.h"
+#include "liegraph/datasets/internal/random.h"
 
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 // Field splitting and strict number parsing/formatting for the text formats.
-#include "liegraph/datasets/text_fields.h"
+#include "liegraph/datasets/internal/text_fields.h"
 
 #include <charconv>
 #include <cmath>

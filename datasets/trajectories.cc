@@ -1,5 +1,5 @@
 // The geometry and loop-closure patterns of the synthetic shapes.
-#include "liegraph/datasets/trajectories.h"
+#include "liegraph/datasets/internal/trajectories.h"
 
 #include <algorithm>
 #include <array>
@@ -149,79 +149,99 @@ Trajectory CorridorTrajectory(int poses, int per_pass) {
   return out;
 }
 
+namespace {
+
+constexpr double kClosureRadius = 1.5;
+
+// Positions hashed into cubes of side kClosureRadius: the earlier poses
+// within that radius of a point are in its cube or the 26 around it.
+class PositionHash {
+ public:
+  void Add(const Eigen::Vector3d& position, int index) {
+    cells_[Key(Cell(position))].push_back(index);
+  }
+  // (distance, index) of the added positions nearer than kClosureRadius,
+  // nearest first (ties by index).
+  std::vector<std::pair<double, int>> Near(
+      const Eigen::Vector3d& position,
+      const std::vector<Eigen::Vector3d>& positions) const {
+    std::vector<std::pair<double, int>> near;
+    const Eigen::Matrix<int64_t, 3, 1> cell = Cell(position);
+    for (int64_t dx = -1; dx <= 1; ++dx)
+      for (int64_t dy = -1; dy <= 1; ++dy)
+        for (int64_t dz = -1; dz <= 1; ++dz) {
+          const auto found =
+              cells_.find(Key(cell + Eigen::Matrix<int64_t, 3, 1>(dx, dy, dz)));
+          if (found == cells_.end()) continue;
+          for (const int j : found->second) {
+            const double distance = (positions[j] - position).norm();
+            if (distance < kClosureRadius) near.emplace_back(distance, j);
+          }
+        }
+    std::sort(near.begin(), near.end());
+    return near;
+  }
+
+ private:
+  static Eigen::Matrix<int64_t, 3, 1> Cell(const Eigen::Vector3d& p) {
+    return Eigen::Matrix<int64_t, 3, 1>(
+        static_cast<int64_t>(std::floor(p.x() / kClosureRadius)),
+        static_cast<int64_t>(std::floor(p.y() / kClosureRadius)),
+        static_cast<int64_t>(std::floor(p.z() / kClosureRadius)));
+  }
+  static int64_t Key(const Eigen::Matrix<int64_t, 3, 1>& c) {
+    constexpr int64_t kOffset = int64_t{1} << 20;
+    return ((c.x() + kOffset) << 42) | ((c.y() + kOffset) << 21) |
+           (c.z() + kOffset);
+  }
+  std::unordered_map<int64_t, std::vector<int>> cells_;
+};
+
+Eigen::Vector3d Heading(double yaw, double pitch) {
+  return Eigen::Vector3d(std::cos(pitch) * std::cos(yaw),
+                         std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+}
+
+}  // namespace
+
 Trajectory RandomWalkTrajectory(int poses, Random* random) {
   constexpr double kStep = 1.0;
-  constexpr double kClosureRadius = 1.5;
   constexpr int kMinimumGap = 10;
   constexpr int kMaxClosuresPerPose = 2;
   constexpr double kMaxPitch = 0.5;
   const double half_side = std::max(3.0, 1.2 * std::cbrt(double(poses)));
 
-  // Positions hashed into cubes of the closure radius.
-  auto cell_of = [](const Eigen::Vector3d& p) {
-    return Eigen::Matrix<int64_t, 3, 1>(
-        static_cast<int64_t>(std::floor(p.x() / kClosureRadius)),
-        static_cast<int64_t>(std::floor(p.y() / kClosureRadius)),
-        static_cast<int64_t>(std::floor(p.z() / kClosureRadius)));
-  };
-  auto key_of = [](const Eigen::Matrix<int64_t, 3, 1>& c) {
-    constexpr int64_t kOffset = int64_t{1} << 20;
-    return ((c.x() + kOffset) << 42) | ((c.y() + kOffset) << 21) |
-           (c.z() + kOffset);
-  };
-  std::unordered_map<int64_t, std::vector<int>> cells;
+  PositionHash hash;
   std::vector<Eigen::Vector3d> positions;
-
   Trajectory out;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   double pitch = 0.0;
   for (int k = 0; k < poses; ++k) {
+    Eigen::Vector3d heading = Heading(yaw, pitch);
     if (k > 0) {
       const double turn = random->Gaussian();
       const double climb = random->Gaussian();
       yaw += 0.35 * turn;
       pitch = std::clamp(pitch + 0.1 * climb, -kMaxPitch, kMaxPitch);
-    }
-    Eigen::Vector3d heading(std::cos(pitch) * std::cos(yaw),
-                            std::cos(pitch) * std::sin(yaw), std::sin(pitch));
-    if (k > 0) {
       // Bounce off the walls of the box.
-      const Eigen::Vector3d next = position + kStep * heading;
+      const Eigen::Vector3d next = position + kStep * Heading(yaw, pitch);
       if (std::abs(next.x()) > half_side) yaw = kPi - yaw;
       if (std::abs(next.y()) > half_side) yaw = -yaw;
       if (std::abs(next.z()) > half_side) pitch = -pitch;
-      heading =
-          Eigen::Vector3d(std::cos(pitch) * std::cos(yaw),
-                          std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+      heading = Heading(yaw, pitch);
       position += kStep * heading;
     }
     positions.push_back(position);
     out.poses.push_back(
         PoseFromHeading(position, heading, Eigen::Vector3d::UnitZ()));
-    if (k >= kMinimumGap) {
-      const int visible = k - kMinimumGap;
-      cells[key_of(cell_of(positions[visible]))].push_back(visible);
-    }
-    // The nearest earlier poses within the radius (ties by index).
-    std::vector<std::pair<double, int>> candidates;
-    const Eigen::Matrix<int64_t, 3, 1> cell = cell_of(position);
-    for (int64_t dx = -1; dx <= 1; ++dx)
-      for (int64_t dy = -1; dy <= 1; ++dy)
-        for (int64_t dz = -1; dz <= 1; ++dz) {
-          const auto found = cells.find(
-              key_of(cell + Eigen::Matrix<int64_t, 3, 1>(dx, dy, dz)));
-          if (found == cells.end()) continue;
-          for (const int j : found->second) {
-            const double distance = (positions[j] - position).norm();
-            if (distance < kClosureRadius) candidates.emplace_back(distance, j);
-          }
-        }
-    std::sort(candidates.begin(), candidates.end());
-    const int count =
-        std::min<int>(kMaxClosuresPerPose, static_cast<int>(candidates.size()));
+    if (k >= kMinimumGap) hash.Add(positions[k - kMinimumGap], k - kMinimumGap);
+    // Loop closures to the nearest earlier poses within the radius.
+    const std::vector<std::pair<double, int>> near =
+        hash.Near(position, positions);
     std::vector<int> chosen;
-    for (int c = 0; c < count; ++c) chosen.push_back(candidates[c].second);
+    for (size_t c = 0; c < near.size() && c < kMaxClosuresPerPose; ++c)
+      chosen.push_back(near[c].second);
     std::sort(chosen.begin(), chosen.end());
     for (const int j : chosen) out.loop_closures.emplace_back(j, k);
   }

@@ -1,76 +1,124 @@
-// ceres::Manifold adapters for poses stored as 7 doubles
-// [tx ty tz qx qy qz qw] (g2o's order) and rotations stored as 4 doubles
-// [qx qy qz qw], with analytic Plus/Minus Jacobians.
+// ceres::Manifold adapters for Lie groups in exponential coordinates, with
+// analytic Jacobians: one template, LieGroupManifold<Group, side>, over what
+// LieGroupStorage<Group> says about how an element is stored.
 //
-//   SE3Manifold       Plus(x, ξ) = x · Exp(ξ),  Minus(y, x) = Log(x⁻¹ y)   ξ =
-//   [v; ω] SE3LeftManifold   Plus(x, ξ) = Exp(ξ) · x,  Minus(y, x) = Log(y x⁻¹)
-//   SO3Manifold       Plus(q, ω) = q ⊗ Exp(ω),  Minus(p, q) = Log(q⁻¹ p)
-//   SO(3)×R³          ProductManifold<EuclideanManifold<3>, SO3Manifold>:
-//                     t + δt (world frame), q ⊗ Exp(ω)
-//   quaternion        ProductManifold<EuclideanManifold<3>,
-//   EigenQuaternionManifold>:
-//                     Ceres' own baseline (left-multiplicative, half-angle
-//                     tangent)
+//   kRight:  Plus(x, δ) = x · Exp(δ),   Minus(y, x) = Log(x⁻¹ y)
+//   kLeft:   Plus(x, δ) = Exp(δ) · x,   Minus(y, x) = Log(y x⁻¹)
 //
-// Plus returns the quaternion with w ≥ 0. Tangent coordinates are full
-// angles (ω, not ω/2) for every manifold here except Ceres' quaternion one.
+// Groups:
+//   SE3d                [tx ty tz qx qy qz qw] (7), tangent ξ = [v; ω] (6)
+//   Eigen::Quaterniond  [qx qy qz qw] (4), tangent ω (3): SO(3)
+// Tangent rotations are full angles (ω, not ω/2). Plus keeps the sign of the
+// stored quaternion: of the two quaternions ±q of the result it writes the
+// one nearer to x's, so that a small step is a small change of the stored
+// numbers. Ceres measures the gradient (‖x − Plus(x, −g)‖∞) and the step in
+// those numbers; a Plus that canonicalised to w ≥ 0 would make both jump by
+// ~2 at every rotation near a half-turn. Poses leave the library canonical
+// (w ≥ 0): SE3d's constructors see to that.
+//
+// The pose parametrizations built from these (SE(3) right and left, SO(3)×R³
+// with ceres::ProductManifold, Ceres' quaternion baseline) are chosen in
+// solver/parametrization.h.
 #ifndef LIEGRAPH_MANIFOLD_CERES_MANIFOLDS_H_
 #define LIEGRAPH_MANIFOLD_CERES_MANIFOLDS_H_
 
 #include <ceres/manifold.h>
 
-#include <memory>
-#include <string>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "liegraph/manifold/se3.h"
 
 namespace liegraph {
 
-class SE3Manifold final : public ceres::Manifold {
- public:
-  int AmbientSize() const override { return 7; }
-  int TangentSize() const override { return 6; }
-  bool Plus(const double* x, const double* delta,
-            double* x_plus_delta) const override;
-  bool PlusJacobian(const double* x, double* jacobian) const override;
-  bool Minus(const double* y, const double* x,
-             double* y_minus_x) const override;
-  bool MinusJacobian(const double* x, double* jacobian) const override;
+enum class Perturbation { kRight, kLeft };
+
+// What LieGroupManifold needs of a group, specialised per group:
+//   kAmbientSize, kTangentSize, Tangent
+//   Load(x)              the element stored at x (any sign, any norm)
+//   Exp(δ), Log(g), Inverse(g), and g * h
+//   StoreLike(g, x, out) writes g, its quaternion signed like x's
+//   PlusJacobian(side, x, J), MinusJacobian(side, x, J)
+//                        ∂(stored numbers of x ⊕ δ)/∂δ at δ = 0 (row-major
+//                        ambient × tangent) and ∂(y ⊖ x)/∂y at y = x
+//                        (tangent × ambient), at the stored numbers of x
+template <typename Group>
+struct LieGroupStorage;
+
+template <>
+struct LieGroupStorage<SE3d> {
+  static constexpr int kAmbientSize = 7;
+  static constexpr int kTangentSize = 6;
+  using Tangent = Vector6<double>;
+  static SE3d Load(const double* x) { return SE3d::FromArray(x); }
+  static SE3d Exp(const Tangent& delta) { return se3::Exp(delta); }
+  static Tangent Log(const SE3d& g) { return se3::Log(g); }
+  static SE3d Inverse(const SE3d& g) { return g.Inverse(); }
+  static void StoreLike(const SE3d& g, const double* like, double* out);
+  static void PlusJacobian(Perturbation side, const double* x, double* J);
+  static void MinusJacobian(Perturbation side, const double* x, double* J);
 };
 
-class SE3LeftManifold final : public ceres::Manifold {
- public:
-  int AmbientSize() const override { return 7; }
-  int TangentSize() const override { return 6; }
-  bool Plus(const double* x, const double* delta,
-            double* x_plus_delta) const override;
-  bool PlusJacobian(const double* x, double* jacobian) const override;
-  bool Minus(const double* y, const double* x,
-             double* y_minus_x) const override;
-  bool MinusJacobian(const double* x, double* jacobian) const override;
+template <>
+struct LieGroupStorage<Eigen::Quaterniond> {
+  static constexpr int kAmbientSize = 4;
+  static constexpr int kTangentSize = 3;
+  using Tangent = Eigen::Vector3d;
+  static Eigen::Quaterniond Load(const double* x);
+  static Eigen::Quaterniond Exp(const Tangent& delta) {
+    return so3::ExpQuaternion(delta);
+  }
+  static Tangent Log(const Eigen::Quaterniond& q) {
+    return so3::LogQuaternion(q);
+  }
+  static Eigen::Quaterniond Inverse(const Eigen::Quaterniond& q) {
+    return q.conjugate();
+  }
+  static void StoreLike(const Eigen::Quaterniond& q, const double* like,
+                        double* out);
+  static void PlusJacobian(Perturbation side, const double* x, double* J);
+  static void MinusJacobian(Perturbation side, const double* x, double* J);
 };
 
-class SO3Manifold final : public ceres::Manifold {
+template <typename Group, Perturbation kSide = Perturbation::kRight>
+class LieGroupManifold final : public ceres::Manifold {
  public:
-  int AmbientSize() const override { return 4; }
-  int TangentSize() const override { return 3; }
+  using Storage = LieGroupStorage<Group>;
+  using Tangent = typename Storage::Tangent;
+
+  int AmbientSize() const override { return Storage::kAmbientSize; }
+  int TangentSize() const override { return Storage::kTangentSize; }
+
   bool Plus(const double* x, const double* delta,
-            double* x_plus_delta) const override;
-  bool PlusJacobian(const double* x, double* jacobian) const override;
+            double* x_plus_delta) const override {
+    const Group g = Storage::Load(x);
+    const Group step = Storage::Exp(Eigen::Map<const Tangent>(delta));
+    Storage::StoreLike(kSide == Perturbation::kRight ? g * step : step * g, x,
+                       x_plus_delta);
+    return true;
+  }
+  bool PlusJacobian(const double* x, double* jacobian) const override {
+    Storage::PlusJacobian(kSide, x, jacobian);
+    return true;
+  }
   bool Minus(const double* y, const double* x,
-             double* y_minus_x) const override;
-  bool MinusJacobian(const double* x, double* jacobian) const override;
+             double* y_minus_x) const override {
+    const Group base = Storage::Load(x), other = Storage::Load(y);
+    Eigen::Map<Tangent> out(y_minus_x);
+    out = Storage::Log(kSide == Perturbation::kRight
+                           ? Group(Storage::Inverse(base) * other)
+                           : Group(other * Storage::Inverse(base)));
+    return true;
+  }
+  bool MinusJacobian(const double* x, double* jacobian) const override {
+    Storage::MinusJacobian(kSide, x, jacobian);
+    return true;
+  }
 };
 
-// How a 7-double pose block is parametrized in the optimiser.
-enum class PoseParametrization { kSe3, kSe3Left, kSo3xR3, kQuaternion };
-
-// "se3", "se3_left", "so3xr3", "quaternion".
-std::string ToString(PoseParametrization parametrization);
-bool ParsePoseParametrization(const std::string& name,
-                              PoseParametrization* out);
-
-// A new manifold for one 7-double pose block.
-std::unique_ptr<ceres::Manifold> MakePoseManifold(
-    PoseParametrization parametrization);
+using SE3Manifold = LieGroupManifold<SE3d, Perturbation::kRight>;
+using SE3LeftManifold = LieGroupManifold<SE3d, Perturbation::kLeft>;
+using SO3Manifold = LieGroupManifold<Eigen::Quaterniond, Perturbation::kRight>;
 
 }  // namespace liegraph
 

@@ -3,7 +3,7 @@
 // and right Jacobians with their inverses, and geodesic interpolation.
 //
 // Conventions (see README "Conventions"):
-// - A twist is ξ = [v; ω] (linear part first, as the source note), with
+// - A twist is ξ = [v; ω] (linear part first; docs/math.md), with
 //   ξ̂ = [ω̂ v; 0 0].
 // - A pose g = (R, t) acts on points as g·X = R X + t and on free vectors as
 //   R v. Stored as [tx ty tz qx qy qz qw] (g2o's order).
@@ -33,6 +33,9 @@ class SE3 {
  public:
   using Scalar = T;
   using Quaternion = Eigen::Quaternion<T>;
+  static constexpr int kDof = 6;              // tangent [v; ω]
+  static constexpr int kTranslationSize = 3;  // the first kDof coordinates
+  static constexpr int kRotationDof = 3;      // the last ones
 
   // The identity.
   SE3() : rotation_(Quaternion::Identity()), translation_(Vector3<T>::Zero()) {}
@@ -71,6 +74,11 @@ class SE3 {
   const Quaternion& rotation() const { return rotation_; }
   const Vector3<T>& translation() const { return translation_; }
   Matrix3<T> RotationMatrix() const { return rotation_.toRotationMatrix(); }
+
+  // Every coordinate finite.
+  bool IsFinite() const {
+    return rotation_.coeffs().allFinite() && translation_.allFinite();
+  }
 
   Matrix4<T> Matrix() const {
     Matrix4<T> m = Matrix4<T>::Identity();
@@ -150,7 +158,8 @@ Vector6<typename Derived::Scalar> Vee(const Eigen::MatrixBase<Derived>& X) {
   return xi;
 }
 
-// Exp(ξ) = (Exp(ω), Jl(ω) v): the corrected note eq. (59),
+// Exp(ξ) = (Exp(ω), Jl(ω) v), with the seminar note's misprinted eq. (59)
+// corrected (docs/math.md, "misprints"):
 // Jl(ω) v = ((I − Exp(ω̂)) ω̂ v + ω ωᵀ v)/θ² for θ ≠ 0.
 template <typename Derived>
 SE3<typename Derived::Scalar> Exp(const Eigen::MatrixBase<Derived>& xi) {

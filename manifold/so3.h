@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -81,38 +82,40 @@ Vector3<typename Derived::Scalar> Vee(const Eigen::MatrixBase<Derived>& W) {
          T(0.5);
 }
 
-// The unit quaternion q with the same rotation as q/‖q‖ and w ≥ 0; when
-// w = 0 the first non-zero vector coordinate is made positive. The zero
-// quaternion maps to the identity.
+// q/‖q‖ with its sign kept; the zero quaternion maps to the identity. A
+// double quaternion that is unit to rounding is returned bit for bit, so
+// normalising is idempotent and files round-trip exactly. Jets are always
+// divided by their norm, which keeps the derivative of q/‖q‖ (zero along q).
 template <typename T>
-Eigen::Quaternion<T> CanonicalQuaternion(const Eigen::Quaternion<T>& q) {
+Eigen::Quaternion<T> UnitQuaternion(const Eigen::Quaternion<T>& q) {
   // Divide by the largest coordinate first so that the norm cannot overflow.
   using std::abs;
   T m = T(0);
   for (int k = 0; k < 4; ++k)
     if (abs(q.coeffs()(k)) > m) m = abs(q.coeffs()(k));
   if (!(m > T(0))) return Eigen::Quaternion<T>::Identity();
-  // A double quaternion that is unit to rounding is kept bit for bit (only
-  // its sign may change), so normalising is idempotent and files round-trip
-  // exactly. Jets are always divided by their norm, which keeps the
-  // derivative of q/‖q‖ (zero along q).
-  using std::sqrt;
-  bool unit = false;
   if constexpr (std::is_floating_point_v<T>) {
-    unit = abs(q.coeffs().squaredNorm() - T(1)) <= T(1e-15);
+    if (abs(q.coeffs().squaredNorm() - T(1)) <= T(1e-15)) return q;
   }
-  const Eigen::Matrix<T, 4, 1> c = unit
-                                       ? Eigen::Matrix<T, 4, 1>(q.coeffs())
-                                       : Eigen::Matrix<T, 4, 1>(q.coeffs() / m);
-  T scale = unit ? T(1) : T(1) / sqrt(c.squaredNorm());
-  bool negate = q.w() < T(0);
-  if (q.w() == T(0)) {
+  using std::sqrt;
+  const Eigen::Matrix<T, 4, 1> c = q.coeffs() / m;
+  return Eigen::Quaternion<T>(c * (T(1) / sqrt(c.squaredNorm())));
+}
+
+// The unit quaternion q with the same rotation as q/‖q‖ and w ≥ 0; when
+// w = 0 the first non-zero vector coordinate is made positive. The zero
+// quaternion maps to the identity. Bit-exact like UnitQuaternion (only the
+// sign may change).
+template <typename T>
+Eigen::Quaternion<T> CanonicalQuaternion(const Eigen::Quaternion<T>& q) {
+  const Eigen::Quaternion<T> u = UnitQuaternion(q);
+  bool negate = u.w() < T(0);
+  if (u.w() == T(0)) {
     negate =
-        q.x() < T(0) ||
-        (q.x() == T(0) && (q.y() < T(0) || (q.y() == T(0) && q.z() < T(0))));
+        u.x() < T(0) ||
+        (u.x() == T(0) && (u.y() < T(0) || (u.y() == T(0) && u.z() < T(0))));
   }
-  if (negate) scale = -scale;
-  return Eigen::Quaternion<T>(c * scale);
+  return negate ? Eigen::Quaternion<T>(-u.coeffs()) : u;
 }
 
 // The rotation matrix of q/‖q‖ (identity for the zero quaternion).
@@ -131,6 +134,17 @@ Eigen::Quaternion<typename Derived::Scalar> QuaternionFromMatrix(
   using T = typename Derived::Scalar;
   const Matrix3<T> M = R;
   return CanonicalQuaternion(Eigen::Quaternion<T>(M));
+}
+
+// The rotation nearest to M in the Frobenius norm, U diag(1, 1, det(UVᵀ)) Vᵀ
+// for the SVD M = U Σ Vᵀ (the projection of a relaxed rotation to SO(3)).
+inline Matrix3<double> NearestRotation(const Matrix3<double>& M) {
+  const Eigen::JacobiSVD<Matrix3<double>> svd(
+      M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix3<double> sign = Matrix3<double>::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
+    sign(2, 2) = -1;
+  return svd.matrixU() * sign * svd.matrixV().transpose();
 }
 
 // Exp(ω) = I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂² (Rodrigues).
@@ -290,15 +304,15 @@ Matrix3<typename Derived::Scalar> RightJacobianInverse(
 }
 
 // Derivatives of a unit quaternion q (storage x, y, z, w) under rotation
-// perturbations, at ω = 0:
-//   QuaternionRightPlusJacobian(q) = ∂(q ⊗ Exp(ω))/∂ω = ½ [q_w I + q̂_v; −q_vᵀ]
-//   (4×3) QuaternionLeftPlusJacobian(q)  = ∂(Exp(ω) ⊗ q)/∂ω = ½ [q_w I − q̂_v;
-//   −q_vᵀ]
-// and their left inverses, which map a change dq to the perturbation ω
-// (exact for dq tangent to the unit sphere, zero along q itself):
-//   QuaternionRightMinusJacobian(q) = 2 [q_w I − q̂_v, −q_v]  (3×4), ω = 2
-//   vec(q⁻¹ ⊗ dq) QuaternionLeftMinusJacobian(q)  = 2 [q_w I + q̂_v, −q_v], ω =
-//   2 vec(dq ⊗ q⁻¹)
+// perturbations, at ω = 0, and their left inverses, which map a change dq
+// to the perturbation ω (exact for dq tangent to the unit sphere, zero
+// along q itself):
+// clang-format off
+//   QuaternionRightPlusJacobian(q)  = ∂(q ⊗ Exp(ω))/∂ω = ½ [q_w I + q̂_v; −q_vᵀ]   (4×3)
+//   QuaternionLeftPlusJacobian(q)   = ∂(Exp(ω) ⊗ q)/∂ω = ½ [q_w I − q̂_v; −q_vᵀ]   (4×3)
+//   QuaternionRightMinusJacobian(q) = 2 [q_w I − q̂_v, −q_v],  ω = 2 vec(q⁻¹ ⊗ dq)  (3×4)
+//   QuaternionLeftMinusJacobian(q)  = 2 [q_w I + q̂_v, −q_v],  ω = 2 vec(dq ⊗ q⁻¹)  (3×4)
+// clang-format on
 template <typename T>
 Eigen::Matrix<T, 4, 3> QuaternionRightPlusJacobian(
     const Eigen::Quaternion<T>& q) {

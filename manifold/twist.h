@@ -1,10 +1,12 @@
-// Velocities of a moving frame as twists (the source note, section 6.2):
-// body and spatial twists of a trajectory g(t), and the change of observer
-// ξ' = Ad_g ξ (note eqs. 78–81).
+// Velocities of a moving frame as twists (docs/math.md, "Velocities", which
+// restates eqs. 72–81 of the seminar note the project started from): body
+// and spatial twists of a trajectory g(t), and the change of observer
+// ξ' = Ad_g ξ.
 //
 // For a trajectory g(t) with derivative ġ (4×4):
-//   spatial twist  V̂ˢ = ġ g⁻¹   (note eq. 74: seen from the fixed frame),
-//   body twist     V̂ᵇ = g⁻¹ ġ   (seen from the moving frame),
+//   spatial twist  V̂ˢ = ġ g⁻¹   (in the coordinates of the frame g maps
+//                                into: the world's when g = T_world_body),
+//   body twist     V̂ᵇ = g⁻¹ ġ   (in the moving frame's coordinates),
 // and Vˢ = Ad_g Vᵇ. Twists are [v; ω].
 #ifndef LIEGRAPH_MANIFOLD_TWIST_H_
 #define LIEGRAPH_MANIFOLD_TWIST_H_
@@ -26,7 +28,7 @@ Vector6<T> BodyVelocity(const SE3<T>& g, const Matrix4<T>& g_dot) {
 }
 
 // The same twist seen by an observer displaced by g: Vee(g ξ̂ g⁻¹) = Ad_g ξ
-// (note eqs. 79–80).
+// (docs/math.md, "Velocities").
 template <typename T>
 Vector6<T> ChangeObserver(const SE3<T>& g, const Vector6<T>& xi) {
   return se3::Adjoint(g) * xi;

@@ -11,11 +11,11 @@ if [[ ${LIEGRAPH_SANITIZE:-0} == 1 ]]; then
   build="$root/build-sanitize"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIEGRAPH_SANITIZE=ON \
         -DLIEGRAPH_BUILD_BENCHMARKS=OFF >/dev/null
-  targets=$(cmake --build "$build" --target help | awk '/^\.\.\. (manifold|datasets)_/ {print $2}')
+  targets=$(cmake --build "$build" --target help | awk '/^\.\.\. (manifold|core|datasets)_/ {print $2}')
   # shellcheck disable=SC2086
   cmake --build "$build" -j"$jobs" --target $targets
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  (cd "$build" && ctest --output-on-failure -j"$jobs" -L '^(manifold|datasets)$')
+  (cd "$build" && ctest --output-on-failure -j"$jobs" -L '^(manifold|core|datasets)$')
 else
   build="$root/build"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null

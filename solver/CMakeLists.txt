@@ -1,15 +1,28 @@
-# solver/: objectives (residuals with analytic and autodiff Jacobians),
-# initialisation, metrics, the choice of linear solver, and Solve(): the one
-# place a ceres::Problem is built. It links the serial OpenBLAS ahead of
-# Ceres' BLAS (see the top-level CMakeLists.txt).
+# solver/: estimating the poses of a graph with Ceres, on the graph core and
+# the Lie groups (not on datasets/): objectives (residuals with analytic and
+# autodiff Jacobians), pose parametrizations, initialisation, metrics, the
+# choice of linear solver, and Solve(), the one place a ceres::Problem is
+# built. Public headers here; internal/ is not installed:
+#
+#   internal/solve_stages.h        the stages Solve() chains
+#   internal/edge_costs.h          the analytic cost-function classes
+#   internal/residuals.h           the templated residuals (autodiff twins)
+#   internal/openmp_thread_cap.h   SuiteSparse's OpenMP threads
+#   internal/blas.h                which BLAS the factorisation calls
+#   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
+#
+# It links the serial OpenBLAS ahead of Ceres' BLAS (see the top-level
+# CMakeLists.txt).
 liegraph_library(solver
-  SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc solve.cc
-          blas.cc linear_solver_choice.cc
-  DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::datasets Ceres::ceres
+  SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
+          parametrization.cc solve.cc solve_stages.cc openmp_thread_cap.cc blas.cc
+          linear_solver_choice.cc
+  DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres
        ${CMAKE_DL_LIBS})
 
 if(LIEGRAPH_BUILD_TOOLS)
   add_executable(liegraph_solve liegraph_solve.cc)
-  target_link_libraries(liegraph_solve PRIVATE liegraph::solver liegraph_command_line gflags glog::glog)
+  target_link_libraries(liegraph_solve PRIVATE liegraph::solver liegraph::datasets
+                        liegraph_command_line gflags glog::glog)
   liegraph_warnings(liegraph_solve)
 endif()

@@ -5,7 +5,7 @@
 // −q_v], which is exact for every manifold's tangent directions.
 #include <Eigen/Core>
 
-#include "liegraph/solver/edge_costs.h"
+#include "liegraph/solver/internal/edge_costs.h"
 
 namespace liegraph {
 namespace {

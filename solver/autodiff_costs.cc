@@ -3,8 +3,8 @@
 // in one translation unit because the Jet instantiations dominate compile time.
 #include <ceres/autodiff_cost_function.h>
 
-#include "liegraph/solver/edge_costs.h"
-#include "liegraph/solver/residuals.h"
+#include "liegraph/solver/internal/edge_costs.h"
+#include "liegraph/solver/internal/residuals.h"
 
 namespace liegraph {
 

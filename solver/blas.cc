@@ -1,4 +1,4 @@
-#include "liegraph/solver/blas.h"
+#include "liegraph/solver/internal/blas.h"
 
 #include <dlfcn.h>
 

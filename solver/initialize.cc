@@ -4,7 +4,6 @@
 #include "liegraph/solver/initialize.h"
 
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/metrics.h"
 
@@ -23,19 +23,10 @@ namespace {
 // rotation system would be expensive: when its AMD-ordered factor needs more
 // than kCgAboveCholeskyFlops, or more than kCgAboveCholeskyFlopsIfDense on a
 // well-connected graph (average degree ≥ kMinCgAverageDegree: lattices, on
-// which Jacobi-CG converges in 100–250 iterations). Measured 2026-12-12,
-// best of 3, Cholesky / CG seconds at the factor's flops:
-//   parking-garage (degree 7.6)  3e6   0.011 / 0.126   (chain-like: CG slow)
-//   sphere2500                   7e7   0.047 / 0.084
-//   torus3D                      1.6e8 0.126 / 0.133
-//   generated sphere, 10k poses  7.7e8 0.32  / 0.54
-//   generated corridor, 20k      1.2e9 0.67  / 1.57
-//   generated torus, 10k         1.1e9 0.52  / 0.42
-//   generated grids 1k/2k/5k/10k 6.9e7 / 3.2e8 / 2.8e9 / 1.5e10 flops:
-//                                0.030 / 0.16 / 1.37 / 9.8 against
-//                                0.015 / 0.040 / 0.145 / 0.32
-// Flops alone do not separate the two: CG also needs a well-conditioned
-// system, which lattices have and chains and surfaces do not.
+// which Jacobi-CG converges in 100–250 iterations). Flops alone do not
+// separate the two: CG also needs a well-conditioned system, which lattices
+// have and chains and surfaces do not. The measurements behind the
+// thresholds: bench/analysis.md, "Chordal initialisation".
 constexpr double kCgAboveCholeskyFlops = 2e9;
 constexpr double kCgAboveCholeskyFlopsIfDense = 1e8;
 constexpr double kMinCgAverageDegree = 5.0;
@@ -43,137 +34,6 @@ constexpr double kMinCgAverageDegree = 5.0;
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 // One row per scalar unknown, one column per right-hand side.
 using Unknowns = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-
-// Vertex indices of the ends of every edge.
-struct EdgeEnds {
-  std::vector<int> from;
-  std::vector<int> to;
-};
-
-Status ResolveEdges(const PoseGraph& graph, EdgeEnds* ends) {
-  const internal::VertexLookup lookup(graph);
-  const int m = static_cast<int>(graph.edges.size());
-  ends->from.resize(m);
-  ends->to.resize(m);
-  for (int e = 0; e < m; ++e) {
-    const Edge& edge = graph.edges[e];
-    ends->from[e] = lookup.IndexOf(edge.from);
-    ends->to[e] = lookup.IndexOf(edge.to);
-    if (ends->from[e] < 0 || ends->to[e] < 0) {
-      std::string where = "edge " + std::to_string(edge.from) + " -> " +
-                          std::to_string(edge.to);
-      if (edge.line > 0) where += " (line " + std::to_string(edge.line) + ")";
-      return Status::Error(where + " names an unknown vertex");
-    }
-  }
-  return Status::Ok();
-}
-
-// Checks the anchors and returns them sorted, without repeats.
-Status NormalizeAnchors(const PoseGraph& graph, const std::vector<int>& anchors,
-                        std::vector<int>* sorted) {
-  const int n = static_cast<int>(graph.vertices.size());
-  for (int a : anchors) {
-    if (a < 0 || a >= n) {
-      return Status::Error("anchor index " + std::to_string(a) +
-                           " is not a vertex index (graph has " +
-                           std::to_string(n) + " vertices)");
-    }
-  }
-  *sorted = anchors;
-  std::sort(sorted->begin(), sorted->end());
-  sorted->erase(std::unique(sorted->begin(), sorted->end()), sorted->end());
-  if (sorted->empty() && n > 0) return Status::Error("no anchor vertex given");
-  return Status::Ok();
-}
-
-// A breadth-first spanning forest over the edges with use[e], grown from all
-// anchors at once: `order` lists the reached non-anchor vertices parents
-// first, parent_edge[v] is the edge that reached v (-1 for anchors and
-// unreached vertices).
-struct SpanningTree {
-  std::vector<int> order;
-  std::vector<int> parent_edge;
-  int unreached = 0;
-  int first_unreached = -1;
-};
-
-SpanningTree BreadthFirstTree(int n, const EdgeEnds& ends,
-                              const std::vector<char>& use,
-                              const std::vector<int>& anchors) {
-  // Undirected adjacency in compressed rows (edge indices).
-  std::vector<int> offset(n + 1, 0);
-  const int m = static_cast<int>(ends.from.size());
-  for (int e = 0; e < m; ++e) {
-    if (!use[e]) continue;
-    ++offset[ends.from[e] + 1];
-    ++offset[ends.to[e] + 1];
-  }
-  for (int v = 0; v < n; ++v) offset[v + 1] += offset[v];
-  std::vector<int> incident(offset[n]);
-  std::vector<int> fill(offset.begin(), offset.end() - 1);
-  for (int e = 0; e < m; ++e) {
-    if (!use[e]) continue;
-    incident[fill[ends.from[e]]++] = e;
-    incident[fill[ends.to[e]]++] = e;
-  }
-
-  SpanningTree tree;
-  tree.parent_edge.assign(n, -1);
-  std::vector<char> reached(n, 0);
-  std::vector<int> queue;
-  queue.reserve(n);
-  for (int a : anchors) {
-    reached[a] = 1;
-    queue.push_back(a);
-  }
-  tree.order.reserve(n);
-  for (size_t head = 0; head < queue.size(); ++head) {
-    const int v = queue[head];
-    for (int k = offset[v]; k < offset[v + 1]; ++k) {
-      const int e = incident[k];
-      const int w = ends.from[e] == v ? ends.to[e] : ends.from[e];
-      if (reached[w]) continue;
-      reached[w] = 1;
-      tree.parent_edge[w] = e;
-      tree.order.push_back(w);
-      queue.push_back(w);
-    }
-  }
-  for (int v = 0; v < n; ++v) {
-    if (reached[v]) continue;
-    if (tree.unreached++ == 0) tree.first_unreached = v;
-  }
-  return tree;
-}
-
-Status UnreachedError(const PoseGraph& graph, const SpanningTree& tree,
-                      const char* through) {
-  return Status::Error(std::to_string(tree.unreached) + " vertices (e.g. id " +
-                       std::to_string(graph.vertices[tree.first_unreached].id) +
-                       ") are not connected to an anchor" + through +
-                       "; fix one vertex per connected component");
-}
-
-bool AllFinite(const std::vector<SE3d>& poses) {
-  for (const SE3d& pose : poses) {
-    if (!pose.rotation().coeffs().allFinite() ||
-        !pose.translation().allFinite()) {
-      return false;
-    }
-  }
-  return true;
-}
-
-// The nearest rotation (Frobenius) to M: U diag(1, 1, det(UVᵀ)) Vᵀ.
-Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& M) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
-      M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
-    sign(2, 2) = -1;
-  return svd.matrixU() * sign * svd.matrixV().transpose();
-}
 
 // ---------------------------------------------------------------------------
 // The normal equations H X = B of min Σ_e w_e ‖X_j − C_eᵀ X_i − D_e‖²_F over
@@ -187,14 +47,12 @@ class NormalEquations {
   using Coupling = Eigen::Matrix<double, kDof, kDof>;
   using Offset = Eigen::Matrix<double, kDof, 3>;
 
-  // free_index[v]: the place of vertex v among the free ones, -1 for anchors.
-  NormalEquations(const std::vector<int>& free_index, int free_vertices,
-                  int terms)
-      : free_index_(free_index),
-        diagonal_(free_vertices, 0.0),
-        rhs_(Unknowns::Zero(kDof * free_vertices, 3)) {
+  NormalEquations(const FreeVertices& free, int terms)
+      : free_index_(free.position),
+        diagonal_(free.count(), 0.0),
+        rhs_(Unknowns::Zero(kDof * free.count(), 3)) {
     triplets_.reserve(2 * kDof * kDof * static_cast<size_t>(terms) +
-                      kDof * free_vertices);
+                      kDof * free.count());
   }
 
   // Adds w ‖X_j − Cᵀ X_i − D‖²; fixed(v) is X_v of an anchor v.
@@ -254,7 +112,8 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
   if (!use_cg) {
     const Eigen::SimplicialLDLT<SparseMatrix> ldlt(H);  // AMD order
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
-      return Status::Error("the chordal system is singular or indefinite");
+      return NumericalFailureError(
+          "the chordal system is singular or indefinite");
     }
     *X = ldlt.solve(B);
     return Status::Ok();
@@ -278,12 +137,185 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
     *cg_iterations =
         std::max(*cg_iterations, static_cast<int>(cg.iterations()));
     if (cg.info() != Eigen::Success) {
-      return Status::Error("conjugate gradients did not converge in " +
-                           std::to_string(cg.iterations()) +
-                           " iterations (relative residual " +
-                           std::to_string(cg.error() / scale) + ")");
+      return NumericalFailureError("conjugate gradients did not converge in " +
+                                   std::to_string(cg.iterations()) +
+                                   " iterations (relative residual " +
+                                   std::to_string(cg.error() / scale) + ")");
     }
   }
+  return Status::Ok();
+}
+
+// Checks the anchors and returns them sorted, without repeats.
+Status NormalizeAnchors(const PoseGraph& graph, const std::vector<int>& anchors,
+                        std::vector<int>* sorted) {
+  const int n = graph.num_vertices();
+  for (int a : anchors) {
+    if (a < 0 || a >= n) {
+      return InvalidInputError("anchor index " + std::to_string(a) +
+                               " is not a vertex index (graph has " +
+                               std::to_string(n) + " vertices)");
+    }
+  }
+  *sorted = anchors;
+  std::sort(sorted->begin(), sorted->end());
+  sorted->erase(std::unique(sorted->begin(), sorted->end()), sorted->end());
+  if (sorted->empty() && n > 0)
+    return InvalidInputError("no anchor vertex given");
+  return Status::Ok();
+}
+
+Status UnreachedError(const PoseGraph& graph, const SpanningForest& forest,
+                      const char* through) {
+  return InvalidInputError(
+      std::to_string(forest.unreached) + " vertices (e.g. id " +
+      std::to_string(graph.vertices()[forest.first_unreached].id) +
+      ") are not connected to an anchor" + through +
+      "; fix one vertex per connected component");
+}
+
+bool AllFinite(const std::vector<SE3d>& poses) {
+  return std::all_of(poses.begin(), poses.end(),
+                     [](const SE3d& pose) { return pose.IsFinite(); });
+}
+
+// Composes `values` (anchors already set) along the forest: for the edge
+// e = a→b that reached v, compose(value of the other end, e, v is b).
+template <typename T, typename Compose>
+void ComposeAlongForest(const PoseGraph& graph, const SpanningForest& forest,
+                        const Compose& compose, std::vector<T>* values) {
+  for (const int v : forest.order) {
+    const int e = forest.parent_edge[v];
+    const EdgeEnds& ends = graph.ends(e);
+    const bool forwards = ends.to == v;
+    (*values)[v] = compose((*values)[forwards ? ends.from : ends.to],
+                           graph.edges()[e], forwards);
+  }
+}
+
+// The chordal problem's usable edges and their weights.
+struct ChordalEdges {
+  std::vector<ChordalWeights> weights;
+  EdgeMask usable;
+  int count = 0;
+};
+
+ChordalEdges UsableChordalEdges(const PoseGraph& graph) {
+  ChordalEdges edges;
+  edges.weights.reserve(graph.num_edges());
+  edges.usable.reserve(graph.num_edges());
+  for (const Edge& edge : graph.edges()) {
+    const ChordalWeights w = ChordalWeightsOf(edge.information);
+    const bool usable = w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa) &&
+                        std::isfinite(w.tau);
+    edges.weights.push_back(w);
+    edges.usable.push_back(usable);
+    edges.count += usable;
+  }
+  return edges;
+}
+
+bool ChordalUsesCg(const PoseGraph& graph, const ChordalEdges& edges,
+                   const FreeVertices& free, const ChordalOptions& options) {
+  switch (options.linear_solver) {
+    case ChordalOptions::LinearSolver::kAutomatic: {
+      const double flops =
+          EstimateCholesky(free.count(),
+                           FreeCouplings(graph.topology(), free, edges.usable),
+                           3)
+              .flops;
+      const bool dense =
+          2.0 * edges.count >= kMinCgAverageDegree * graph.num_vertices();
+      return flops > kCgAboveCholeskyFlops ||
+             (dense && flops > kCgAboveCholeskyFlopsIfDense);
+    }
+    case ChordalOptions::LinearSolver::kSparseCholesky:
+      return false;
+    case ChordalOptions::LinearSolver::kConjugateGradient:
+      return true;
+  }
+  return false;
+}
+
+// Step 1: the relaxed rotations, projected to SO(3). The unknown of vertex v
+// is X_v = R_vᵀ (its 3 columns are the 3 right-hand sides):
+// κ‖R_j − R_i A‖²_F = κ‖X_j − Aᵀ X_i‖²_F. Warm start: the rotations composed
+// along the forest. `rotation` holds the anchors' rotations on entry.
+Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
+                        const SpanningForest& forest, const FreeVertices& free,
+                        bool use_cg, const ChordalOptions& options,
+                        std::vector<Eigen::Matrix3d>* rotation,
+                        int* cg_iterations) {
+  NormalEquations<3> equations(free, edges.count);
+  auto fixed = [rotation](int v) { return (*rotation)[v].transpose(); };
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!edges.usable[e]) continue;
+    equations.Add(graph.ends(e).from, graph.ends(e).to, edges.weights[e].kappa,
+                  graph.edges()[e].measurement.RotationMatrix(),
+                  Eigen::Matrix3d::Zero(), fixed);
+  }
+  ComposeAlongForest(
+      graph, forest,
+      [](const Eigen::Matrix3d& other, const Edge& edge, bool forwards) {
+        const Eigen::Matrix3d A = edge.measurement.RotationMatrix();
+        return forwards ? Eigen::Matrix3d(other * A)
+                        : Eigen::Matrix3d(other * A.transpose());
+      },
+      rotation);
+  Unknowns x(3 * free.count(), 3);
+  for (int a = 0; a < free.count(); ++a)
+    x.middleRows<3>(3 * a) = (*rotation)[free.vertices[a]].transpose();
+  const Status status = SolveNormalEquations(
+      equations.Matrix(), equations.rhs(), use_cg, options, &x, cg_iterations);
+  if (!status.ok()) return status.WithPrefix("chordal rotations: ");
+  for (int a = 0; a < free.count(); ++a) {
+    const Eigen::Matrix3d relaxed = x.middleRows<3>(3 * a).transpose();
+    if (!relaxed.allFinite())
+      return NumericalFailureError("chordal rotations: non-finite solution");
+    (*rotation)[free.vertices[a]] = so3::NearestRotation(relaxed);
+  }
+  return Status::Ok();
+}
+
+// Step 2: τ‖t_j − t_i − R_i t̃_ij‖², a weighted graph Laplacian (the unknown
+// of vertex v is the row t_vᵀ). Warm start: composed along the forest.
+// `translation` holds the anchors' translations on entry.
+Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
+                           const SpanningForest& forest,
+                           const FreeVertices& free, bool use_cg,
+                           const ChordalOptions& options,
+                           const std::vector<Eigen::Matrix3d>& rotation,
+                           std::vector<Eigen::Vector3d>* translation,
+                           int* cg_iterations) {
+  NormalEquations<1> equations(free, edges.count);
+  auto fixed = [translation](int v) { return (*translation)[v].transpose(); };
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!edges.usable[e]) continue;
+    const int i = graph.ends(e).from;
+    equations.Add(
+        i, graph.ends(e).to, edges.weights[e].tau,
+        Eigen::Matrix<double, 1, 1>(1.0),
+        (rotation[i] * graph.edges()[e].measurement.translation()).transpose(),
+        fixed);
+  }
+  for (const int v : forest.order) {
+    const int e = forest.parent_edge[v];
+    const EdgeEnds& ends = graph.ends(e);
+    const Eigen::Vector3d& z = graph.edges()[e].measurement.translation();
+    (*translation)[v] =
+        ends.to == v
+            ? Eigen::Vector3d((*translation)[ends.from] +
+                              rotation[ends.from] * z)
+            : Eigen::Vector3d((*translation)[ends.to] - rotation[v] * z);
+  }
+  Unknowns y(free.count(), 3);
+  for (int a = 0; a < free.count(); ++a)
+    y.row(a) = (*translation)[free.vertices[a]].transpose();
+  const Status status = SolveNormalEquations(
+      equations.Matrix(), equations.rhs(), use_cg, options, &y, cg_iterations);
+  if (!status.ok()) return status.WithPrefix("chordal translations: ");
+  for (int a = 0; a < free.count(); ++a)
+    (*translation)[free.vertices[a]] = y.row(a).transpose();
   return Status::Ok();
 }
 
@@ -291,46 +323,30 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
 
 std::vector<int> GaugeVertices(const PoseGraph& graph,
                                bool fix_each_component) {
-  const int n = static_cast<int>(graph.vertices.size());
-  std::vector<int> gauge;
+  const int n = graph.num_vertices();
+  std::vector<int> gauge = graph.fixed();
   if (n == 0) return gauge;
-  const internal::VertexLookup lookup(graph);
-  for (int64_t id : graph.fixed) {
-    const int v = lookup.IndexOf(id);
-    if (v >= 0) gauge.push_back(v);
-  }
+  auto lower_id = [&graph](int a, int b) {
+    return graph.vertices()[a].id < graph.vertices()[b].id;
+  };
   if (gauge.empty()) {
     int lowest = 0;
-    for (int v = 1; v < n; ++v) {
-      if (graph.vertices[v].id < graph.vertices[lowest].id) lowest = v;
-    }
+    for (int v = 1; v < n; ++v)
+      if (lower_id(v, lowest)) lowest = v;
     gauge.push_back(lowest);
   }
   if (fix_each_component) {
-    // Components by union–find over the edges whose ends are vertices.
-    std::vector<int> root(n);
-    for (int v = 0; v < n; ++v) root[v] = v;
-    auto find = [&root](int v) {
-      while (root[v] != v) v = root[v] = root[root[v]];
-      return v;
-    };
-    for (const Edge& edge : graph.edges) {
-      const int i = lookup.IndexOf(edge.from);
-      const int j = lookup.IndexOf(edge.to);
-      if (i < 0 || j < 0) continue;
-      root[find(i)] = find(j);
-    }
-    std::vector<int> lowest(n, -1);  // per root: its lowest-id vertex
-    std::vector<char> anchored(n, 0);
-    for (int v : gauge) anchored[find(v)] = 1;
+    std::vector<int> component;
+    const int components = ConnectedComponents(graph.topology(), &component);
+    std::vector<int> lowest(components, -1);  // per component
+    std::vector<char> anchored(components, 0);
+    for (const int v : gauge) anchored[component[v]] = 1;
     for (int v = 0; v < n; ++v) {
-      const int r = find(v);
-      if (lowest[r] < 0 || graph.vertices[v].id < graph.vertices[lowest[r]].id)
-        lowest[r] = v;
+      int& low = lowest[component[v]];
+      if (low < 0 || lower_id(v, low)) low = v;
     }
-    for (int v = 0; v < n; ++v) {
-      if (root[v] == v && !anchored[v]) gauge.push_back(lowest[v]);
-    }
+    for (int c = 0; c < components; ++c)
+      if (!anchored[c]) gauge.push_back(lowest[c]);
   }
   std::sort(gauge.begin(), gauge.end());
   gauge.erase(std::unique(gauge.begin(), gauge.end()), gauge.end());
@@ -340,30 +356,26 @@ std::vector<int> GaugeVertices(const PoseGraph& graph,
 Status InitializeOdometry(const PoseGraph& graph,
                           const std::vector<int>& anchors,
                           std::vector<SE3d>* poses) {
-  if (poses == nullptr) return Status::Error("poses must not be null");
-  const int n = static_cast<int>(graph.vertices.size());
+  if (poses == nullptr) return InvalidArgumentError("poses must not be null");
   std::vector<int> sorted_anchors;
-  Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
+  const Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
   if (!status.ok()) return status;
-  EdgeEnds ends;
-  status = ResolveEdges(graph, &ends);
-  if (!status.ok()) return status;
-  std::vector<char> use(graph.edges.size());
-  for (size_t e = 0; e < use.size(); ++e) use[e] = ends.from[e] != ends.to[e];
-  const SpanningTree tree = BreadthFirstTree(n, ends, use, sorted_anchors);
-  if (tree.unreached > 0) return UnreachedError(graph, tree, "");
+  const SpanningForest forest =
+      BreadthFirstForest(graph.topology(), sorted_anchors);
+  if (forest.unreached > 0) return UnreachedError(graph, forest, "");
 
-  std::vector<SE3d> result(n);
-  for (int a : sorted_anchors) result[a] = graph.vertices[a].pose;
-  for (int v : tree.order) {
-    const int e = tree.parent_edge[v];
-    const Edge& edge = graph.edges[e];
-    result[v] = ends.to[e] == v
-                    ? result[ends.from[e]] * edge.measurement
-                    : result[ends.to[e]] * edge.measurement.Inverse();
-  }
+  std::vector<SE3d> result(graph.num_vertices());
+  for (const int a : sorted_anchors) result[a] = graph.vertices()[a].pose;
+  ComposeAlongForest(
+      graph, forest,
+      [](const SE3d& other, const Edge& edge, bool forwards) {
+        return forwards ? other * edge.measurement
+                        : other * edge.measurement.Inverse();
+      },
+      &result);
   if (!AllFinite(result)) {
-    return Status::Error("odometry initialisation produced a non-finite pose");
+    return NumericalFailureError(
+        "odometry initialisation produced a non-finite pose");
   }
   *poses = std::move(result);
   return Status::Ok();
@@ -379,153 +391,48 @@ Status InitializeChordal(const PoseGraph& graph,
                          const std::vector<int>& anchors,
                          const ChordalOptions& options,
                          std::vector<SE3d>* poses, ChordalReport* report) {
-  if (poses == nullptr) return Status::Error("poses must not be null");
+  if (poses == nullptr) return InvalidArgumentError("poses must not be null");
   ChordalReport local_report;
   if (report == nullptr) report = &local_report;
   *report = ChordalReport();
-  const int n = static_cast<int>(graph.vertices.size());
-  const int m = static_cast<int>(graph.edges.size());
+  const int n = graph.num_vertices();
   std::vector<int> sorted_anchors;
   Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
   if (!status.ok()) return status;
-  EdgeEnds ends;
-  status = ResolveEdges(graph, &ends);
-  if (!status.ok()) return status;
 
-  std::vector<ChordalWeights> weights(m);
-  std::vector<char> usable(m, 0);
-  int usable_edges = 0;
-  for (int e = 0; e < m; ++e) {
-    weights[e] = ChordalWeightsOf(graph.edges[e].information);
-    usable[e] = weights[e].kappa > 0 && weights[e].tau > 0 &&
-                std::isfinite(weights[e].kappa) &&
-                std::isfinite(weights[e].tau) && ends.from[e] != ends.to[e];
-    usable_edges += usable[e];
-  }
-  const SpanningTree tree = BreadthFirstTree(n, ends, usable, sorted_anchors);
-  if (tree.unreached > 0) {
-    return UnreachedError(graph, tree,
+  const ChordalEdges edges = UsableChordalEdges(graph);
+  const SpanningForest forest =
+      BreadthFirstForest(graph.topology(), sorted_anchors, edges.usable);
+  if (forest.unreached > 0) {
+    return UnreachedError(graph, forest,
                           " through edges with positive-definite information");
   }
+  const FreeVertices free = NumberFreeVertices(n, sorted_anchors);
+  const bool use_cg = ChordalUsesCg(graph, edges, free, options);
+  report->rotation_used_cg = report->translation_used_cg =
+      use_cg && free.count() > 0;
 
-  // Free vertices in graph order.
-  std::vector<int> free_index(n, -1);
-  std::vector<int> free_vertices;
-  {
-    std::vector<char> is_anchor(n, 0);
-    for (int a : sorted_anchors) is_anchor[a] = 1;
-    for (int v = 0; v < n; ++v) {
-      if (is_anchor[v]) continue;
-      free_index[v] = static_cast<int>(free_vertices.size());
-      free_vertices.push_back(v);
-    }
-  }
-  const int f = static_cast<int>(free_vertices.size());
-  bool use_cg = false;
-  switch (options.linear_solver) {
-    case ChordalOptions::LinearSolver::kAutomatic: {
-      std::vector<std::pair<int, int>> couplings;
-      couplings.reserve(usable_edges);
-      for (int e = 0; e < m; ++e) {
-        const int i = free_index[ends.from[e]], j = free_index[ends.to[e]];
-        if (usable[e] && i >= 0 && j >= 0) couplings.emplace_back(i, j);
-      }
-      const double flops = EstimateCholesky(f, couplings, 3).flops;
-      const bool dense = 2.0 * usable_edges >= kMinCgAverageDegree * n;
-      use_cg = flops > kCgAboveCholeskyFlops ||
-               (dense && flops > kCgAboveCholeskyFlopsIfDense);
-      break;
-    }
-    case ChordalOptions::LinearSolver::kSparseCholesky:
-      break;
-    case ChordalOptions::LinearSolver::kConjugateGradient:
-      use_cg = true;
-      break;
-  }
-  report->rotation_used_cg = report->translation_used_cg = use_cg && f > 0;
-
-  // Rotations. The unknown of vertex v is X_v = R_vᵀ (its 3 columns are the 3
-  // right-hand sides): κ‖R_j − R_i A‖²_F = κ‖X_j − Aᵀ X_i‖²_F. Warm start: the
-  // rotations composed along the tree.
   std::vector<Eigen::Matrix3d> rotation(n);
-  for (int v = 0; v < n; ++v)
-    rotation[v] = graph.vertices[v].pose.RotationMatrix();
-  Unknowns x(3 * f, 3);
-  {
-    NormalEquations<3> equations(free_index, f, usable_edges);
-    auto fixed = [&rotation](int v) { return rotation[v].transpose(); };
-    for (int e = 0; e < m; ++e) {
-      if (!usable[e]) continue;
-      equations.Add(ends.from[e], ends.to[e], weights[e].kappa,
-                    graph.edges[e].measurement.RotationMatrix(),
-                    Eigen::Matrix3d::Zero(), fixed);
-    }
-    for (int v : tree.order) {
-      const int e = tree.parent_edge[v];
-      const Eigen::Matrix3d A = graph.edges[e].measurement.RotationMatrix();
-      rotation[v] = ends.to[e] == v
-                        ? Eigen::Matrix3d(rotation[ends.from[e]] * A)
-                        : Eigen::Matrix3d(rotation[ends.to[e]] * A.transpose());
-    }
-    for (int a = 0; a < f; ++a)
-      x.middleRows<3>(3 * a) = rotation[free_vertices[a]].transpose();
-    status = SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg,
-                                  options, &x, &report->rotation_cg_iterations);
-  }
-  if (!status.ok())
-    return Status::Error("chordal rotations: " + status.message());
-  for (int a = 0; a < f; ++a) {
-    const Eigen::Matrix3d relaxed = x.middleRows<3>(3 * a).transpose();
-    if (!relaxed.allFinite()) {
-      return Status::Error("chordal rotations: non-finite solution");
-    }
-    rotation[free_vertices[a]] = ProjectToRotation(relaxed);
-  }
-
-  // Translations: τ‖t_j − t_i − R_i t̃_ij‖², a weighted graph Laplacian (the
-  // unknown of vertex v is the row t_vᵀ). Warm start: composed along the tree.
   std::vector<Eigen::Vector3d> translation(n);
-  for (int v = 0; v < n; ++v)
-    translation[v] = graph.vertices[v].pose.translation();
-  Unknowns y(f, 3);
-  {
-    NormalEquations<1> equations(free_index, f, usable_edges);
-    auto fixed = [&translation](int v) { return translation[v].transpose(); };
-    for (int e = 0; e < m; ++e) {
-      if (!usable[e]) continue;
-      const int i = ends.from[e];
-      equations.Add(
-          i, ends.to[e], weights[e].tau, Eigen::Matrix<double, 1, 1>(1.0),
-          (rotation[i] * graph.edges[e].measurement.translation()).transpose(),
-          fixed);
-    }
-    for (int v : tree.order) {
-      const int e = tree.parent_edge[v];
-      const Eigen::Vector3d& z = graph.edges[e].measurement.translation();
-      translation[v] =
-          ends.to[e] == v
-              ? Eigen::Vector3d(translation[ends.from[e]] +
-                                rotation[ends.from[e]] * z)
-              : Eigen::Vector3d(translation[ends.to[e]] - rotation[v] * z);
-    }
-    for (int a = 0; a < f; ++a)
-      y.row(a) = translation[free_vertices[a]].transpose();
-    status =
-        SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg,
-                             options, &y, &report->translation_cg_iterations);
+  for (int v = 0; v < n; ++v) {
+    rotation[v] = graph.vertices()[v].pose.RotationMatrix();
+    translation[v] = graph.vertices()[v].pose.translation();
   }
-  if (!status.ok()) {
-    return Status::Error("chordal translations: " + status.message());
-  }
+  status = ChordalRotations(graph, edges, forest, free, use_cg, options,
+                            &rotation, &report->rotation_cg_iterations);
+  if (status.ok())
+    status = ChordalTranslations(graph, edges, forest, free, use_cg, options,
+                                 rotation, &translation,
+                                 &report->translation_cg_iterations);
+  if (!status.ok()) return status;
 
   std::vector<SE3d> result(n);
-  for (int a : sorted_anchors) result[a] = graph.vertices[a].pose;
-  for (int a = 0; a < f; ++a) {
-    const int v = free_vertices[a];
-    result[v] = SE3d(rotation[v], Eigen::Vector3d(y.row(a).transpose()));
-  }
+  for (const int a : sorted_anchors) result[a] = graph.vertices()[a].pose;
+  for (const int v : free.vertices)
+    result[v] = SE3d(rotation[v], translation[v]);
   if (!AllFinite(result)) {
-    return Status::Error("chordal initialisation produced a non-finite pose");
+    return NumericalFailureError(
+        "chordal initialisation produced a non-finite pose");
   }
   *poses = std::move(result);
   return Status::Ok();

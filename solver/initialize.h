@@ -7,13 +7,13 @@
 
 #include <vector>
 
-#include "liegraph/datasets/pose_graph.h"
-#include "liegraph/datasets/status.h"
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
 
-// Indices (into graph.vertices, ascending, without repeats) of the vertices
+// Indices (into graph.vertices(), ascending, without repeats) of the vertices
 // held constant: the FIX ids that are vertices if there is any, else the
 // vertex with the lowest id. With fix_each_component, additionally the
 // lowest-id vertex of every connected component (edges undirected) that has
@@ -23,9 +23,9 @@ std::vector<int> GaugeVertices(const PoseGraph& graph, bool fix_each_component);
 // Poses by composing edge measurements along a breadth-first spanning tree
 // grown from all anchors at once (an edge i→j gives g_j = g_i Z_ij forwards and
 // g_i = g_j Z_ij⁻¹ backwards); anchors keep their graph pose exactly.
-// `poses` is indexed like graph.vertices. Error if an anchor index is out of
-// range, an edge names an unknown vertex, or some vertex is unreachable from
-// every anchor (then `poses` is left unchanged).
+// `poses` is indexed like graph.vertices(). Invalid input (and `poses` left
+// unchanged) if an anchor index is out of range or some vertex is
+// unreachable from every anchor.
 Status InitializeOdometry(const PoseGraph& graph,
                           const std::vector<int>& anchors,
                           std::vector<SE3d>* poses);
@@ -71,11 +71,11 @@ struct ChordalReport {
 // 2. translations by linear least squares,
 //    min Σ τ_ij ‖t_j − t_i − R_i t̃_ij‖² with the anchors' translations fixed
 //    (a weighted graph Laplacian with 3 right-hand sides).
-// κ, τ are ChordalWeightsOf(edge.information); edges with a zero weight and
-// self-loops are not used. Anchors keep their graph pose exactly. `poses` is
-// indexed like graph.vertices. Error (`poses` unchanged) if an anchor index is
-// out of range, an edge names an unknown vertex, some vertex is not reached
-// from an anchor through usable edges, a linear solve fails or a result is
+// κ, τ are ChordalWeightsOf(edge.information); edges with a zero weight are
+// not used. Anchors keep their graph pose exactly. `poses` is indexed like
+// graph.vertices(). Errors (`poses` unchanged): invalid input if an anchor
+// index is out of range or some vertex is not reached from an anchor through
+// usable edges; a numerical failure if a linear solve fails or a result is
 // not finite.
 Status InitializeChordal(const PoseGraph& graph,
                          const std::vector<int>& anchors,

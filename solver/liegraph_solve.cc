@@ -1,8 +1,9 @@
 // liegraph_solve: optimise a 3D pose graph (g2o file, or with no input the
 // embedded default: a generated sphere with its ground truth) and report.
 //
-// Exit status: 0 solved, 1 the solver failed (the result is still reported
-// and written), 2 bad input or flags (one line on stderr, no file written).
+// Exit status (tools/command_line.h): 0 solved; 1 the solver failed (the
+// result is still reported and written); 2 bad input or flags (one line on
+// stderr, no file written); 3 an output could not be written.
 #include <ceres/types.h>
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -11,23 +12,42 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/generate.h"
-#include "liegraph/solver/blas.h"
+#include "liegraph/solver/internal/blas.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
+#include "liegraph/tools/json_object.h"
+
+namespace liegraph {
+namespace {
+
+// How the process's heap is set up before solving (--heap).
+enum class HeapMode { kHugePages, kKeep, kGlibc };
+
+}  // namespace
+
+template <>
+struct EnumNames<HeapMode> {
+  static constexpr std::array<EnumName<HeapMode>, 3> kTable{{
+      {HeapMode::kHugePages, "huge_pages"},
+      {HeapMode::kKeep, "keep"},
+      {HeapMode::kGlibc, "glibc"},
+  }};
+};
+
+}  // namespace liegraph
+
+namespace lg = liegraph;
 
 DEFINE_string(
     input, "",
@@ -40,155 +60,97 @@ DEFINE_string(
 DEFINE_string(ground_truth, "",
               "g2o file with the true poses (matched by id): report ATE/RPE");
 DEFINE_string(summary_json, "", "write a JSON summary of the run here");
-DEFINE_string(objective, "se3log", "se3log | so3r3log | g2o | chordal");
-DEFINE_string(parametrization, "se3", "se3 | se3_left | so3xr3 | quaternion");
-DEFINE_string(jacobians, "analytic", "analytic | autodiff");
-DEFINE_string(init, "chordal", "file | odometry | chordal");
-DEFINE_string(loss, "none", "none | huber | cauchy");
-DEFINE_double(loss_scale, 1.0,
+DEFINE_string(objective, "se3log", lg::ChoicesHelp<lg::Objective>("objective"));
+DEFINE_validator(objective, &lg::IsNameOf<lg::Objective>);
+DEFINE_string(parametrization, "se3",
+              lg::ChoicesHelp<lg::PoseParametrization>("pose manifold"));
+DEFINE_validator(parametrization, &lg::IsNameOf<lg::PoseParametrization>);
+DEFINE_string(jacobians, "analytic",
+              lg::ChoicesHelp<lg::Jacobians>("derivatives"));
+DEFINE_validator(jacobians, &lg::IsNameOf<lg::Jacobians>);
+DEFINE_string(init, "chordal",
+              lg::ChoicesHelp<lg::Initialization>("initial poses"));
+DEFINE_validator(init, &lg::IsNameOf<lg::Initialization>);
+DEFINE_string(loss, "none", lg::ChoicesHelp<lg::Loss>("robust loss"));
+DEFINE_validator(loss, &lg::IsNameOf<lg::Loss>);
+DEFINE_double(loss_scale, lg::SolveOptions().loss_scale,
               "scale of the robust loss (in units of the whitened residual)");
 DEFINE_string(information_fix, "refuse",
-              "refuse | clamp: what to do with edges whose 6x6 information is "
-              "not positive definite");
+              lg::ChoicesHelp<lg::InformationFix>(
+                  "edges whose 6x6 information is not positive definite"));
+DEFINE_validator(information_fix, &lg::IsNameOf<lg::InformationFix>);
 DEFINE_bool(fix_each_component, false,
             "hold one vertex of every connected component constant");
-DEFINE_int32(max_iterations, 100,
+DEFINE_int32(max_iterations, lg::SolveOptions().max_iterations,
              "Levenberg-Marquardt iterations (0 evaluates the start only)");
 DEFINE_int32(num_threads, 0, "threads for Ceres (0: all hardware threads)");
-DEFINE_int32(openmp_threads, liegraph::SolveOptions().openmp_threads,
+DEFINE_int32(openmp_threads, lg::SolveOptions().openmp_threads,
              "threads SuiteSparse's OpenMP regions may use (0: leave the "
              "OpenMP runtime alone)");
 DEFINE_string(trust_region, "levenberg_marquardt",
-              "levenberg_marquardt | dogleg");
+              lg::ChoicesHelp<ceres::TrustRegionStrategyType>("trust region"));
+DEFINE_validator(trust_region, &lg::IsNameOf<ceres::TrustRegionStrategyType>);
 DEFINE_string(linear_solver, "auto",
-              "auto (sparse_normal_cholesky, or cgnr when the factorisation "
-              "would cost more than 2e10 flops) or a Ceres linear solver: "
-              "sparse_normal_cholesky | cgnr | dense_qr | ...");
+              lg::ChoicesHelp<ceres::LinearSolverType>(
+                  "auto (sparse_normal_cholesky, or cgnr when the "
+                  "factorisation would cost more than 2e10 flops) or"));
+DEFINE_validator(linear_solver, &lg::IsAutoOrNameOf<ceres::LinearSolverType>);
 DEFINE_string(sparse_library, "auto",
-              "auto (eigen_sparse up to 5e7 flops per factorisation, else "
-              "suite_sparse) | suite_sparse | eigen_sparse | cx_sparse");
-DEFINE_double(cg_tolerance, liegraph::SolveOptions().cg_tolerance,
+              lg::ChoicesHelp<ceres::SparseLinearAlgebraLibraryType>(
+                  "auto (eigen_sparse up to 5e7 flops per factorisation, "
+                  "else suite_sparse) or"));
+DEFINE_validator(sparse_library,
+                 &lg::IsAutoOrNameOf<ceres::SparseLinearAlgebraLibraryType>);
+DEFINE_double(cg_tolerance, lg::SolveOptions().cg_tolerance,
               "cgnr: relative residual at which each step's conjugate "
               "gradients stop (Ceres' eta)");
-DEFINE_int32(max_cg_iterations, liegraph::SolveOptions().max_cg_iterations,
+DEFINE_int32(max_cg_iterations, lg::SolveOptions().max_cg_iterations,
              "cgnr: conjugate-gradient iterations per step, at most");
-DEFINE_double(function_tolerance, liegraph::kDirectFunctionTolerance,
+DEFINE_double(function_tolerance, lg::kDirectFunctionTolerance,
               "stop when the relative decrease of the cost in an iteration is "
               "below this (not given: 1e-10, or 1e-7 with cgnr)");
-DEFINE_double(gradient_tolerance, liegraph::SolveOptions().gradient_tolerance,
-              "stop when the max-norm of the projected gradient, relative to "
-              "the initial one, is below this");
-DEFINE_double(parameter_tolerance, liegraph::SolveOptions().parameter_tolerance,
+DEFINE_double(gradient_tolerance, lg::SolveOptions().gradient_tolerance,
+              "stop when the max-norm of the projected gradient is below this");
+DEFINE_double(parameter_tolerance, lg::SolveOptions().parameter_tolerance,
               "stop when the relative size of the step is below this");
 DEFINE_double(
-    initial_trust_region_radius,
-    liegraph::SolveOptions().initial_trust_region_radius,
+    initial_trust_region_radius, lg::SolveOptions().initial_trust_region_radius,
     "radius of the first trust-region step (larger: closer to Gauss-Newton)");
 DEFINE_double(max_trust_region_radius,
-              liegraph::SolveOptions().max_trust_region_radius,
+              lg::SolveOptions().max_trust_region_radius,
               "upper bound of the trust-region radius");
 DEFINE_bool(ceres_report, false,
             "print Ceres' full solver report (time per phase) to stderr");
 DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
 DEFINE_string(heap, "huge_pages",
-              "huge_pages: keep freed memory and ask for transparent huge "
-              "pages on the heap | keep: only keep freed memory | glibc: "
-              "malloc's defaults");
+              lg::ChoicesHelp<lg::HeapMode>(
+                  "huge_pages keeps freed memory and asks for transparent "
+                  "huge pages on the heap, keep only keeps it, glibc is "
+                  "malloc's defaults"));
+DEFINE_validator(heap, &lg::IsNameOf<lg::HeapMode>);
 
 namespace liegraph {
 namespace {
 
-constexpr int kSolved = 0;
-constexpr int kSolverFailed = 1;
-constexpr int kBadInput = 2;
-
-int BadInput(const std::string& message) {
-  std::cerr << "liegraph_solve: " << message << "\n";
-  return kBadInput;
-}
-
+// "auto" leaves `out` unset (liegraph chooses); otherwise the named value.
 template <typename Enum>
-bool ParseFlag(const std::string& flag, const std::string& value,
-               bool (*parse)(const std::string&, Enum*),
-               const std::vector<std::string>& names, Enum* out,
-               std::string* error) {
-  if (parse(value, out)) return true;
-  *error = UnknownValue(flag, value, names);
-  return false;
-}
-
-// "auto" leaves `out` unset (liegraph chooses); otherwise a Ceres enum name.
-template <typename Enum>
-bool ParseAutoOr(const char* flag, const std::string& value,
-                 bool (*parse)(std::string, Enum*),
-                 const std::vector<std::string>& expected,
-                 std::optional<Enum>* out, std::string* error) {
+void ParseAutoOr(const std::string& value, std::optional<Enum>* out) {
   Enum parsed;
-  if (value == "auto") {
-    out->reset();
-  } else if (parse(value, &parsed)) {
-    *out = parsed;
-  } else {
-    *error = UnknownValue(flag, value, expected);
-    return false;
-  }
-  return true;
+  if (value != "auto" && ParseName(value, &parsed)) *out = parsed;
 }
 
-std::string SolveOptionsFromFlags(SolveOptions* options) {
-  std::string error;
-  if (!ParseFlag("objective", FLAGS_objective, ParseObjective,
-                 {"se3log", "so3r3log", "g2o", "chordal"}, &options->objective,
-                 &error) ||
-      !ParseFlag("parametrization", FLAGS_parametrization,
-                 ParsePoseParametrization,
-                 {"se3", "se3_left", "so3xr3", "quaternion"},
-                 &options->parametrization, &error) ||
-      !ParseFlag("jacobians", FLAGS_jacobians, ParseJacobians,
-                 {"analytic", "autodiff"}, &options->jacobians, &error) ||
-      !ParseFlag("init", FLAGS_init, ParseInitialization,
-                 {"file", "odometry", "chordal"}, &options->init, &error) ||
-      !ParseFlag("loss", FLAGS_loss, ParseLoss, {"none", "huber", "cauchy"},
-                 &options->loss, &error) ||
-      !ParseFlag("information_fix", FLAGS_information_fix, ParseInformationFix,
-                 {"refuse", "clamp"}, &options->information_fix, &error)) {
-    return error;
-  }
-  if (!ceres::StringToTrustRegionStrategyType(FLAGS_trust_region,
-                                              &options->trust_region))
-    return UnknownValue("trust_region", FLAGS_trust_region,
-                        {"levenberg_marquardt", "dogleg"});
-  if (!ParseAutoOr(
-          "linear_solver", FLAGS_linear_solver, ceres::StringToLinearSolverType,
-          {"auto", "sparse_normal_cholesky", "sparse_schur", "iterative_schur",
-           "cgnr", "dense_qr", "dense_normal_cholesky", "dense_schur"},
-          &options->linear_solver, &error) ||
-      !ParseAutoOr("sparse_library", FLAGS_sparse_library,
-                   ceres::StringToSparseLinearAlgebraLibraryType,
-                   {"auto", "suite_sparse", "eigen_sparse", "cx_sparse"},
-                   &options->sparse_library, &error))
-    return error;
-  if (FLAGS_heap != "huge_pages" && FLAGS_heap != "keep" &&
-      FLAGS_heap != "glibc")
-    return UnknownValue("heap", FLAGS_heap, {"huge_pages", "keep", "glibc"});
-  if (!(FLAGS_loss_scale > 0)) return "--loss_scale must be > 0";
-  if (FLAGS_max_iterations < 0) return "--max_iterations must be >= 0";
-  if (FLAGS_num_threads < 0) return "--num_threads must be >= 0";
-  if (FLAGS_openmp_threads < 0) return "--openmp_threads must be >= 0";
-  if (!(FLAGS_cg_tolerance > 0 && FLAGS_cg_tolerance < 1))
-    return "--cg_tolerance must be in (0, 1)";
-  if (FLAGS_max_cg_iterations < 1) return "--max_cg_iterations must be >= 1";
-  for (const double* tolerance :
-       {&FLAGS_function_tolerance, &FLAGS_gradient_tolerance,
-        &FLAGS_parameter_tolerance}) {
-    if (!(*tolerance >= 0))
-      return "--function_tolerance, --gradient_tolerance and "
-             "--parameter_tolerance must be >= 0";
-  }
-  if (!(FLAGS_initial_trust_region_radius > 0) ||
-      !(FLAGS_max_trust_region_radius >= FLAGS_initial_trust_region_radius))
-    return "--initial_trust_region_radius must be > 0 and <= "
-           "--max_trust_region_radius";
+// The flags as SolveOptions. The names were checked by the flags'
+// validators; the ranges are checked by ValidateSolveOptions.
+Status SolveOptionsFromFlags(SolveOptions* options) {
+  ParseName(FLAGS_objective, &options->objective);
+  ParseName(FLAGS_parametrization, &options->parametrization);
+  ParseName(FLAGS_jacobians, &options->jacobians);
+  ParseName(FLAGS_init, &options->init);
+  ParseName(FLAGS_loss, &options->loss);
+  ParseName(FLAGS_information_fix, &options->information_fix);
+  ParseName(FLAGS_trust_region, &options->trust_region);
+  ParseAutoOr(FLAGS_linear_solver, &options->linear_solver);
+  ParseAutoOr(FLAGS_sparse_library, &options->sparse_library);
   if (!gflags::GetCommandLineFlagInfoOrDie("function_tolerance").is_default)
     options->function_tolerance = FLAGS_function_tolerance;
   options->gradient_tolerance = FLAGS_gradient_tolerance;
@@ -202,66 +164,49 @@ std::string SolveOptionsFromFlags(SolveOptions* options) {
   options->openmp_threads = FLAGS_openmp_threads;
   options->cg_tolerance = FLAGS_cg_tolerance;
   options->max_cg_iterations = FLAGS_max_cg_iterations;
-  return "";
+  for (const std::string* path :
+       {&FLAGS_output, &FLAGS_output_tum, &FLAGS_summary_json}) {
+    if (!path->empty() && (*path == FLAGS_input || *path == FLAGS_ground_truth))
+      return InvalidArgumentError(
+          "refusing to overwrite an input file with an output: " + *path);
+  }
+  return ValidateSolveOptions(*options);
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-// A flat JSON object, keys in insertion order.
-class JsonObject {
- public:
-  void Add(const std::string& key, const std::string& value) {
-    Raw(key, JsonString(value));
-  }
-  void Add(const std::string& key, double value) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-    Raw(key, std::isfinite(value) ? buffer : "null");
-  }
-  void Add(const std::string& key, int value) {
-    Raw(key, std::to_string(value));
-  }
-  void Add(const std::string& key, bool value) {
-    Raw(key, value ? "true" : "false");
-  }
-  // An array of rows of numbers.
-  void AddRows(const std::string& key,
-               const std::vector<std::vector<double>>& rows) {
-    std::string text = "[";
-    for (size_t r = 0; r < rows.size(); ++r) {
-      text += r ? ",\n    [" : "\n    [";
-      for (size_t c = 0; c < rows[r].size(); ++c) {
-        char buffer[32];
-        std::snprintf(buffer, sizeof(buffer), "%.10g", rows[r][c]);
-        text += (c ? ", " : "") + std::string(buffer);
-      }
-      text += "]";
-    }
-    Raw(key, text + "]");
-  }
-  std::string str() const { return "{\n" + body_ + "\n}\n"; }
-
- private:
-  void Raw(const std::string& key, const std::string& value) {
-    body_ += (body_.empty() ? "  " : ",\n  ") + JsonString(key) + ": " + value;
-  }
-  std::string body_;
+// The graph to solve, and the ground truth when there is one.
+struct Inputs {
+  PoseGraph graph;
+  PoseGraph truth;
+  bool have_truth = false;
+  std::string dataset;
 };
+
+Status ReadInputs(Inputs* inputs) {
+  if (FLAGS_input.empty()) {
+    GeneratedGraph generated;
+    const Status status = Generate(GenerateOptions(), &generated);
+    if (!status.ok()) return status;
+    inputs->graph = std::move(generated.graph);
+    inputs->truth = std::move(generated.ground_truth);
+    inputs->have_truth = true;
+    inputs->dataset = "generated:sphere";
+    std::cerr << "liegraph_solve: no --input: solving the embedded default, a "
+                 "generated sphere ("
+              << inputs->graph.num_vertices() << " poses, "
+              << inputs->graph.num_edges()
+              << " edges, seed 1) and comparing it with its ground truth\n";
+  } else {
+    G2oReadReport read_report;
+    const Status status = ReadG2o(FLAGS_input, &inputs->graph, &read_report);
+    if (!status.ok()) return status;
+    for (const std::string& warning : read_report.warnings)
+      std::cerr << "warning: " << warning << "\n";
+    inputs->dataset = FLAGS_input;
+  }
+  if (FLAGS_ground_truth.empty()) return Status::Ok();
+  inputs->have_truth = true;
+  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr);
+}
 
 double PeakResidentMegabytes() {
   struct rusage usage;
@@ -279,150 +224,92 @@ void PrintProgress(const ceres::IterationSummary& it) {
   std::cerr << line;
 }
 
-int Run() {
-  SolveOptions options;
-  const std::string flag_error = SolveOptionsFromFlags(&options);
-  if (!flag_error.empty()) return BadInput(flag_error);
-  for (const std::string* path :
-       {&FLAGS_output, &FLAGS_output_tum, &FLAGS_summary_json}) {
-    if (!path->empty() && (*path == FLAGS_input || *path == FLAGS_ground_truth))
-      return BadInput("refusing to overwrite an input file with an output: " +
-                      *path);
+std::string SummaryJson(const Inputs& inputs, const SolveOptions& options,
+                        const SolveReport& report,
+                        const TrajectoryErrors* errors) {
+  JsonObject json;
+  json.Add("dataset", inputs.dataset);
+  json.Add("poses", inputs.graph.num_vertices());
+  json.Add("edges", inputs.graph.num_edges());
+  json.Add("objective", NameOf(options.objective));
+  json.Add("parametrization", NameOf(options.parametrization));
+  json.Add("jacobians", NameOf(options.jacobians));
+  json.Add("init", NameOf(options.init));
+  json.Add("loss", NameOf(options.loss));
+  json.Add("loss_scale", options.loss_scale);
+  json.Add("trust_region", NameOf(options.trust_region));
+  json.Add("linear_solver", NameOf(report.linear_solver));
+  json.Add("linear_solver_reason", report.linear_solver_reason);
+  json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
+  json.Add("sparse_library", NameOf(report.sparse_library));
+  json.Add("blas", BlasLibraryInUse());
+  json.Add("num_threads", report.summary.num_threads_used);
+  json.Add("openmp_threads", options.openmp_threads);
+  json.Add("function_tolerance", report.function_tolerance);
+  json.Add("initial_trust_region_radius", options.initial_trust_region_radius);
+  json.Add("iterations", report.iterations);
+  json.Add("init_seconds", report.init_seconds);
+  json.Add("solve_seconds", report.solve_seconds);
+  json.Add("evaluation_seconds", report.evaluation_seconds);
+  json.Add("linear_solver_seconds", report.linear_solver_seconds);
+  json.Add("termination", report.termination);
+  json.Add("usable", report.usable);
+  json.Add("initial_cost", report.initial_cost);
+  json.Add("final_cost", report.final_cost);
+  json.Add("g2o_chi2_initial", report.g2o_chi2_initial);
+  json.Add("g2o_chi2_final", report.g2o_chi2_final);
+  json.Add("chordal_initial", report.chordal_initial);
+  json.Add("chordal_final", report.chordal_final);
+  json.Add("components", report.components);
+  json.Add("fixed_vertices", report.fixed_vertices);
+  json.Add("information_clamped", report.information_clamped);
+  json.Add("peak_rss_mb", PeakResidentMegabytes());
+  // One row per Ceres iteration: iteration, cost, |gradient|_max, |step|,
+  // cumulative seconds (from the start of the solve), step accepted.
+  std::vector<std::vector<double>> trace;
+  for (const ceres::IterationSummary& it : report.summary.iterations) {
+    trace.push_back({static_cast<double>(it.iteration), it.cost,
+                     it.gradient_max_norm, it.step_norm,
+                     it.cumulative_time_in_seconds,
+                     it.step_is_successful ? 1.0 : 0.0});
   }
+  json.AddRows("trace", trace);
+  if (errors != nullptr) {
+    json.Add("ate_rmse_m", errors->ate_rmse_m);
+    json.Add("rotation_rmse_deg", errors->rotation_rmse_deg);
+    json.Add("rpe_rmse_m", errors->rpe_rmse_m);
+  }
+  return json.str();
+}
 
-  // The graph, and the ground truth when there is one.
-  PoseGraph graph, truth;
-  bool have_truth = false;
-  std::string dataset;
-  if (FLAGS_input.empty()) {
-    GeneratedGraph generated;
-    const Status status = Generate(GenerateOptions(), &generated);
-    if (!status.ok()) return BadInput(status.message());
-    graph = std::move(generated.graph);
-    truth = std::move(generated.ground_truth);
-    have_truth = true;
-    dataset = "generated:sphere";
-    std::cerr << "liegraph_solve: no --input: solving the embedded default, a "
-                 "generated sphere ("
-              << graph.vertices.size() << " poses, " << graph.edges.size()
-              << " edges, seed 1) and comparing it with its ground truth\n";
-  } else {
-    G2oReadReport read_report;
-    const Status status = ReadG2o(FLAGS_input, &graph, &read_report);
-    if (!status.ok()) return BadInput(status.message());
-    for (const std::string& warning : read_report.warnings)
-      std::cerr << "warning: " << warning << "\n";
-    dataset = FLAGS_input;
-  }
-  if (!FLAGS_ground_truth.empty()) {
-    const Status status = ReadG2o(FLAGS_ground_truth, &truth, nullptr);
-    if (!status.ok()) return BadInput(status.message());
-    have_truth = true;
-  }
+// The outputs that were asked for, each written atomically.
+Status WriteOutputs(const Inputs& inputs, const SolveOptions& options,
+                    const SolveReport& report, const TrajectoryErrors* errors) {
+  const PoseGraph solution = inputs.graph.WithPoses(report.poses);
+  Status status;
+  if (!FLAGS_output.empty()) status = WriteG2o(solution, FLAGS_output);
+  if (status.ok() && !FLAGS_output_tum.empty())
+    status = WriteTum(solution, FLAGS_output_tum);
+  if (status.ok() && !FLAGS_summary_json.empty())
+    status = WriteFileAtomically(FLAGS_summary_json,
+                                 SummaryJson(inputs, options, report, errors));
+  return status;
+}
 
-  if (!FLAGS_quiet) options.on_iteration = PrintProgress;
-  SolveReport report;
-  const Status solved = Solve(graph, options, &report);
-  if (!solved.ok()) return BadInput(solved.message());
-
-  TrajectoryErrors errors;
-  bool have_errors = false;
-  if (have_truth) {
-    const Status compared =
-        CompareToGroundTruth(WithPoses(graph, report.poses), truth, &errors);
-    if (!compared.ok()) return BadInput("ground truth: " + compared.message());
-    have_errors = true;
-  }
-
-  // Outputs, each written atomically.
-  const PoseGraph solution = WithPoses(graph, report.poses);
-  if (!FLAGS_output.empty()) {
-    const Status s = WriteG2o(solution, FLAGS_output);
-    if (!s.ok()) return BadInput(s.message());
-  }
-  if (!FLAGS_output_tum.empty()) {
-    const Status s = WriteTum(solution, FLAGS_output_tum);
-    if (!s.ok()) return BadInput(s.message());
-  }
-  if (!FLAGS_summary_json.empty()) {
-    JsonObject json;
-    json.Add("dataset", dataset);
-    json.Add("poses", static_cast<int>(graph.vertices.size()));
-    json.Add("edges", static_cast<int>(graph.edges.size()));
-    json.Add("objective", ToString(options.objective));
-    json.Add("parametrization", ToString(options.parametrization));
-    json.Add("jacobians", ToString(options.jacobians));
-    json.Add("init", ToString(options.init));
-    json.Add("loss", ToString(options.loss));
-    json.Add("loss_scale", options.loss_scale);
-    json.Add("trust_region", std::string(ceres::TrustRegionStrategyTypeToString(
-                                 options.trust_region)));
-    json.Add("linear_solver", std::string(ceres::LinearSolverTypeToString(
-                                  report.summary.linear_solver_type_used)));
-    json.Add("linear_solver_reason", report.linear_solver_reason);
-    json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
-    json.Add("sparse_library",
-             std::string(ceres::SparseLinearAlgebraLibraryTypeToString(
-                 report.summary.sparse_linear_algebra_library_type)));
-    json.Add("blas", BlasLibraryInUse());
-    json.Add("num_threads", report.summary.num_threads_used);
-    json.Add("openmp_threads", options.openmp_threads);
-    json.Add("function_tolerance", report.function_tolerance);
-    json.Add("initial_trust_region_radius",
-             options.initial_trust_region_radius);
-    json.Add("iterations", report.iterations);
-    json.Add("init_seconds", report.init_seconds);
-    json.Add("solve_seconds", report.solve_seconds);
-    json.Add("evaluation_seconds", report.evaluation_seconds);
-    json.Add("linear_solver_seconds", report.linear_solver_seconds);
-    json.Add("termination", report.termination);
-    json.Add("usable", report.usable);
-    json.Add("initial_cost", report.initial_cost);
-    json.Add("final_cost", report.final_cost);
-    json.Add("g2o_chi2_initial", report.g2o_chi2_initial);
-    json.Add("g2o_chi2_final", report.g2o_chi2_final);
-    json.Add("chordal_initial", report.chordal_initial);
-    json.Add("chordal_final", report.chordal_final);
-    json.Add("components", report.components);
-    json.Add("fixed_vertices", report.fixed_vertices);
-    json.Add("information_clamped", report.information_clamped);
-    json.Add("peak_rss_mb", PeakResidentMegabytes());
-    // One row per Ceres iteration: iteration, cost, |gradient|_max, |step|,
-    // cumulative seconds (from the start of the solve), step accepted.
-    std::vector<std::vector<double>> trace;
-    for (const ceres::IterationSummary& it : report.summary.iterations) {
-      trace.push_back({static_cast<double>(it.iteration), it.cost,
-                       it.gradient_max_norm, it.step_norm,
-                       it.cumulative_time_in_seconds,
-                       it.step_is_successful ? 1.0 : 0.0});
-    }
-    json.AddRows("trace", trace);
-    if (have_errors) {
-      json.Add("ate_rmse_m", errors.ate_rmse_m);
-      json.Add("rotation_rmse_deg", errors.rotation_rmse_deg);
-      json.Add("rpe_rmse_m", errors.rpe_rmse_m);
-    }
-    const Status s = WriteFileAtomically(FLAGS_summary_json, json.str());
-    if (!s.ok()) return BadInput(s.message());
-  }
-
-  if (FLAGS_ceres_report)
-    std::fprintf(stderr, "%s\n", report.summary.FullReport().c_str());
-  // The human summary.
-  std::printf("dataset          %s\n", dataset.c_str());
-  std::printf("graph            %zu poses, %zu edges, %d fixed\n",
-              graph.vertices.size(), graph.edges.size(), report.fixed_vertices);
+void PrintSummary(const Inputs& inputs, const SolveOptions& options,
+                  const SolveReport& report, const TrajectoryErrors* errors) {
+  std::printf("dataset          %s\n", inputs.dataset.c_str());
+  std::printf("graph            %d poses, %d edges, %d fixed\n",
+              inputs.graph.num_vertices(), inputs.graph.num_edges(),
+              report.fixed_vertices);
   std::printf(
       "configuration    objective=%s parametrization=%s jacobians=%s init=%s "
       "loss=%s\n",
-      ToString(options.objective).c_str(),
-      ToString(options.parametrization).c_str(),
-      ToString(options.jacobians).c_str(), ToString(options.init).c_str(),
-      ToString(options.loss).c_str());
-  std::printf(
-      "linear solver    %s (%s)\n",
-      ceres::LinearSolverTypeToString(report.summary.linear_solver_type_used),
-      report.linear_solver_reason.c_str());
+      NameOf(options.objective).data(), NameOf(options.parametrization).data(),
+      NameOf(options.jacobians).data(), NameOf(options.init).data(),
+      NameOf(options.loss).data());
+  std::printf("linear solver    %s (%s)\n", NameOf(report.linear_solver).data(),
+              report.linear_solver_reason.c_str());
   if (report.information_clamped > 0)
     std::printf("information      %d edges clamped to positive definite\n",
                 report.information_clamped);
@@ -440,49 +327,54 @@ int Run() {
               report.g2o_chi2_final);
   std::printf("chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
               report.chordal_final);
-  if (have_errors) {
+  if (errors != nullptr) {
     std::printf(
         "vs ground truth  ATE %.6f m, rotation %.6f deg, RPE %.6f m (%d "
         "poses)\n",
-        errors.ate_rmse_m, errors.rotation_rmse_deg, errors.rpe_rmse_m,
-        errors.matched);
+        errors->ate_rmse_m, errors->rotation_rmse_deg, errors->rpe_rmse_m,
+        errors->matched);
   }
-  return report.usable ? kSolved : kSolverFailed;
+}
+
+int Run() {
+  SolveOptions options;
+  Inputs inputs;
+  Status status = SolveOptionsFromFlags(&options);
+  if (status.ok()) status = ReadInputs(&inputs);
+  if (!status.ok()) return ReportFailure(status);
+  if (!FLAGS_quiet) options.on_iteration = PrintProgress;
+
+  SolveReport report;
+  status = Solve(inputs.graph, options, &report);
+  if (!status.ok()) return ReportFailure(status);
+  TrajectoryErrors errors;
+  if (inputs.have_truth) {
+    status = CompareToGroundTruth(inputs.graph.WithPoses(report.poses),
+                                  inputs.truth, &errors);
+    if (!status.ok()) return ReportFailure(status.WithPrefix("ground truth: "));
+  }
+  const TrajectoryErrors* compared = inputs.have_truth ? &errors : nullptr;
+  status = WriteOutputs(inputs, options, report, compared);
+  if (!status.ok()) return ReportFailure(status);
+  if (FLAGS_ceres_report)
+    std::fprintf(stderr, "%s\n", report.summary.FullReport().c_str());
+  PrintSummary(inputs, options, report, compared);
+  return report.usable ? kExitSuccess : kExitSolverFailed;
 }
 
 // A solve touches tens of megabytes of fresh heap (the graph, the chordal
-// system, Ceres' Jacobian and normal equations), and on this kind of
-// virtual machine each 4 KiB page fault costs several microseconds:
-// ~7000 faults were a fifth of a parking-garage solve. So: keep freed
-// memory in the heap instead of returning it to the kernel (LM allocates
-// and frees the same large buffers every iteration), grow the heap once by
-// 80 MiB and ask for transparent huge pages on it (parking-garage faults
-// 7270 -> 1170; bench/report.md, "heap" levers: malloc's defaults cost
-// 0.17 -> 0.32 s there). Memory is still only committed when touched.
-// --heap, read from argv directly: this runs before gflags parses it (which
-// then checks the value).
-std::string HeapMode(int argc, char** argv) {
-  std::string mode = "huge_pages";
-  for (int k = 1; k < argc; ++k) {
-    std::string arg = argv[k];
-    if (arg == "--") break;  // gflags stops there too
-    arg.erase(0, arg.find_first_not_of('-'));
-    if (arg.rfind("heap=", 0) == 0) {
-      mode = arg.substr(5);
-    } else if (arg == "heap" && k + 1 < argc) {
-      mode = argv[++k];  // "--heap glibc"
-    }
-  }
-  return mode;
-}
-
-void TuneTheHeap(int argc, char** argv) {
-  const std::string mode = HeapMode(argc, argv);
-  if (mode != "huge_pages" && mode != "keep") return;
+// system, Ceres' Jacobian and normal equations), and on virtual machines
+// each 4 KiB page fault costs several microseconds. So: keep freed memory in
+// the heap instead of returning it to the kernel (LM allocates and frees the
+// same large buffers every iteration), grow the heap once by 80 MiB and ask
+// for transparent huge pages on it (bench/report.md, "heap" levers). Memory
+// is still only committed when touched.
+void TuneTheHeap(HeapMode mode) {
+  if (mode == HeapMode::kGlibc) return;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_TOP_PAD, 64 << 20);
-  if (mode != "huge_pages") return;
+  if (mode != HeapMode::kHugePages) return;
   const uintptr_t start = reinterpret_cast<uintptr_t>(sbrk(0));
   void* volatile grow = std::malloc(16 << 20);  // volatile: not elided
   const uintptr_t end = reinterpret_cast<uintptr_t>(sbrk(0));
@@ -497,16 +389,16 @@ void TuneTheHeap(int argc, char** argv) {
 }  // namespace liegraph
 
 int main(int argc, char** argv) {
-  liegraph::TuneTheHeap(argc, argv);
-  gflags::SetUsageMessage(
+  liegraph::ParseCommandLine(
       "optimises a 3D pose graph\n"
       "  liegraph_solve                       solve the embedded default (a "
       "generated sphere)\n"
       "  liegraph_solve --input=graph.g2o --output=solved.g2o "
-      "[--objective=g2o] ...");
-  const std::string error = liegraph::CheckCommandLine(argc, argv);
-  if (!error.empty()) return liegraph::BadInput(error);
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+      "[--objective=g2o] ...",
+      __FILE__, &argc, &argv);
+  liegraph::HeapMode heap = liegraph::HeapMode::kHugePages;
+  liegraph::ParseName(FLAGS_heap, &heap);
+  liegraph::TuneTheHeap(heap);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = google::GLOG_WARNING;
   google::InitGoogleLogging(argv[0]);

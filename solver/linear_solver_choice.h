@@ -32,10 +32,9 @@ CholeskyEstimate EstimateCholesky(int vertices,
                                   const std::vector<std::pair<int, int>>& edges,
                                   int block_size = 6);
 
-// Factorisations above this many flops go to conjugate gradients. CHOLMOD
-// on OpenBLAS does ~25 Gflop/s here (10k-pose grid: 1.1e11 flops, 4.5 s
-// per LM step), so that is ~1 s per step, where CGNR is already faster on
-// every measured lattice (bench/report.md, scale).
+// Factorisations above this many flops go to conjugate gradients: about a
+// second per LM step at CHOLMOD's rate on OpenBLAS, where CGNR was already
+// faster on every measured lattice (bench/report.md, "Scale").
 inline constexpr double kMaxSparseCholeskyFlops = 2e10;
 
 // SPARSE_NORMAL_CHOLESKY, or CGNR when the estimate exceeds
@@ -45,10 +44,8 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
 
 // Below this many flops the factorisation is so small that CHOLMOD's
 // supernodal machinery (an OpenMP region and BLAS calls per supernode)
-// costs more than it saves, and Eigen's simplicial Cholesky is faster:
-// parking-garage (2.4e7 flops) 0.204 -> 0.18 s, a generated 2000-pose
-// random graph (1.6e7) 0.11 -> 0.08 s; a 1000-pose sphere (9.9e7) is
-// already 0.08 s with CHOLMOD against 0.13 s (bench/analysis.md).
+// costs more than it saves, and Eigen's simplicial Cholesky is faster
+// (bench/analysis.md, "sparse library").
 inline constexpr double kMaxSimplicialFlops = 5e7;
 
 // EIGEN_SPARSE up to kMaxSimplicialFlops, SUITE_SPARSE above; `reason` (if

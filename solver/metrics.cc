@@ -3,7 +3,6 @@
 #include "liegraph/solver/metrics.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -24,30 +23,70 @@ double TraceOfInverse(const Eigen::Matrix3d& block) {
   return std::isfinite(trace) && trace > 0 ? trace : HUGE_VAL;
 }
 
-bool PoseIsFinite(const SE3d& pose) {
-  return pose.rotation().coeffs().allFinite() && pose.translation().allFinite();
+// Σ over the edges whose two ends have a pose of f(edge, g_i, g_j).
+template <typename EdgeTerm>
+double SumOverEdges(const PoseGraph& graph, const std::vector<SE3d>& poses,
+                    const EdgeTerm& term) {
+  const int n =
+      static_cast<int>(std::min(poses.size(), graph.vertices().size()));
+  double sum = 0;
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    const EdgeEnds& ends = graph.ends(e);
+    if (ends.from >= n || ends.to >= n) continue;
+    sum += term(graph.edges()[e], poses[ends.from], poses[ends.to]);
+  }
+  return sum;
+}
+
+// A vertex of the estimate and the truth vertex with the same id.
+struct Match {
+  int64_t id;
+  int estimate;
+  int truth;
+};
+
+// The matches sorted by id; invalid input for a non-finite matched pose.
+Status MatchById(const PoseGraph& estimate, const PoseGraph& truth,
+                 std::vector<Match>* matches) {
+  for (int k = 0; k < estimate.num_vertices(); ++k) {
+    const int64_t id = estimate.vertices()[k].id;
+    const int t = truth.IndexOf(id);
+    if (t < 0) continue;
+    if (!estimate.vertices()[k].pose.IsFinite() ||
+        !truth.vertices()[t].pose.IsFinite())
+      return InvalidInputError("vertex " + std::to_string(id) +
+                               " has a non-finite pose");
+    matches->push_back(Match{id, k, t});
+  }
+  std::sort(matches->begin(), matches->end(),
+            [](const Match& a, const Match& b) { return a.id < b.id; });
+  return Status::Ok();
+}
+
+// The rigid motion that moves the estimate's matched positions onto the
+// truth's in the least-squares sense (Horn/Umeyama, det +1, no scale).
+SE3d RigidAlignment(const PoseGraph& estimate, const PoseGraph& truth,
+                    const std::vector<Match>& matches) {
+  Eigen::Vector3d mean_estimate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_truth = Eigen::Vector3d::Zero();
+  for (const Match& match : matches) {
+    mean_estimate += estimate.vertices()[match.estimate].pose.translation();
+    mean_truth += truth.vertices()[match.truth].pose.translation();
+  }
+  mean_estimate /= static_cast<double>(matches.size());
+  mean_truth /= static_cast<double>(matches.size());
+  Eigen::Matrix3d cross_covariance = Eigen::Matrix3d::Zero();
+  for (const Match& match : matches) {
+    cross_covariance +=
+        (truth.vertices()[match.truth].pose.translation() - mean_truth) *
+        (estimate.vertices()[match.estimate].pose.translation() - mean_estimate)
+            .transpose();
+  }
+  const Eigen::Matrix3d rotation = so3::NearestRotation(cross_covariance);
+  return SE3d(rotation, mean_truth - rotation * mean_estimate);
 }
 
 }  // namespace
-
-namespace internal {
-
-VertexLookup::VertexLookup(const PoseGraph& graph)
-    : graph_(graph),
-      use_graph_index_(graph.index.size() == graph.vertices.size()) {
-  if (use_graph_index_) return;
-  local_index_.reserve(graph.vertices.size());
-  for (int k = 0; k < static_cast<int>(graph.vertices.size()); ++k)
-    local_index_.emplace(graph.vertices[k].id, k);
-}
-
-int VertexLookup::IndexOf(int64_t id) const {
-  if (use_graph_index_) return graph_.IndexOf(id);
-  const auto it = local_index_.find(id);
-  return it == local_index_.end() ? -1 : it->second;
-}
-
-}  // namespace internal
 
 ChordalWeights ChordalWeightsOf(const Matrix6d& information) {
   const Eigen::Matrix3d translation_block = information.topLeftCorner<3, 3>();
@@ -58,117 +97,51 @@ ChordalWeights ChordalWeightsOf(const Matrix6d& information) {
 }
 
 double G2oChi2(const PoseGraph& graph, const std::vector<SE3d>& poses) {
-  const internal::VertexLookup lookup(graph);
-  const int n = static_cast<int>(std::min(poses.size(), graph.vertices.size()));
-  double chi2 = 0;
-  for (const Edge& edge : graph.edges) {
-    const int i = lookup.IndexOf(edge.from);
-    const int j = lookup.IndexOf(edge.to);
-    if (i < 0 || j < 0 || i >= n || j >= n) continue;
-    const SE3d error =
-        edge.measurement.Inverse() * (poses[i].Inverse() * poses[j]);
-    Eigen::Quaterniond q = error.rotation();
-    if (q.w() < 0) q.coeffs() = -q.coeffs();
-    Vector6<double> e;
-    e.head<3>() = error.translation();
-    e.tail<3>() = q.vec();
-    chi2 += e.dot(edge.information * e);
-  }
-  return chi2;
+  return SumOverEdges(
+      graph, poses, [](const Edge& edge, const SE3d& gi, const SE3d& gj) {
+        const SE3d error = edge.measurement.Inverse() * (gi.Inverse() * gj);
+        Vector6<double> e;
+        e.head<3>() = error.translation();
+        e.tail<3>() = error.rotation().vec();  // w ≥ 0
+        return e.dot(edge.information * e);
+      });
 }
 
 double ChordalObjective(const PoseGraph& graph,
                         const std::vector<SE3d>& poses) {
-  const internal::VertexLookup lookup(graph);
-  const int n = static_cast<int>(std::min(poses.size(), graph.vertices.size()));
-  double objective = 0;
-  for (const Edge& edge : graph.edges) {
-    const int i = lookup.IndexOf(edge.from);
-    const int j = lookup.IndexOf(edge.to);
-    if (i < 0 || j < 0 || i >= n || j >= n) continue;
-    const ChordalWeights w = ChordalWeightsOf(edge.information);
-    const Eigen::Matrix3d Ri = poses[i].RotationMatrix();
-    const Eigen::Matrix3d Rj = poses[j].RotationMatrix();
-    const Eigen::Matrix3d rotation_residual =
-        Rj - Ri * edge.measurement.RotationMatrix();
-    const Eigen::Vector3d translation_residual =
-        poses[j].translation() - poses[i].translation() -
-        Ri * edge.measurement.translation();
-    objective += w.kappa * rotation_residual.squaredNorm() +
-                 w.tau * translation_residual.squaredNorm();
-  }
-  return objective;
+  return SumOverEdges(
+      graph, poses, [](const Edge& edge, const SE3d& gi, const SE3d& gj) {
+        const ChordalWeights w = ChordalWeightsOf(edge.information);
+        const Eigen::Matrix3d Ri = gi.RotationMatrix();
+        const Eigen::Matrix3d rotation_residual =
+            gj.RotationMatrix() - Ri * edge.measurement.RotationMatrix();
+        const Eigen::Vector3d translation_residual =
+            gj.translation() - gi.translation() -
+            Ri * edge.measurement.translation();
+        return w.kappa * rotation_residual.squaredNorm() +
+               w.tau * translation_residual.squaredNorm();
+      });
 }
 
 Status CompareToGroundTruth(const PoseGraph& estimate, const PoseGraph& truth,
                             TrajectoryErrors* errors) {
-  if (errors == nullptr) return Status::Error("errors must not be null");
+  if (errors == nullptr) return InvalidArgumentError("errors must not be null");
   *errors = TrajectoryErrors();
-  const internal::VertexLookup truth_lookup(truth);
-
-  // (id, estimate index, truth index), sorted by id.
-  struct Match {
-    int64_t id;
-    int estimate;
-    int truth;
-  };
   std::vector<Match> matches;
-  matches.reserve(estimate.vertices.size());
-  for (int k = 0; k < static_cast<int>(estimate.vertices.size()); ++k) {
-    const int64_t id = estimate.vertices[k].id;
-    const int t = truth_lookup.IndexOf(id);
-    if (t < 0) continue;
-    if (!PoseIsFinite(estimate.vertices[k].pose) ||
-        !PoseIsFinite(truth.vertices[t].pose)) {
-      return Status::Error("vertex " + std::to_string(id) +
-                           " has a non-finite pose");
-    }
-    matches.push_back(Match{id, k, t});
-  }
-  std::sort(matches.begin(), matches.end(),
-            [](const Match& a, const Match& b) { return a.id < b.id; });
-  matches.erase(
-      std::unique(matches.begin(), matches.end(),
-                  [](const Match& a, const Match& b) { return a.id == b.id; }),
-      matches.end());
+  const Status matched = MatchById(estimate, truth, &matches);
+  if (!matched.ok()) return matched;
   const int m = static_cast<int>(matches.size());
   if (m < 3) {
-    return Status::Error("only " + std::to_string(m) +
-                         " vertices match the ground truth by id (need 3)");
+    return InvalidInputError("only " + std::to_string(m) +
+                             " vertices match the ground truth by id (need 3)");
   }
-
-  // Rigid alignment estimate → truth of the positions.
-  Eigen::Vector3d mean_estimate = Eigen::Vector3d::Zero();
-  Eigen::Vector3d mean_truth = Eigen::Vector3d::Zero();
-  for (const Match& match : matches) {
-    mean_estimate += estimate.vertices[match.estimate].pose.translation();
-    mean_truth += truth.vertices[match.truth].pose.translation();
-  }
-  mean_estimate /= m;
-  mean_truth /= m;
-  Eigen::Matrix3d cross_covariance = Eigen::Matrix3d::Zero();
-  for (const Match& match : matches) {
-    cross_covariance +=
-        (truth.vertices[match.truth].pose.translation() - mean_truth) *
-        (estimate.vertices[match.estimate].pose.translation() - mean_estimate)
-            .transpose();
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
-      cross_covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0)
-    sign(2, 2) = -1;
-  const Eigen::Matrix3d alignment_rotation =
-      svd.matrixU() * sign * svd.matrixV().transpose();
-  const SE3d alignment(alignment_rotation,
-                       mean_truth - alignment_rotation * mean_estimate);
-
+  const SE3d alignment = RigidAlignment(estimate, truth, matches);
   double position_sum = 0;
   double angle_sum = 0;
   double relative_sum = 0;
   for (int k = 0; k < m; ++k) {
-    const SE3d& truth_pose = truth.vertices[matches[k].truth].pose;
-    const SE3d& estimate_pose = estimate.vertices[matches[k].estimate].pose;
+    const SE3d& truth_pose = truth.vertices()[matches[k].truth].pose;
+    const SE3d& estimate_pose = estimate.vertices()[matches[k].estimate].pose;
     const SE3d aligned = alignment * estimate_pose;
     position_sum +=
         (aligned.translation() - truth_pose.translation()).squaredNorm();
@@ -178,16 +151,14 @@ Status CompareToGroundTruth(const PoseGraph& estimate, const PoseGraph& truth,
                                aligned.rotation()))
             .norm();
     angle_sum += angle * angle;
-    if (k + 1 < m) {
-      const SE3d& next_truth = truth.vertices[matches[k + 1].truth].pose;
-      const SE3d& next_estimate =
-          estimate.vertices[matches[k + 1].estimate].pose;
-      const SE3d truth_motion = truth_pose.Inverse() * next_truth;
-      const SE3d estimate_motion = estimate_pose.Inverse() * next_estimate;
-      relative_sum += (truth_motion.Inverse() * estimate_motion)
-                          .translation()
-                          .squaredNorm();
-    }
+    if (k + 1 == m) continue;
+    const SE3d truth_motion =
+        truth_pose.Inverse() * truth.vertices()[matches[k + 1].truth].pose;
+    const SE3d estimate_motion =
+        estimate_pose.Inverse() *
+        estimate.vertices()[matches[k + 1].estimate].pose;
+    relative_sum +=
+        (truth_motion.Inverse() * estimate_motion).translation().squaredNorm();
   }
   errors->matched = m;
   errors->ate_rmse_m = std::sqrt(position_sum / m);

@@ -1,16 +1,14 @@
 // Measures of a pose-graph estimate: the chordal (SE-Sync) edge weights, the
 // g2o χ² and the SE-Sync objective of a set of poses, and the trajectory
 // errors against a ground truth (ATE after rigid alignment, rotation RMSE,
-// RPE). Also the id→index lookup that the solver files share.
+// RPE).
 #ifndef LIEGRAPH_SOLVER_METRICS_H_
 #define LIEGRAPH_SOLVER_METRICS_H_
 
-#include <cstdint>
-#include <unordered_map>
 #include <vector>
 
-#include "liegraph/datasets/pose_graph.h"
-#include "liegraph/datasets/status.h"
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
@@ -31,7 +29,7 @@ ChordalWeights ChordalWeightsOf(const Matrix6d& information);
 
 // g2o's EdgeSE3 χ²: Σ eᵀ Ω e with e = [t(E); vec(q(E))],
 // E = Z_ij⁻¹ g_i⁻¹ g_j and q(E) taken with w ≥ 0 (no ½). `poses` is indexed
-// like graph.vertices; edges whose ends are not vertices are skipped.
+// like graph.vertices(); edges to vertices beyond poses.size() are skipped.
 double G2oChi2(const PoseGraph& graph, const std::vector<SE3d>& poses);
 
 // The SE-Sync objective Σ κ‖R_j − R_i R̃_ij‖²_F + τ‖t_j − t_i − R_i t̃_ij‖²
@@ -54,28 +52,10 @@ struct TrajectoryErrors {
 //   rotation RMSE = RMSE of the angle of R_gt⁻¹ R_aligned, in degrees,
 //   RPE  = RMSE of ‖t(Δ_gt⁻¹ Δ_est)‖ over consecutive matched vertices in
 //          increasing id order, Δ = g_k⁻¹ g_k+1 (alignment-free).
-// Error if fewer than 3 vertices match or a pose is not finite.
+// Invalid input if fewer than 3 vertices match or a pose is not finite.
 Status CompareToGroundTruth(const PoseGraph& estimate, const PoseGraph& truth,
                             TrajectoryErrors* errors);
 
-namespace internal {
-
-// Vertex id → index into graph.vertices: graph.index when it is built (its
-// size matches the vertices), otherwise a local map built here. The graph
-// must outlive the lookup.
-class VertexLookup {
- public:
-  explicit VertexLookup(const PoseGraph& graph);
-  // -1 when the id is unknown.
-  int IndexOf(int64_t id) const;
-
- private:
-  const PoseGraph& graph_;
-  bool use_graph_index_;
-  std::unordered_map<int64_t, int> local_index_;
-};
-
-}  // namespace internal
 }  // namespace liegraph
 
 #endif  // LIEGRAPH_SOLVER_METRICS_H_

@@ -4,50 +4,10 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "liegraph/solver/edge_costs.h"
+#include "liegraph/solver/internal/edge_costs.h"
 #include "liegraph/solver/metrics.h"
 
 namespace liegraph {
-
-std::string ToString(Objective objective) {
-  switch (objective) {
-    case Objective::kSe3Log:
-      return "se3log";
-    case Objective::kSo3R3Log:
-      return "so3r3log";
-    case Objective::kG2o:
-      return "g2o";
-    case Objective::kChordal:
-      return "chordal";
-  }
-  return "unknown";
-}
-
-bool ParseObjective(const std::string& name, Objective* out) {
-  for (Objective o : {Objective::kSe3Log, Objective::kSo3R3Log, Objective::kG2o,
-                      Objective::kChordal}) {
-    if (name == ToString(o)) {
-      *out = o;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::string ToString(Jacobians jacobians) {
-  return jacobians == Jacobians::kAnalytic ? "analytic" : "autodiff";
-}
-
-bool ParseJacobians(const std::string& name, Jacobians* out) {
-  if (name == "analytic") {
-    *out = Jacobians::kAnalytic;
-  } else if (name == "autodiff") {
-    *out = Jacobians::kAutodiff;
-  } else {
-    return false;
-  }
-  return true;
-}
 
 int ResidualSize(Objective objective) {
   return objective == Objective::kChordal ? 12 : 6;

@@ -1,17 +1,21 @@
 // The pose-graph objectives: what one edge i→j with measurement Z_ij and g2o
 // information Ω_ij contributes, each as a ceres::CostFunction on the two
 // 7-double pose blocks [tx ty tz qx qy qz qw], with analytic Jacobians or
-// automatic differentiation of the same templated residual (residuals.h).
+// automatic differentiation of the same templated residual
+// (internal/residuals.h). With E = Z⁻¹ g_i⁻¹ g_j (the error motion) and
+// Ω = LᵀL, L upper triangular:
 //
-// With E = Z⁻¹ g_i⁻¹ g_j (the error motion) and Ω = LᵀL, L upper triangular:
-//   se3log    r = L' Log_SE3(E)                        L'ᵀL' = S Ω S
-//   so3r3log  r = L' [t(E); Log_SO3(R(E))]             L'ᵀL' = S Ω S
-//   g2o       r = L  [t(E); vec(q(E))], w(q(E)) ≥ 0    g2o's EdgeSE3 error:
-//   ‖r‖² is its χ² chordal   r = [√τ (t_j − t_i − R_i t̃); √κ vec(R_j − R_i R̃)]
-//   SE-Sync's objective
+// clang-format off
+//   se3log    r = L′ Log_SE3(E)                          L′ᵀL′ = S Ω S
+//   so3r3log  r = L′ [t(E); Log_SO3(R(E))]               L′ᵀL′ = S Ω S
+//   g2o       r = L [t(E); vec(q(E))], w(q(E)) ≥ 0       LᵀL = Ω (g2o's EdgeSE3: ‖r‖² is its χ²)
+//   chordal   r = [√τ (t_j − t_i − R_i t̃); √κ vec(R_j − R_i R̃)]   (SE-Sync's objective)
+// clang-format on
+//
 // S = diag(1, 1, 1, ½, ½, ½) re-expresses g2o's information over [t; vec(q)]
 // (vec(q) ≈ ω/2) for [t; ω] or [v; ω], so that all objectives agree to first
-// order at small errors. τ = 3/tr(Ω_t⁻¹), κ = 3/(2 tr(Ω_R⁻¹)) from the blocks.
+// order at small errors. τ = 3/tr(Ω_t⁻¹), κ = 3/(2 tr(Ω_R⁻¹)) from the
+// diagonal blocks. Derivations: docs/math.md.
 //
 // The cost functions return true ambient Jacobians (w.r.t. the 7 stored
 // numbers, treating q and q/‖q‖ alike), so any pose manifold can be attached.
@@ -20,10 +24,11 @@
 
 #include <ceres/cost_function.h>
 
+#include <array>
 #include <memory>
-#include <string>
 
-#include "liegraph/datasets/pose_graph.h"
+#include "liegraph/core/enum_names.h"
+#include "liegraph/core/pose_graph.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
@@ -31,12 +36,23 @@ namespace liegraph {
 enum class Objective { kSe3Log, kSo3R3Log, kG2o, kChordal };
 enum class Jacobians { kAnalytic, kAutodiff };
 
-// "se3log", "so3r3log", "g2o", "chordal".
-std::string ToString(Objective objective);
-bool ParseObjective(const std::string& name, Objective* out);
-// "analytic", "autodiff".
-std::string ToString(Jacobians jacobians);
-bool ParseJacobians(const std::string& name, Jacobians* out);
+template <>
+struct EnumNames<Objective> {
+  static constexpr std::array<EnumName<Objective>, 4> kTable{{
+      {Objective::kSe3Log, "se3log"},
+      {Objective::kSo3R3Log, "so3r3log"},
+      {Objective::kG2o, "g2o"},
+      {Objective::kChordal, "chordal"},
+  }};
+};
+
+template <>
+struct EnumNames<Jacobians> {
+  static constexpr std::array<EnumName<Jacobians>, 2> kTable{{
+      {Jacobians::kAnalytic, "analytic"},
+      {Jacobians::kAutodiff, "autodiff"},
+  }};
+};
 
 // 6, or 12 for chordal.
 int ResidualSize(Objective objective);

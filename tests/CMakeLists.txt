@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(manifold)
+add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(solver)
 add_subdirectory(headers)

@@ -1,89 +1,180 @@
+// ParseCommandLine and the exit statuses (see command_line.h).
+//
+// gflags reports a bad command line on stderr, as "ERROR: …" lines, and then
+// calls gflags_exitfunc(1). ParseCommandLine sends stderr to a temporary
+// file while gflags parses; on an error the hook prints the first of
+// gflags' lines, in the tool's words (a validator's own reason where one
+// rejected the flag), and exits with kExitBadInput.
 #include "liegraph/tools/command_line.h"
 
 #include <gflags/gflags.h>
+#include <unistd.h>
 
-#include <charconv>
-#include <cmath>
-#include <cstdint>
-#include <string_view>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <map>
+#include <vector>
+
+DECLARE_bool(help);
+
+namespace GFLAGS_NAMESPACE {
+// gflags' exit hook (exported by libgflags, declared by its own tests).
+extern void (*gflags_exitfunc)(int);
+}  // namespace GFLAGS_NAMESPACE
 
 namespace liegraph {
 namespace {
 
-template <typename Number>
-bool ParsesFully(std::string_view text, Number* value) {
-  if constexpr (std::is_floating_point_v<Number>) {
-    if (!text.empty() && text[0] == '+') text.remove_prefix(1);
-  }
-  const char* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, *value);
-  return result.ec == std::errc() && result.ptr == end;
+std::string& Tool() {
+  static std::string tool;
+  return tool;
 }
 
-bool ValueIsValid(const std::string& type, const std::string& value) {
-  if (type == "int32") {
-    int32_t parsed;
-    return ParsesFully(value, &parsed);
+std::map<std::string, std::string>& FlagReasons() {
+  static std::map<std::string, std::string> reasons;
+  return reasons;
+}
+
+// stderr redirected into a temporary file, and back.
+class StderrCapture {
+ public:
+  void Begin() {
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    if (file_ == nullptr) return;
+    saved_ = ::dup(2);
+    if (saved_ < 0 || ::dup2(::fileno(file_), 2) < 0) End();
   }
-  if (type == "int64") {
-    int64_t parsed;
-    return ParsesFully(value, &parsed);
+  // Restores stderr and returns what was written to it meanwhile.
+  std::string End() {
+    if (file_ == nullptr) return "";
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+      saved_ = -1;
+    }
+    std::string text;
+    std::rewind(file_);
+    char buffer[4096];
+    size_t got;
+    while ((got = std::fread(buffer, 1, sizeof(buffer), file_)) > 0)
+      text.append(buffer, got);
+    std::fclose(file_);
+    file_ = nullptr;
+    return text;
   }
-  if (type == "uint64") {
-    uint64_t parsed;
-    return ParsesFully(value, &parsed);
+
+ private:
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+StderrCapture& Capture() {
+  static StderrCapture capture;
+  return capture;
+}
+
+[[noreturn]] void BadCommandLine(const std::string& reason) {
+  std::fprintf(stderr, "%s: %s\n", Tool().c_str(), reason.c_str());
+  std::exit(kExitBadInput);
+}
+
+// The first error in gflags' report, without its "ERROR: " and with a
+// validator's reason in place of "failed validation of new value …".
+std::string FirstError(const std::string& report) {
+  const std::string prefix = "ERROR: ";
+  size_t begin = report.find(prefix);
+  begin = begin == std::string::npos ? 0 : begin + prefix.size();
+  std::string line = report.substr(begin, report.find('\n', begin) - begin);
+  if (line.rfind("failed validation of new value", 0) == 0) {
+    const size_t close = line.rfind('\'');
+    const size_t open = line.rfind('\'', close - 1);
+    const auto reason =
+        FlagReasons().find(line.substr(open + 1, close - open - 1));
+    if (reason != FlagReasons().end()) line = reason->second;
   }
-  if (type == "double") {
-    double parsed;
-    return ParsesFully(value, &parsed) && std::isfinite(parsed);
-  }
-  if (type == "bool") {
-    return value == "true" || value == "false" || value == "1" || value == "0";
-  }
-  return true;  // string
+  return line.empty() ? "bad command line" : line;
+}
+
+void ExitOnFlagError(int) { BadCommandLine(FirstError(Capture().End())); }
+
+void PrintHelp(const char* flags_file) {
+  std::printf("%s: %s\n\nFlags:\n", Tool().c_str(), gflags::ProgramUsage());
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& flag : flags)
+    if (flag.filename == flags_file)
+      std::printf("%s", gflags::DescribeOneFlag(flag).c_str());
+  std::printf(
+      "\ngflags' and glog's own flags (--flagfile, --v, …): --helpfull\n");
 }
 
 }  // namespace
 
-std::string CheckCommandLine(int argc, char** argv) {
-  for (int k = 1; k < argc; ++k) {
-    std::string_view argument = argv[k];
-    if (argument.size() < 2 || argument[0] != '-')
-      return "unexpected argument '" + std::string(argument) + "'";
-    argument.remove_prefix(argument[1] == '-' ? 2 : 1);
-    const size_t equals = argument.find('=');
-    const std::string name(argument.substr(0, equals));
-    gflags::CommandLineFlagInfo info;
-    if (!gflags::GetCommandLineFlagInfo(name.c_str(), &info)) {
-      const bool negated_bool =
-          name.rfind("no", 0) == 0 && equals == std::string_view::npos &&
-          gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
-          info.type == "bool";
-      if (negated_bool) continue;
-      return "unknown flag --" + name;
-    }
-    std::string value;
-    if (equals != std::string_view::npos) {
-      value = std::string(argument.substr(equals + 1));
-    } else if (info.type == "bool") {
-      continue;
-    } else if (k + 1 < argc) {
-      value = argv[++k];
-    } else {
-      return "flag --" + name + " needs a value";
-    }
-    if (!ValueIsValid(info.type, value))
-      return "flag --" + name + ": '" + value + "' is not a valid " + info.type;
-  }
-  return "";
+namespace internal {
+
+bool RejectFlag(const char* flag, const std::string& reason) {
+  FlagReasons()[flag] = reason;
+  return false;
 }
 
-std::string UnknownValue(const std::string& flag, const std::string& value,
-                         const std::vector<std::string>& expected) {
-  std::string list;
-  for (const std::string& e : expected) list += (list.empty() ? "" : ", ") + e;
-  return "unknown value '" + value + "' for --" + flag + " (expected " + list +
-         ")";
+const char* KeepString(std::string text) {
+  static std::deque<std::string> kept;
+  kept.push_back(std::move(text));
+  return kept.back().c_str();
+}
+
+}  // namespace internal
+
+int ExitStatusOf(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk:
+      return kExitSuccess;
+    case StatusCode::kInvalidArgument:
+    case StatusCode::kInvalidInput:
+      return kExitBadInput;
+    case StatusCode::kIoError:
+      return kExitWriteFailed;
+    case StatusCode::kNumericalFailure:
+      return kExitSolverFailed;
+    case StatusCode::kCancelled:
+      return kExitInterrupted;
+  }
+  return kExitBadInput;
+}
+
+int ReportFailure(const Status& status) {
+  std::string line = Tool() + ": " + status.message();
+  const std::string& option = status.suggested_option();
+  if (!option.empty()) {
+    const size_t equals = option.find('=');
+    const std::string value =
+        equals == std::string::npos ? "" : option.substr(equals + 1);
+    line += "; pass --" + (value == "true" ? option.substr(0, equals) : option);
+  }
+  std::fprintf(stderr, "%s\n", line.c_str());
+  return ExitStatusOf(status);
+}
+
+void ParseCommandLine(const char* usage, const char* flags_file, int* argc,
+                      char*** argv) {
+  const std::string argv0 = (*argv)[0];
+  Tool() = argv0.substr(argv0.find_last_of('/') + 1);
+  gflags::SetUsageMessage(usage);
+  GFLAGS_NAMESPACE::gflags_exitfunc = &ExitOnFlagError;
+  Capture().Begin();
+  gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
+  const std::string said = Capture().End();
+  std::fputs(said.c_str(), stderr);  // gflags' warnings, if any
+  if (FLAGS_help) {
+    PrintHelp(flags_file);
+    std::exit(kExitSuccess);
+  }
+  gflags::HandleCommandLineHelpFlags();  // --helpfull, --version, …
+  if (*argc > 1)
+    BadCommandLine("unexpected argument '" + std::string((*argv)[1]) + "'");
 }
 
 }  // namespace liegraph

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 
@@ -14,46 +15,50 @@ int main() {
   std::normal_distribution<double> noise(0.0, 0.02);
 
   // The truth: 4 poses per lap, each a 1 m step then a 90° turn about z.
-  liegraph::Vector6<double> step;
+  liegraph::Vector6d step;
   step << 1.0, 0.0, 0.0, 0.0, 0.0, M_PI / 2;
   const int laps = 3, per_lap = 4, n = laps * per_lap;
-  liegraph::PoseGraph graph, truth;
-  SE3d pose;
-  for (int k = 0; k < n; ++k, pose = pose * liegraph::se3::Exp(step))
-    truth.vertices.push_back({k, pose});
+  std::vector<SE3d> true_poses = {SE3d()};
+  while (static_cast<int>(true_poses.size()) < n)
+    true_poses.push_back(true_poses.back() * liegraph::se3::Exp(step));
 
-  // Noisy measurements Z_ij = g_i⁻¹ g_j Exp(noise), information over [t;
-  // vec(q)].
+  // The graph to solve: every vertex at the identity (the solver
+  // initialises itself), noisy measurements Z_ij = g_i⁻¹ g_j Exp(noise),
+  // information over [t; vec(q)]. The truth: the same vertices where they
+  // really are.
+  liegraph::PoseGraphBuilder builder("square"), truth_builder("truth");
+  for (int k = 0; k < n; ++k) {
+    builder.AddVertex(k, SE3d());
+    truth_builder.AddVertex(k, true_poses[k]);
+  }
+  liegraph::Matrix6d information = liegraph::Matrix6d::Zero();
+  information.diagonal() << 2500, 2500, 2500, 10000, 10000, 10000;
   auto add_edge = [&](int i, int j) {
-    liegraph::Vector6<double> xi;
+    liegraph::Vector6d xi;
     for (int k = 0; k < 6; ++k) xi(k) = noise(rng);
-    liegraph::Edge edge;
-    edge.from = i;
-    edge.to = j;
-    edge.measurement = truth.vertices[i].pose.Inverse() *
-                       truth.vertices[j].pose * liegraph::se3::Exp(xi);
-    edge.information.diagonal() << 2500, 2500, 2500, 10000, 10000, 10000;
-    graph.edges.push_back(edge);
+    builder.AddEdge(
+        i, j, true_poses[i].Inverse() * true_poses[j] * liegraph::se3::Exp(xi),
+        information);
   };
   for (int k = 1; k < n; ++k) add_edge(k - 1, k);  // odometry
   for (int k = per_lap; k < n; ++k)
     add_edge(k - per_lap, k);  // the same corner, one lap later
-  for (int k = 0; k < n; ++k)
-    graph.vertices.push_back({k, SE3d()});  // the solver initialises itself
-  graph.RebuildIndex();
-  truth.RebuildIndex();
+  liegraph::PoseGraph graph, truth;
+  liegraph::Status status = builder.Build(&graph);
+  if (status.ok()) status = truth_builder.Build(&truth);
 
-  liegraph::SolveOptions
-      options;  // se3log objective, se3 manifold, chordal initialisation
+  // se3log objective, se3 manifold, chordal initialisation.
+  const liegraph::SolveOptions options;
   liegraph::SolveReport report;
-  const liegraph::Status status = liegraph::Solve(graph, options, &report);
+  if (status.ok()) status = liegraph::Solve(graph, options, &report);
+  liegraph::TrajectoryErrors errors;
+  if (status.ok())
+    status = liegraph::CompareToGroundTruth(graph.WithPoses(report.poses),
+                                            truth, &errors);
   if (!status.ok()) {
     std::fprintf(stderr, "%s\n", status.message().c_str());
     return 2;
   }
-  liegraph::TrajectoryErrors errors;
-  liegraph::CompareToGroundTruth(liegraph::WithPoses(graph, report.poses),
-                                 truth, &errors);
   std::printf(
       "%s after %d iterations: cost %.6g -> %.6g, ATE %.4f m, rotation %.3f "
       "deg\n",

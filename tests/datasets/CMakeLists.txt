@@ -3,7 +3,7 @@
 liegraph_test(datasets_g2o_test
     SOURCES g2o_read_test.cc g2o_write_test.cc fuzz_regression_test.cc
     DEPS liegraph::datasets)
-liegraph_test(datasets_pose_graph_test SOURCES pose_graph_test.cc
+liegraph_test(datasets_building_blocks_test SOURCES building_blocks_test.cc
     DEPS liegraph::datasets)
 liegraph_test(datasets_generate_test SOURCES generate_test.cc
     DEPS liegraph::datasets)

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/graph_equality.h"
+#include "liegraph/datasets/internal/graph_equality.h"
 
 namespace liegraph {
 namespace {
@@ -25,7 +25,7 @@ std::string ContractViolation(const std::string& text) {
     if (status.message().rfind("fuzz.g2o", 0) != 0) return "unnamed error";
     if (status.message().find('\n') != std::string::npos)
       return "multi-line error";
-    return graph.vertices.empty() ? "" : "graph changed on error";
+    return graph.vertices().empty() ? "" : "graph changed on error";
   }
   std::istringstream written(FormatG2o(graph));
   PoseGraph again;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "liegraph/datasets/g2o.h"
+#include "liegraph/tests/support/graph_test_support.h"
 #include "test_util.h"
 
 namespace liegraph {
@@ -35,11 +36,11 @@ TEST(G2oReadTest, ReadsVerticesEdgesAndInformation) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(Parse(text, &graph, &report).ok());
-  ASSERT_EQ(graph.vertices.size(), 2u);
-  ASSERT_EQ(graph.edges.size(), 1u);
-  EXPECT_EQ(graph.vertices[1].id, 1);
-  EXPECT_EQ(graph.vertices[1].pose.translation(), Eigen::Vector3d(1, 2, 3));
-  const Edge& edge = graph.edges[0];
+  ASSERT_EQ(graph.vertices().size(), 2u);
+  ASSERT_EQ(graph.edges().size(), 1u);
+  EXPECT_EQ(graph.vertices()[1].id, 1);
+  EXPECT_EQ(graph.vertices()[1].pose.translation(), Eigen::Vector3d(1, 2, 3));
+  const Edge& edge = graph.edges()[0];
   EXPECT_EQ(edge.from, 0);
   EXPECT_EQ(edge.to, 1);
   EXPECT_EQ(edge.line, 3);
@@ -49,7 +50,7 @@ TEST(G2oReadTest, ReadsVerticesEdgesAndInformation) {
       EXPECT_EQ(edge.information(row, col),
                 10 * (std::min(row, col) + 1) + std::max(row, col) + 1)
           << row << "," << col;
-  EXPECT_EQ(graph.source, "in.g2o");
+  EXPECT_EQ(graph.source(), "in.g2o");
   EXPECT_EQ(graph.IndexOf(1), 1);
   EXPECT_EQ(report.components, 1);
 }
@@ -62,8 +63,8 @@ TEST(G2oReadTest, AcceptsRunsOfSpacesAndTabs) {
       std::string(kIdentityInformation) + "\t\n";
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_EQ(graph.vertices.size(), 2u);
-  EXPECT_EQ(graph.edges.size(), 1u);
+  EXPECT_EQ(graph.vertices().size(), 2u);
+  EXPECT_EQ(graph.edges().size(), 1u);
 }
 
 TEST(G2oReadTest, AcceptsCrlfLineEnds) {
@@ -75,8 +76,8 @@ TEST(G2oReadTest, AcceptsCrlfLineEnds) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(Parse(text, &graph, &report).ok());
-  EXPECT_EQ(graph.vertices[1].pose.rotation().w(), 1.0);
-  EXPECT_EQ(graph.edges[0].information(5, 5), 1.0);
+  EXPECT_EQ(graph.vertices()[1].pose.rotation().w(), 1.0);
+  EXPECT_EQ(graph.edges()[0].information(5, 5), 1.0);
   EXPECT_THAT(report.warnings, IsEmpty());
 }
 
@@ -85,8 +86,8 @@ TEST(G2oReadTest, AcceptsMissingFinalNewline) {
   text.pop_back();
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_EQ(graph.edges.size(), 1u);
-  EXPECT_EQ(graph.edges[0].information(5, 5), 1.0);
+  EXPECT_EQ(graph.edges().size(), 1u);
+  EXPECT_EQ(graph.edges()[0].information(5, 5), 1.0);
 }
 
 TEST(G2oReadTest, AcceptsBlankLinesAndComments) {
@@ -98,9 +99,9 @@ TEST(G2oReadTest, AcceptsBlankLinesAndComments) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(Parse(text, &graph, &report).ok());
-  EXPECT_EQ(graph.vertices.size(), 2u);
-  ASSERT_EQ(graph.edges.size(), 1u);
-  EXPECT_EQ(graph.edges[0].line, 8);
+  EXPECT_EQ(graph.vertices().size(), 2u);
+  ASSERT_EQ(graph.edges().size(), 1u);
+  EXPECT_EQ(graph.edges()[0].line, 8);
   EXPECT_THAT(report.warnings, IsEmpty());
 }
 
@@ -109,12 +110,12 @@ TEST(G2oReadTest, AcceptsIdsThatAreNotContiguousOrStartAnywhere) {
                            EdgeLine(1000, -7) + EdgeLine(42, 1000) + "FIX -7\n";
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  ASSERT_EQ(graph.vertices.size(), 3u);
-  EXPECT_EQ(graph.vertices[0].id, 1000);  // file order is kept
+  ASSERT_EQ(graph.vertices().size(), 3u);
+  EXPECT_EQ(graph.vertices()[0].id, 1000);  // file order is kept
   EXPECT_EQ(graph.IndexOf(-7), 1);
   EXPECT_EQ(graph.IndexOf(42), 2);
   EXPECT_EQ(graph.IndexOf(0), -1);
-  EXPECT_EQ(graph.fixed, std::set<int64_t>({-7}));
+  EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({-7}));
 }
 
 TEST(G2oReadTest, AcceptsEdgesAndFixBeforeTheirVertices) {
@@ -122,8 +123,8 @@ TEST(G2oReadTest, AcceptsEdgesAndFixBeforeTheirVertices) {
       EdgeLine(0, 1) + "FIX 1\n" + VertexLine(0) + VertexLine(1);
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_EQ(graph.edges.size(), 1u);
-  EXPECT_EQ(graph.fixed, std::set<int64_t>({1}));
+  EXPECT_EQ(graph.edges().size(), 1u);
+  EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({1}));
 }
 
 TEST(G2oReadTest, ReadsFixWithSeveralIdsAndSeveralLines) {
@@ -132,7 +133,7 @@ TEST(G2oReadTest, ReadsFixWithSeveralIdsAndSeveralLines) {
                            "FIX 0 2\nFIX 1\nFIX 0\n";
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_EQ(graph.fixed, std::set<int64_t>({0, 1, 2}));
+  EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({0, 1, 2}));
 }
 
 TEST(G2oReadTest, SkipsUnknownTagsWithOneWarningPerTag) {
@@ -143,7 +144,7 @@ TEST(G2oReadTest, SkipsUnknownTagsWithOneWarningPerTag) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(Parse(text, &graph, &report).ok());
-  EXPECT_EQ(graph.vertices.size(), 2u);
+  EXPECT_EQ(graph.vertices().size(), 2u);
   EXPECT_THAT(report.warnings,
               ElementsAre("in.g2o: 3 lines with unknown tag 'VERTEX_XYZ' "
                           "skipped (first at line 2)",
@@ -163,9 +164,9 @@ TEST(G2oReadTest, NormalisesSlightlyNonUnitQuaternionsWithAWarning) {
   EXPECT_THAT(report.warnings[0],
               StartsWith("in.g2o:2: quaternion norm 1.001"));
   EXPECT_THAT(report.warnings[0], HasSubstr("normalised"));
-  for (const Vertex& vertex : graph.vertices)
+  for (const Vertex& vertex : graph.vertices())
     EXPECT_NEAR(vertex.pose.rotation().norm(), 1.0, 1e-15);
-  EXPECT_EQ(graph.vertices[0].pose.rotation().w(), 1.0);
+  EXPECT_EQ(graph.vertices()[0].pose.rotation().w(), 1.0);
 }
 
 TEST(G2oReadTest, CapsRepeatedQuaternionWarnings) {
@@ -187,8 +188,8 @@ TEST(G2oReadTest, StoresQuaternionsWithNonNegativeW) {
       VertexLine(0, "0 0 0 0.6 0 0 -0.8") + VertexLine(1) + EdgeLine(0, 1);
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_NEAR(graph.vertices[0].pose.rotation().w(), 0.8, 1e-15);
-  EXPECT_NEAR(graph.vertices[0].pose.rotation().x(), -0.6, 1e-15);
+  EXPECT_NEAR(graph.vertices()[0].pose.rotation().w(), 0.8, 1e-15);
+  EXPECT_NEAR(graph.vertices()[0].pose.rotation().x(), -0.6, 1e-15);
 }
 
 TEST(G2oReadTest, AcceptsPlusSignsAndExponents) {
@@ -197,7 +198,7 @@ TEST(G2oReadTest, AcceptsPlusSignsAndExponents) {
                            "1 0 0 0 0 0 1 " + kIdentityInformation + "\n";
   PoseGraph graph;
   ASSERT_TRUE(Parse(text, &graph).ok());
-  EXPECT_EQ(graph.vertices[0].pose.translation(),
+  EXPECT_EQ(graph.vertices()[0].pose.translation(),
             Eigen::Vector3d(1.5, -2e-3, 0.25));
 }
 
@@ -211,11 +212,11 @@ TEST(G2oReadTest, FlagsInformationThatIsNotPositiveDefiniteButHasGoodBlocks) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(Parse(text, &graph, &report).ok());
-  EXPECT_FALSE(graph.edges[0].information_not_positive_definite);
-  EXPECT_TRUE(graph.edges[1].information_not_positive_definite);
-  EXPECT_TRUE(graph.edges[2].information_not_positive_definite);
-  EXPECT_EQ(graph.edges[1].line, 5);
-  EXPECT_EQ(graph.edges[1].information(3, 0), 2.0);
+  EXPECT_FALSE(!graph.edges()[0].information_positive_definite);
+  EXPECT_TRUE(!graph.edges()[1].information_positive_definite);
+  EXPECT_TRUE(!graph.edges()[2].information_positive_definite);
+  EXPECT_EQ(graph.edges()[1].line, 5);
+  EXPECT_EQ(graph.edges()[1].information(3, 0), 2.0);
   EXPECT_EQ(report.information_not_positive_definite, 2);
   EXPECT_THAT(report.warnings,
               ElementsAre("in.g2o: 2 edges have a 6x6 information matrix "
@@ -242,8 +243,8 @@ TEST(G2oReadTest, ReadG2oReadsAFileAndNamesIt) {
   PoseGraph graph;
   G2oReadReport report;
   ASSERT_TRUE(ReadG2o(path, &graph, &report).ok());
-  EXPECT_EQ(graph.source, path);
-  EXPECT_EQ(graph.edges.size(), 1u);
+  EXPECT_EQ(graph.source(), path);
+  EXPECT_EQ(graph.edges().size(), 1u);
 }
 
 // ---------------------------------------------------------------- rejected
@@ -252,17 +253,15 @@ TEST(G2oReadTest, ReadG2oReadsAFileAndNamesIt) {
 // `location` and `reason`, is one line, and that graph is left untouched.
 void ExpectRejected(const std::string& text, const std::string& location,
                     const std::string& reason) {
-  PoseGraph graph;
-  graph.vertices.push_back({77, SE3d()});
-  graph.source = "sentinel";
+  PoseGraph graph = testing::BuildGraph({{77, SE3d()}}, {}, {}, "sentinel");
   const Status status = Parse(text, &graph);
   ASSERT_FALSE(status.ok()) << text;
   EXPECT_THAT(status.message(), StartsWith(location)) << text;
   EXPECT_THAT(status.message(), HasSubstr(reason)) << text;
   EXPECT_THAT(status.message(), Not(HasSubstr("\n")));
-  ASSERT_EQ(graph.vertices.size(), 1u);
-  EXPECT_EQ(graph.vertices[0].id, 77);
-  EXPECT_EQ(graph.source, "sentinel");
+  ASSERT_EQ(graph.vertices().size(), 1u);
+  EXPECT_EQ(graph.vertices()[0].id, 77);
+  EXPECT_EQ(graph.source(), "sentinel");
 }
 
 TEST(G2oRejectTest, WrongFieldCounts) {
@@ -428,7 +427,7 @@ TEST(G2oRejectTest, UnreadableFiles) {
   status = ReadG2o(dir.path(), &graph);
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.message(), dir.path() + ": cannot open: Is a directory");
-  EXPECT_TRUE(graph.vertices.empty());
+  EXPECT_TRUE(graph.vertices().empty());
 }
 
 TEST(G2oRejectTest, ReadG2oNamesTheFileInLineErrors) {

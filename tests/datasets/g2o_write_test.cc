@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/graph_equality.h"
-#include "liegraph/datasets/text_fields.h"
+#include "liegraph/datasets/internal/graph_equality.h"
+#include "liegraph/datasets/internal/text_fields.h"
 #include "test_util.h"
 
 namespace liegraph {
@@ -103,8 +103,9 @@ TEST(G2oWriteTest, ReadWriteReadIsExact) {
   PoseGraph second;
   ASSERT_TRUE(ReadG2o(path, &second).ok());
   EXPECT_EQ(FirstDifference(first, second), "");
-  EXPECT_TRUE(second.edges[0].information_not_positive_definite);
-  EXPECT_EQ(second.fixed, std::set<int64_t>({7, 10}));
+  EXPECT_FALSE(second.edges()[0].information_positive_definite);
+  EXPECT_THAT(second.fixed(),
+              ::testing::ElementsAre(second.IndexOf(10), second.IndexOf(7)));
   // Writing again gives the same bytes.
   EXPECT_EQ(FormatG2o(second), FileContents(path));
 }
@@ -183,23 +184,23 @@ TEST(G2oWriteTest, RenameOntoAFolderFailsAndKeepsIt) {
   EXPECT_THAT(dir.Entries(), ElementsAre("taken"));
 }
 
-TEST(G2oWriteTest, RefusesGraphsTheReaderWouldReject) {
+// A graph is valid by construction; only poses moved by WithPoses can make
+// one the reader would reject.
+TEST(G2oWriteTest, RefusesPosesTheReaderWouldReject) {
   TempDir dir;
   const std::string path = dir.File("out.g2o");
   testing_util::WriteText(path, "old contents\n");
   PoseGraph graph;
   ASSERT_TRUE(Parse(MinimalGraph(), &graph).ok());
-  PoseGraph bad_fix = graph;
-  bad_fix.fixed.insert(5);
-  Status status = WriteG2o(bad_fix, path);
-  ASSERT_FALSE(status.ok());
-  EXPECT_EQ(status.message(),
-            path + ": cannot write: fixed id 5 is not a vertex");
-  PoseGraph not_finite = graph;
-  not_finite.edges[0].information(2, 2) = std::nan("");
-  status = WriteG2o(not_finite, path);
-  ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("edge 0 -> 1 has non-finite values"));
+  const SE3d not_finite(Eigen::Quaterniond::Identity(),
+                        Eigen::Vector3d(0, std::nan(""), 0));
+  const PoseGraph moved = graph.WithPoses({SE3d(), not_finite});
+  for (const Status& status : {WriteG2o(moved, path), WriteTum(moved, path)}) {
+    ASSERT_FALSE(status.ok());
+    EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+    EXPECT_EQ(status.message(),
+              path + ": cannot write: vertex 1 has a non-finite pose");
+  }
   EXPECT_EQ(FileContents(path), "old contents\n");
 }
 
@@ -212,8 +213,8 @@ TEST(TumWriteTest, WritesStampAndPoseSortedById) {
   TempDir dir;
   const std::string path = dir.File("trajectory.txt");
   ASSERT_TRUE(WriteTum(graph, path).ok());
-  const std::string z = Printf17g(graph.vertices[1].pose.rotation().z());
-  const std::string w = Printf17g(graph.vertices[1].pose.rotation().w());
+  const std::string z = Printf17g(graph.vertices()[1].pose.rotation().z());
+  const std::string w = Printf17g(graph.vertices()[1].pose.rotation().w());
   EXPECT_EQ(FileContents(path),
             "2 0.25 0.5 0.75 0 0 " + z + " " + w + "\n5 1 2 3 0 0 0 1\n");
   EXPECT_THAT(dir.Entries(), ElementsAre("trajectory.txt"));
@@ -224,8 +225,8 @@ TEST(TumWriteTest, WritesStampAndPoseSortedById) {
   in >> stamp;
   for (double& value : values) in >> value;
   EXPECT_EQ(stamp, 2);
-  EXPECT_EQ(values[5], graph.vertices[1].pose.rotation().z());
-  EXPECT_EQ(values[6], graph.vertices[1].pose.rotation().w());
+  EXPECT_EQ(values[5], graph.vertices()[1].pose.rotation().z());
+  EXPECT_EQ(values[6], graph.vertices()[1].pose.rotation().w());
 }
 
 }  // namespace

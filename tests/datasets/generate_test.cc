@@ -9,15 +9,18 @@
 #include <cmath>
 #include <sstream>
 
+#include "liegraph/core/graph_algorithms.h"
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/graph_equality.h"
+#include "liegraph/datasets/internal/graph_equality.h"
+#include "liegraph/tests/support/graph_test_support.h"
 #include "test_util.h"
 
 namespace liegraph {
 
 // Test names and messages show the shape and size, not the bytes.
 void PrintTo(const GenerateOptions& o, std::ostream* os) {
-  *os << o.shape << " poses=" << o.poses << " seed=" << o.seed;
+  *os << NameOf(o.shape) << " poses=" << o.poses << " seed=" << o.seed;
 }
 
 namespace {
@@ -35,7 +38,7 @@ GeneratedGraph MustGenerate(const GenerateOptions& options) {
 GenerateOptions Shape(const std::string& shape, int poses, int rings = 0,
                       int per_ring = 0) {
   GenerateOptions options;
-  options.shape = shape;
+  EXPECT_TRUE(ParseName(shape, &options.shape)) << shape;
   options.poses = poses;
   options.rings = rings;
   options.per_ring = per_ring;
@@ -60,28 +63,28 @@ TEST_P(GenerateShapeTest, HasTheDocumentedStructure) {
   const GeneratedGraph g = MustGenerate(GetParam());
   const PoseGraph& graph = g.graph;
   const PoseGraph& truth = g.ground_truth;
-  const int n = static_cast<int>(graph.vertices.size());
+  const int n = static_cast<int>(graph.vertices().size());
   ASSERT_GE(n, 2);
-  ASSERT_EQ(truth.vertices.size(), graph.vertices.size());
-  ASSERT_EQ(truth.edges.size(), graph.edges.size());
-  ASSERT_EQ(g.edge_is_outlier.size(), graph.edges.size());
-  ASSERT_EQ(g.edge_is_odometry.size(), graph.edges.size());
+  ASSERT_EQ(truth.vertices().size(), graph.vertices().size());
+  ASSERT_EQ(truth.edges().size(), graph.edges().size());
+  ASSERT_EQ(g.edge_is_outlier.size(), graph.edges().size());
+  ASSERT_EQ(g.edge_is_odometry.size(), graph.edges().size());
   for (int k = 0; k < n; ++k) {
-    EXPECT_EQ(graph.vertices[k].id, k);
-    EXPECT_EQ(truth.vertices[k].id, k);
+    EXPECT_EQ(graph.vertices()[k].id, k);
+    EXPECT_EQ(truth.vertices()[k].id, k);
   }
-  EXPECT_EQ(truth.vertices[0].pose.Matrix(), Eigen::Matrix4d::Identity());
-  EXPECT_EQ(graph.vertices[0].pose.Matrix(), Eigen::Matrix4d::Identity());
-  EXPECT_EQ(graph.fixed, std::set<int64_t>({0}));
-  EXPECT_EQ(truth.fixed, std::set<int64_t>({0}));
-  EXPECT_EQ(ConnectedComponents(graph, nullptr), 1);
+  EXPECT_EQ(truth.vertices()[0].pose.Matrix(), Eigen::Matrix4d::Identity());
+  EXPECT_EQ(graph.vertices()[0].pose.Matrix(), Eigen::Matrix4d::Identity());
+  EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({0}));
+  EXPECT_EQ(testing::FixedIds(truth), std::set<int64_t>({0}));
+  EXPECT_EQ(ConnectedComponents(graph.topology()), 1);
 
   int odometry = 0;
   int64_t previous_to = 0;
-  for (size_t e = 0; e < graph.edges.size(); ++e) {
-    const Edge& edge = graph.edges[e];
-    EXPECT_EQ(edge.from, truth.edges[e].from);
-    EXPECT_EQ(edge.to, truth.edges[e].to);
+  for (size_t e = 0; e < graph.edges().size(); ++e) {
+    const Edge& edge = graph.edges()[e];
+    EXPECT_EQ(edge.from, truth.edges()[e].from);
+    EXPECT_EQ(edge.to, truth.edges()[e].to);
     EXPECT_GE(edge.to, previous_to) << "edges are ordered by their later end";
     previous_to = edge.to;
     if (g.edge_is_odometry[e]) {
@@ -91,10 +94,10 @@ TEST_P(GenerateShapeTest, HasTheDocumentedStructure) {
       EXPECT_LT(edge.from, edge.to - 1);
     }
     // Ground truth measurements are exact relative poses.
-    const SE3d relative =
-        truth.vertices[edge.from].pose.Inverse() * truth.vertices[edge.to].pose;
-    EXPECT_LT(PoseDistance(relative, truth.edges[e].measurement), 1e-9);
-    EXPECT_EQ(edge.information, truth.edges[e].information);
+    const SE3d relative = truth.vertices()[edge.from].pose.Inverse() *
+                          truth.vertices()[edge.to].pose;
+    EXPECT_LT(PoseDistance(relative, truth.edges()[e].measurement), 1e-9);
+    EXPECT_EQ(edge.information, truth.edges()[e].information);
   }
   EXPECT_EQ(odometry, n - 1);
   EXPECT_GT(CountLoopClosures(g), 0);
@@ -102,28 +105,28 @@ TEST_P(GenerateShapeTest, HasTheDocumentedStructure) {
   // Vertices of the noisy graph: the noisy odometry composed from vertex 0.
   SE3d composed;
   int k = 0;
-  for (size_t e = 0; e < graph.edges.size(); ++e) {
+  for (size_t e = 0; e < graph.edges().size(); ++e) {
     if (!g.edge_is_odometry[e]) continue;
-    composed = composed * graph.edges[e].measurement;
+    composed = composed * graph.edges()[e].measurement;
     ++k;
-    ASSERT_LT(PoseDistance(composed, graph.vertices[k].pose), 1e-9) << k;
-    composed = graph.vertices[k].pose;
+    ASSERT_LT(PoseDistance(composed, graph.vertices()[k].pose), 1e-9) << k;
+    composed = graph.vertices()[k].pose;
   }
 }
 
 TEST_P(GenerateShapeTest, HeadsAlongTheDirectionOfTravel) {
   const PoseGraph& truth = MustGenerate(GetParam()).ground_truth;
-  const int n = static_cast<int>(truth.vertices.size());
+  const int n = static_cast<int>(truth.vertices().size());
   for (int k = 1; k < n; ++k) {
-    const SE3d& pose = truth.vertices[k].pose;
+    const SE3d& pose = truth.vertices()[k].pose;
     const Eigen::Vector3d forward = pose.RotationMatrix().col(0);
     const Eigen::Vector3d from_previous =
-        (pose.translation() - truth.vertices[k - 1].pose.translation())
+        (pose.translation() - truth.vertices()[k - 1].pose.translation())
             .normalized();
     double alignment = forward.dot(from_previous);
     if (k + 1 < n) {
       const Eigen::Vector3d to_next =
-          (truth.vertices[k + 1].pose.translation() - pose.translation())
+          (truth.vertices()[k + 1].pose.translation() - pose.translation())
               .normalized();
       alignment = std::max(alignment, forward.dot(to_next));
     }
@@ -148,7 +151,7 @@ TEST_P(GenerateShapeTest, InformationIsTheInverseCovarianceInG2oCoordinates) {
   const GeneratedGraph g = MustGenerate(options);
   Matrix6d expected = Matrix6d::Zero();
   expected.diagonal() << 25, 25, 25, 1600, 1600, 1600;  // 1/σ_t², 4/σ_r²
-  for (const Edge& edge : g.graph.edges)
+  for (const Edge& edge : g.graph.edges())
     ASSERT_TRUE(edge.information.isApprox(expected, 1e-14));
 }
 
@@ -159,60 +162,61 @@ INSTANTIATE_TEST_SUITE_P(
                       Shape("grid", 300), Shape("grid", 64),
                       Shape("corridor", 0, 4, 25), Shape("random", 600)),
     [](const ::testing::TestParamInfo<GenerateOptions>& info) {
-      return info.param.shape + std::to_string(info.index);
+      return std::string(NameOf(info.param.shape)) + std::to_string(info.index);
     });
 
 // ------------------------------------------------ shape-specific structure
 
 TEST(GenerateTest, DefaultSphereIsLikeSphere2500) {
   const GeneratedGraph g = MustGenerate(GenerateOptions());
-  EXPECT_EQ(g.graph.vertices.size(), 2500u);
-  EXPECT_EQ(g.graph.edges.size(), 4949u);  // 2499 odometry + 49×50 rings
-  for (size_t e = 0; e < g.graph.edges.size(); ++e) {
+  EXPECT_EQ(g.graph.vertices().size(), 2500u);
+  EXPECT_EQ(g.graph.edges().size(), 4949u);  // 2499 odometry + 49×50 rings
+  for (size_t e = 0; e < g.graph.edges().size(); ++e) {
     if (!g.edge_is_odometry[e]) {
-      EXPECT_EQ(g.graph.edges[e].to - g.graph.edges[e].from, 50);
+      EXPECT_EQ(g.graph.edges()[e].to - g.graph.edges()[e].from, 50);
     }
   }
 }
 
 TEST(GenerateTest, RingsAndPosesChooseTheSize) {
-  EXPECT_EQ(MustGenerate(Shape("sphere", 0, 10, 20)).graph.edges.size(),
+  EXPECT_EQ(MustGenerate(Shape("sphere", 0, 10, 20)).graph.edges().size(),
             199u + 180u);
-  EXPECT_EQ(MustGenerate(Shape("sphere", 0, 10, 20)).graph.vertices.size(),
+  EXPECT_EQ(MustGenerate(Shape("sphere", 0, 10, 20)).graph.vertices().size(),
             200u);
   // --poses alone: per_ring = round(√poses).
   const GeneratedGraph from_poses = MustGenerate(Shape("sphere", 100));
-  EXPECT_EQ(from_poses.graph.vertices.size(), 100u);
-  EXPECT_EQ(from_poses.graph.edges.size(), 99u + 90u);
+  EXPECT_EQ(from_poses.graph.vertices().size(), 100u);
+  EXPECT_EQ(from_poses.graph.edges().size(), 99u + 90u);
   // A partial last ring.
-  EXPECT_EQ(MustGenerate(Shape("sphere", 105, 0, 10)).graph.vertices.size(),
+  EXPECT_EQ(MustGenerate(Shape("sphere", 105, 0, 10)).graph.vertices().size(),
             105u);
-  EXPECT_EQ(MustGenerate(Shape("torus", 0, 0, 0)).graph.vertices.size(), 5000u);
+  EXPECT_EQ(MustGenerate(Shape("torus", 0, 0, 0)).graph.vertices().size(),
+            5000u);
 }
 
 TEST(GenerateTest, TorusClosesTheLastRingOntoTheFirst) {
   const GeneratedGraph g = MustGenerate(Shape("torus", 0, 10, 20));
-  EXPECT_EQ(g.graph.edges.size(), 199u + 180u + 20u);
+  EXPECT_EQ(g.graph.edges().size(), 199u + 180u + 20u);
   int wrap = 0;
-  for (const Edge& edge : g.graph.edges)
+  for (const Edge& edge : g.graph.edges())
     if (edge.from < 20 && edge.to >= 180) ++wrap;
   EXPECT_EQ(wrap, 20);
 }
 
 TEST(GenerateTest, GridLinksExactlyTheLatticeNeighbours) {
   const GeneratedGraph g = MustGenerate(Shape("grid", 1000));
-  EXPECT_EQ(g.graph.edges.size(), 2700u);  // 3 × 10 × 10 × 9
-  for (const Edge& edge : g.ground_truth.edges)
+  EXPECT_EQ(g.graph.edges().size(), 2700u);  // 3 × 10 × 10 × 9
+  for (const Edge& edge : g.ground_truth.edges())
     EXPECT_NEAR(edge.measurement.translation().norm(), 1.0, 1e-9);
 }
 
 TEST(GenerateTest, CorridorLinksTheSamePlaceOnConsecutivePasses) {
   const GeneratedGraph g = MustGenerate(Shape("corridor", 0, 4, 25));
   EXPECT_EQ(CountLoopClosures(g), 3 * 25 - 3);  // minus the three U-turns
-  for (size_t e = 0; e < g.ground_truth.edges.size(); ++e) {
+  for (size_t e = 0; e < g.ground_truth.edges().size(); ++e) {
     if (!g.edge_is_odometry[e]) {
-      EXPECT_NEAR(g.ground_truth.edges[e].measurement.translation().norm(), 0.5,
-                  1e-9);
+      EXPECT_NEAR(g.ground_truth.edges()[e].measurement.translation().norm(),
+                  0.5, 1e-9);
     }
   }
 }
@@ -220,9 +224,9 @@ TEST(GenerateTest, CorridorLinksTheSamePlaceOnConsecutivePasses) {
 TEST(GenerateTest, RandomWalkClosesLoopsBetweenNearbyPoses) {
   const GeneratedGraph g = MustGenerate(Shape("random", 800));
   std::vector<int> closures_at(800, 0);
-  for (size_t e = 0; e < g.ground_truth.edges.size(); ++e) {
+  for (size_t e = 0; e < g.ground_truth.edges().size(); ++e) {
     if (g.edge_is_odometry[e]) continue;
-    const Edge& edge = g.ground_truth.edges[e];
+    const Edge& edge = g.ground_truth.edges()[e];
     EXPECT_LE(edge.from, edge.to - 10);
     EXPECT_LT(edge.measurement.translation().norm(), 1.5);
     ++closures_at[edge.to];
@@ -238,10 +242,10 @@ TEST(GenerateTest, RandomWalkClosesLoopsBetweenNearbyPoses) {
 void ExpectNoiseStatistics(const GenerateOptions& options) {
   const GeneratedGraph g = MustGenerate(options);
   std::vector<Vector6d> samples;
-  for (size_t e = 0; e < g.graph.edges.size(); ++e) {
+  for (size_t e = 0; e < g.graph.edges().size(); ++e) {
     if (g.edge_is_outlier[e]) continue;
-    samples.push_back(se3::Log(g.ground_truth.edges[e].measurement.Inverse() *
-                               g.graph.edges[e].measurement));
+    samples.push_back(se3::Log(g.ground_truth.edges()[e].measurement.Inverse() *
+                               g.graph.edges()[e].measurement));
   }
   const double n = static_cast<double>(samples.size());
   Vector6d mean = Vector6d::Zero();
@@ -290,12 +294,12 @@ TEST(GenerateOutlierTest, ReplacesTheRequestedFractionOfLoopClosures) {
   ASSERT_EQ(closures, 2700 - 999);
   int outliers = 0;
   int far = 0;
-  for (size_t e = 0; e < g.graph.edges.size(); ++e) {
+  for (size_t e = 0; e < g.graph.edges().size(); ++e) {
     if (!g.edge_is_outlier[e]) continue;
     ++outliers;
     EXPECT_FALSE(g.edge_is_odometry[e]);
-    far += PoseDistance(g.ground_truth.edges[e].measurement,
-                        g.graph.edges[e].measurement) > 0.5;
+    far += PoseDistance(g.ground_truth.edges()[e].measurement,
+                        g.graph.edges()[e].measurement) > 0.5;
   }
   EXPECT_EQ(outliers, std::lround(0.25 * closures));
   EXPECT_GE(far, outliers - 2);
@@ -303,11 +307,11 @@ TEST(GenerateOutlierTest, ReplacesTheRequestedFractionOfLoopClosures) {
   // The inliers are the same measurements as without outliers.
   options.outlier_ratio = 0.0;
   const GeneratedGraph clean = MustGenerate(options);
-  for (size_t e = 0; e < g.graph.edges.size(); ++e) {
+  for (size_t e = 0; e < g.graph.edges().size(); ++e) {
     EXPECT_FALSE(clean.edge_is_outlier[e]);
     if (!g.edge_is_outlier[e]) {
-      EXPECT_EQ(g.graph.edges[e].measurement.Matrix(),
-                clean.graph.edges[e].measurement.Matrix());
+      EXPECT_EQ(g.graph.edges()[e].measurement.Matrix(),
+                clean.graph.edges()[e].measurement.Matrix());
     }
   }
 }
@@ -316,7 +320,7 @@ TEST(GenerateOutlierTest, RatioOneReplacesEveryLoopClosure) {
   GenerateOptions options = Shape("sphere", 0, 5, 10);
   options.outlier_ratio = 1.0;
   const GeneratedGraph g = MustGenerate(options);
-  for (size_t e = 0; e < g.graph.edges.size(); ++e)
+  for (size_t e = 0; e < g.graph.edges().size(); ++e)
     EXPECT_EQ(g.edge_is_outlier[e], !g.edge_is_odometry[e]);
 }
 
@@ -355,10 +359,8 @@ TEST(GenerateErrorTest, RejectsBadOptionsAndLeavesTheOutputAlone) {
     cases.push_back({std::move(options), message});
   };
   GenerateOptions o;
-  o.shape = "cube";
-  add(o,
-      "unknown shape 'cube' (expected sphere, torus, grid, corridor or "
-      "random)");
+  o.shape = static_cast<GeneratorShape>(99);
+  add(o, "unknown shape");
   add(Shape("sphere", 1), "poses must be >= 2 (got 1)");
   add(Shape("grid", 1), "poses must be >= 2 (got 1)");
   add(Shape("sphere", -5), "must be >= 0");
@@ -379,11 +381,11 @@ TEST(GenerateErrorTest, RejectsBadOptionsAndLeavesTheOutputAlone) {
   add(o, "outlier_ratio must be in [0, 1] (got 1.5)");
   for (const Case& c : cases) {
     GeneratedGraph out;
-    out.graph.source = "sentinel";
+    PoseGraphBuilder("sentinel").Build(&out.graph);
     const Status status = Generate(c.options, &out);
     ASSERT_FALSE(status.ok()) << c.message;
     EXPECT_THAT(status.message(), HasSubstr(c.message));
-    EXPECT_EQ(out.graph.source, "sentinel");
+    EXPECT_EQ(out.graph.source(), "sentinel");
     EXPECT_TRUE(out.edge_is_outlier.empty());
   }
 }

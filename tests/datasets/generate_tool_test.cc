@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "liegraph/datasets/g2o.h"
+#include "liegraph/tests/support/graph_test_support.h"
 #include "test_util.h"
 
 namespace liegraph {
@@ -50,11 +51,17 @@ void ExpectBadFlags(const std::string& arguments, const std::string& message) {
 }
 
 TEST(GenerateToolTest, BadFlagsExitWithTwoAndTouchNothing) {
-  ExpectBadFlags("--shape=cube", "liegraph_generate: unknown shape 'cube'");
-  ExpectBadFlags("--no_such_flag=3", "unknown flag --no_such_flag");
-  ExpectBadFlags("--poses=12abc", "flag --poses: '12abc' is not a valid int32");
-  ExpectBadFlags("--seed=-1", "flag --seed: '-1' is not a valid uint64");
-  ExpectBadFlags("--rotation_sigma=nan", "is not a valid double");
+  ExpectBadFlags("--shape=cube",
+                 "liegraph_generate: unknown value 'cube' for --shape "
+                 "(expected sphere, torus, grid, corridor, random)");
+  ExpectBadFlags("--no_such_flag=3",
+                 "unknown command line flag 'no_such_flag'");
+  ExpectBadFlags("--poses=12abc",
+                 "illegal value '12abc' specified for int32 flag 'poses'");
+  ExpectBadFlags("--seed=-1",
+                 "illegal value '-1' specified for uint64 flag 'seed'");
+  ExpectBadFlags("--rotation_sigma=nan",
+                 "rotation_sigma must be > 0 (got nan)");
   ExpectBadFlags("--rotation_sigma=-0.1", "rotation_sigma must be > 0");
   ExpectBadFlags("--outlier_ratio 2", "outlier_ratio must be in [0, 1]");
   ExpectBadFlags("--shape=grid --rings=3", "rings and per_ring apply only");
@@ -88,18 +95,18 @@ TEST(GenerateToolTest, WritesReadableReproducibleFiles) {
     PoseGraph graph;
     G2oReadReport report;
     ASSERT_TRUE(ReadG2o(dir.File(name), &graph, &report).ok());
-    EXPECT_EQ(graph.vertices.size(), 60u);
-    EXPECT_EQ(graph.edges.size(), 59u + 50u + 10u);
-    EXPECT_EQ(graph.fixed, std::set<int64_t>({0}));
+    EXPECT_EQ(graph.vertices().size(), 60u);
+    EXPECT_EQ(graph.edges().size(), 59u + 50u + 10u);
+    EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({0}));
     EXPECT_EQ(report.components, 1);
   }
 }
 
-TEST(GenerateToolTest, UnwritableOutputExitsWithOne) {
+TEST(GenerateToolTest, UnwritableOutputExitsWithThree) {
   TempDir dir;
   const ToolRun run = RunGenerate(
       dir, "--shape=grid --poses=8 --output=" + dir.File("missing/out.g2o"));
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.exit_code, 3);  // as liegraph_solve's failed writes
   EXPECT_THAT(run.stderr_text, HasSubstr("cannot write: No such file"));
   EXPECT_THAT(dir.Entries(), IsEmpty());
 }

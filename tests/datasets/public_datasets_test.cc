@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/graph_equality.h"
+#include "liegraph/datasets/internal/graph_equality.h"
 
 namespace liegraph {
 namespace {
@@ -64,17 +64,18 @@ TEST(PublicDatasetsTest, EveryFileParsesWithItsCountsAndRoundTrips) {
     G2oReadReport report;
     const Status status = ReadG2o(path, &graph, &report);
     ASSERT_TRUE(status.ok()) << status.message();
-    EXPECT_EQ(static_cast<int>(graph.vertices.size()), expected.vertices);
-    EXPECT_EQ(static_cast<int>(graph.edges.size()), expected.edges);
+    EXPECT_EQ(static_cast<int>(graph.vertices().size()), expected.vertices);
+    EXPECT_EQ(static_cast<int>(graph.edges().size()), expected.edges);
     int flagged = 0;
-    for (const Edge& edge : graph.edges) {
-      flagged += edge.information_not_positive_definite;
+    for (const Edge& edge : graph.edges()) {
+      flagged += !edge.information_positive_definite;
       EXPECT_GT(edge.line, 0);
     }
     EXPECT_EQ(flagged, report.information_not_positive_definite);
     std::cout << std::filesystem::path(path).filename().string() << ": "
-              << graph.vertices.size() << " vertices, " << graph.edges.size()
-              << " edges, " << report.information_not_positive_definite
+              << graph.vertices().size() << " vertices, "
+              << graph.edges().size() << " edges, "
+              << report.information_not_positive_definite
               << " not positive definite, " << report.components
               << " component(s), " << report.warnings.size() << " warning(s)\n";
     for (const std::string& warning : report.warnings)

@@ -1,7 +1,7 @@
 # Every public header compiles on its own: one translation unit per header
 # that includes only it, built as part of the test build.
 set(tus)
-foreach(folder manifold datasets solver)
+foreach(folder manifold core datasets solver)
   file(GLOB headers RELATIVE "${PROJECT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/${folder}/*.h")
   foreach(header ${headers})
     string(MAKE_C_IDENTIFIER "${header}" id)
@@ -12,5 +12,5 @@ foreach(folder manifold datasets solver)
   endforeach()
 endforeach()
 add_library(liegraph_header_self_containment OBJECT ${tus})
-target_link_libraries(liegraph_header_self_containment PRIVATE liegraph::solver)
+target_link_libraries(liegraph_header_self_containment PRIVATE liegraph::solver liegraph::datasets)
 liegraph_warnings(liegraph_header_self_containment)

@@ -22,11 +22,17 @@ if(MODE STREQUAL "install")
   file(RENAME "${WORK_DIR}/staging" "${WORK_DIR}/prefix")
   set(prefix "${WORK_DIR}/prefix")
   foreach(expected include/liegraph/manifold/se3.h include/liegraph/solver/solve.h
+                   include/liegraph/core/pose_graph_builder.h
                    include/liegraph/datasets/g2o.h bin/liegraph_solve bin/liegraph_generate)
     if(NOT EXISTS "${prefix}/${expected}")
       message(FATAL_ERROR "not installed: ${expected}")
     endif()
   endforeach()
+  # The installed headers are the public API: no internals.
+  file(GLOB_RECURSE internal_headers "${prefix}/include/liegraph/*/internal/*")
+  if(internal_headers)
+    message(FATAL_ERROR "internal headers installed: ${internal_headers}")
+  endif()
   file(GLOB_RECURSE config_files "${prefix}/*/cmake/LieGraph/*.cmake")
   if(NOT config_files)
     message(FATAL_ERROR "no LieGraphConfig.cmake under ${prefix}")

@@ -2,10 +2,12 @@
 // (ceres/manifold_test_utils.h: Plus/Minus identities and both Jacobians
 // against numeric differentiation) at random points, near the cut locus
 // (relative rotations of angle ≈ π), at rotations of angle ≈ π and at the
-// identity; and their Plus is what the name says.
+// identity; their Plus is what the name says and keeps the stored
+// quaternion's sign.
 #include "liegraph/manifold/ceres_manifolds.h"
 
 #include <ceres/manifold_test_utils.h>
+#include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -14,11 +16,44 @@
 #include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
-
-// Test names and failure messages print the parametrization by name.
-void PrintTo(PoseParametrization p, std::ostream* os) { *os << ToString(p); }
-
 namespace {
+
+// The four ways of moving a 7-double pose block that the solver offers
+// (solver/parametrization.h), built here from the manifold layer alone.
+enum class PoseManifold { kSe3, kSe3Left, kSo3xR3, kQuaternion };
+
+const char* Name(PoseManifold p) {
+  switch (p) {
+    case PoseManifold::kSe3:
+      return "se3";
+    case PoseManifold::kSe3Left:
+      return "se3_left";
+    case PoseManifold::kSo3xR3:
+      return "so3xr3";
+    case PoseManifold::kQuaternion:
+      return "quaternion";
+  }
+  return "?";
+}
+
+std::unique_ptr<ceres::Manifold> MakePoseManifold(PoseManifold p) {
+  switch (p) {
+    case PoseManifold::kSe3:
+      return std::make_unique<SE3Manifold>();
+    case PoseManifold::kSe3Left:
+      return std::make_unique<SE3LeftManifold>();
+    case PoseManifold::kSo3xR3:
+      return std::make_unique<
+          ceres::ProductManifold<ceres::EuclideanManifold<3>, SO3Manifold>>();
+    case PoseManifold::kQuaternion:
+      break;
+  }
+  return std::make_unique<ceres::ProductManifold<
+      ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>>();
+}
+
+// Test names and failure messages print the manifold by name.
+void PrintTo(PoseManifold p, std::ostream* os) { *os << Name(p); }
 
 using ceres::Matrix;
 using ceres::Vector;
@@ -55,9 +90,9 @@ std::vector<SE3d> BasePoses(std::mt19937_64* rng) {
 }
 
 // Rotations of angle π − 1e-6, π − 1e-9, π (rounded) and an exact half-turn
-// (w = 0). There Plus, which returns w ≥ 0, flips the sign of its output for
-// some steps of size 1e-6, so numeric derivatives of Plus need the sign
-// aligned with x first; everything else is checked by Ceres' matchers.
+// (w = 0), where a Plus that canonicalised the sign (w ≥ 0) would jump for
+// steps of either sign, so that Ceres' numeric derivative of Plus would
+// fail there.
 std::vector<SE3d> HalfTurnPoses(std::mt19937_64* rng) {
   std::vector<SE3d> poses;
   for (double theta : {kPi - 1e-6, kPi - 1e-9, kPi}) {
@@ -72,12 +107,11 @@ std::vector<SE3d> HalfTurnPoses(std::mt19937_64* rng) {
 
 // The largest tangent rotation for which Minus(Plus(x, δ), x) = δ: full
 // angles for liegraph's manifolds, half angles for Ceres' quaternion.
-double MaxTangentRotation(PoseParametrization p) {
-  return p == PoseParametrization::kQuaternion ? (kPi - 1e-3) / 2 : kPi - 1e-3;
+double MaxTangentRotation(PoseManifold p) {
+  return p == PoseManifold::kQuaternion ? (kPi - 1e-3) / 2 : kPi - 1e-3;
 }
 
-class PoseManifoldTest : public ::testing::TestWithParam<PoseParametrization> {
-};
+class PoseManifoldTest : public ::testing::TestWithParam<PoseManifold> {};
 
 TEST_P(PoseManifoldTest, InvariantsHold) {
   const std::unique_ptr<ceres::Manifold> manifold_ptr =
@@ -103,44 +137,44 @@ TEST_P(PoseManifoldTest, InvariantsHold) {
 }
 
 TEST_P(PoseManifoldTest, InvariantsHoldAtHalfTurns) {
-  if (GetParam() == PoseParametrization::kQuaternion)
-    GTEST_SKIP()
-        << "Ceres' EigenQuaternionManifold does not canonicalise the sign";
-  const std::unique_ptr<ceres::Manifold> manifold_ptr =
+  const std::unique_ptr<ceres::Manifold> manifold =
       MakePoseManifold(GetParam());
-  const ceres::Manifold& manifold = *manifold_ptr;
   std::mt19937_64 rng(43);
   for (const SE3d& base : HalfTurnPoses(&rng)) {
-    const Vector x = PoseVector(base);
-    const Vector delta = RandomTwist(&rng, kPi - 1e-3);
-    Vector y(7);
-    ASSERT_TRUE(manifold.Plus(x.data(), delta.data(), y.data()));
-    EXPECT_THAT(manifold, ceres::XPlusZeroIsXAt(x, kTolerance));
-    EXPECT_THAT(manifold, ceres::XMinusXIsZeroAt(x, kTolerance));
-    EXPECT_THAT(manifold, ceres::MinusPlusIsIdentityAt(x, delta, kTolerance));
-    EXPECT_THAT(manifold, ceres::PlusMinusIsIdentityAt(x, x, kTolerance));
-    EXPECT_THAT(manifold, ceres::PlusMinusIsIdentityAt(x, y, kTolerance));
-    EXPECT_THAT(manifold, ceres::HasCorrectMinusJacobianAt(x, kTolerance));
-    EXPECT_THAT(manifold, ceres::MinusPlusJacobianIsIdentityAt(x, kTolerance));
-    // PlusJacobian against central differences of Plus with the output's
-    // quaternion sign aligned with x.
-    auto aligned_plus = [&](const Vector6<double>& d) {
-      Eigen::Matrix<double, 7, 1> out;
-      manifold.Plus(x.data(), d.data(), out.data());
-      if (out.tail<4>().dot(x.tail<4>()) < 0) out.tail<4>() *= -1.0;
-      return out;
-    };
-    const Eigen::Matrix<double, 7, 6> numeric =
-        testing::CentralDifference<7, 6>(aligned_plus,
-                                         Vector6<double>::Zero().eval());
-    Eigen::Matrix<double, 7, 6, Eigen::RowMajor> analytic;
-    ASSERT_TRUE(manifold.PlusJacobian(x.data(), analytic.data()));
-    EXPECT_LT((analytic - numeric).norm(), 1e-8 * numeric.norm());
+    for (const double sign : {1.0, -1.0}) {  // stored as q and as −q
+      Vector x = PoseVector(base);
+      x.tail<4>() *= sign;
+      const Vector delta = RandomTwist(&rng, MaxTangentRotation(GetParam()));
+      Vector y(7);
+      ASSERT_TRUE(manifold->Plus(x.data(), delta.data(), y.data()));
+      ExpectManifoldInvariants(*manifold, x, delta, y);
+    }
+  }
+}
+
+// A small step changes the stored numbers a little, whatever the sign of
+// the stored quaternion: Ceres' gradient and step norms are measured so.
+TEST_P(PoseManifoldTest, PlusKeepsTheStoredQuaternionSign) {
+  const std::unique_ptr<ceres::Manifold> manifold =
+      MakePoseManifold(GetParam());
+  std::mt19937_64 rng(44);
+  std::vector<SE3d> bases = BasePoses(&rng);
+  for (const SE3d& pose : HalfTurnPoses(&rng)) bases.push_back(pose);
+  for (const SE3d& base : bases) {
+    for (const double sign : {1.0, -1.0}) {
+      Vector x = PoseVector(base);
+      x.tail<4>() *= sign;
+      Vector6<double> step = 1e-3 * RandomTwist(&rng, 1.0);
+      Vector y(7);
+      ASSERT_TRUE(manifold->Plus(x.data(), step.data(), y.data()));
+      EXPECT_LT((y - x).lpNorm<Eigen::Infinity>(), 1e-2);
+      EXPECT_GT(y.tail<4>().dot(x.tail<4>()), 0.99);
+    }
   }
 }
 
 TEST_P(PoseManifoldTest, MinusIgnoresTheQuaternionSign) {
-  if (GetParam() == PoseParametrization::kQuaternion)
+  if (GetParam() == PoseManifold::kQuaternion)
     GTEST_SKIP()
         << "Ceres' EigenQuaternionManifold::Minus depends on the sign of q";
   const std::unique_ptr<ceres::Manifold> manifold =
@@ -158,11 +192,11 @@ TEST_P(PoseManifoldTest, MinusIgnoresTheQuaternionSign) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllParametrizations, PoseManifoldTest,
-                         ::testing::Values(PoseParametrization::kSe3,
-                                           PoseParametrization::kSe3Left,
-                                           PoseParametrization::kSo3xR3,
-                                           PoseParametrization::kQuaternion),
-                         [](const auto& info) { return ToString(info.param); });
+                         ::testing::Values(PoseManifold::kSe3,
+                                           PoseManifold::kSe3Left,
+                                           PoseManifold::kSo3xR3,
+                                           PoseManifold::kQuaternion),
+                         [](const auto& info) { return Name(info.param); });
 
 TEST(SO3Manifold, InvariantsHold) {
   const SO3Manifold manifold;
@@ -192,15 +226,15 @@ TEST(PoseManifolds, PlusIsTheDocumentedPerturbation) {
         (SE3d::FromArray(out.data()).Matrix() - (g * se3::Exp(xi)).Matrix())
             .norm(),
         1e-12);
-    EXPECT_GE(out(6), 0.0);
+    EXPECT_GT(out.tail<4>().dot(x.tail<4>()), 0.0);  // the sign of x's
     SE3LeftManifold().Plus(x.data(), xi.data(), out.data());
     EXPECT_LT(
         (SE3d::FromArray(out.data()).Matrix() - (se3::Exp(xi) * g).Matrix())
             .norm(),
         1e-12);
-    EXPECT_GE(out(6), 0.0);
+    EXPECT_GT(out.tail<4>().dot(x.tail<4>()), 0.0);
     // SO(3)×R³: t + δt, R Exp(ω).
-    MakePoseManifold(PoseParametrization::kSo3xR3)
+    MakePoseManifold(PoseManifold::kSo3xR3)
         ->Plus(x.data(), xi.data(), out.data());
     const SE3d h = SE3d::FromArray(out.data());
     EXPECT_LT((h.translation() - (g.translation() + xi.head<3>())).norm(),
@@ -209,18 +243,6 @@ TEST(PoseManifolds, PlusIsTheDocumentedPerturbation) {
                   .norm(),
               1e-12);
   }
-}
-
-TEST(PoseParametrizationNames, RoundTrip) {
-  for (PoseParametrization p :
-       {PoseParametrization::kSe3, PoseParametrization::kSe3Left,
-        PoseParametrization::kSo3xR3, PoseParametrization::kQuaternion}) {
-    PoseParametrization parsed;
-    ASSERT_TRUE(ParsePoseParametrization(ToString(p), &parsed));
-    EXPECT_EQ(parsed, p);
-  }
-  PoseParametrization unused;
-  EXPECT_FALSE(ParsePoseParametrization("se(3)", &unused));
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ TEST(Se3Exp, MatchesTheMatrixExponentialSeries) {
 }
 
 TEST(Se3Exp, CorrectedEquation59AndTheMisprint) {
-  // MATH.md: the translation is ((I − Exp(ω̂)) ω̂ v + ω ωᵀ v) / ‖ω‖²; the
+  // docs/math.md: the translation is ((I − Exp(ω̂)) ω̂ v + ω ωᵀ v) / ‖ω‖²; the
   // note divides by ‖ω‖, which agrees only when ‖ω‖ = 1.
   const Vec3 v(0.3, -1.2, 2.0);
   for (double theta : {0.3, 1.0, 2.5}) {

@@ -10,15 +10,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "liegraph/core/pose_graph.h"
 #include "liegraph/datasets/g2o.h"
-#include "liegraph/datasets/pose_graph.h"
 #include "liegraph/manifold/se3.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/tests/support/graph_test_support.h"
 #include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
@@ -50,24 +52,27 @@ double RotationDistance(const SE3d& a, const SE3d& b) {
 }
 
 // A graph with its true poses. The vertices hold `initial` (not the truth);
-// ids are non-contiguous and not in increasing order.
+// ids are non-contiguous and not in increasing order. `draft` is edited,
+// `graph` is what it built.
 struct TestGraph {
+  testing::GraphDraft draft;
   PoseGraph graph;
   std::vector<SE3d> truth;
+  void Build() { graph = draft.Build(); }
 };
 
 void AddEdge(TestGraph* test, int i, int j, std::mt19937* rng,
              double rotation_noise, double translation_noise) {
   Edge edge;
-  edge.from = test->graph.vertices[i].id;
-  edge.to = test->graph.vertices[j].id;
+  edge.from = test->draft.vertices[i].id;
+  edge.to = test->draft.vertices[j].id;
   edge.measurement = test->truth[i].Inverse() * test->truth[j];
   if (rotation_noise > 0 || translation_noise > 0) {
     edge.measurement =
         edge.measurement * RandomPose(rng, rotation_noise, translation_noise);
   }
   edge.information = RandomInformation(rng);
-  test->graph.edges.push_back(edge);
+  test->draft.edges.push_back(edge);
 }
 
 // n random poses, a chain (edges in both directions) plus chords.
@@ -79,7 +84,7 @@ TestGraph MakeGraph(int n, std::mt19937* rng, double rotation_noise = 0,
     vertex.id = 1000 - 7 * k;  // lowest id is the last vertex
     test.truth.push_back(RandomPose(rng, 1.5, 3.0));
     vertex.pose = RandomPose(rng, 2.0, 10.0);  // garbage start
-    test.graph.vertices.push_back(vertex);
+    test.draft.vertices.push_back(vertex);
   }
   for (int k = 1; k < n; ++k) {
     if (k % 3 == 0) {
@@ -90,7 +95,7 @@ TestGraph MakeGraph(int n, std::mt19937* rng, double rotation_noise = 0,
   }
   for (int k = 4; k < n; k += 3)
     AddEdge(&test, k - 4, k, rng, rotation_noise, translation_noise);
-  test.graph.RebuildIndex();
+  test.Build();
   return test;
 }
 
@@ -110,7 +115,7 @@ TestGraph MakeLattice(int side, std::mt19937* rng, double rotation_noise,
         test.truth.push_back(
             SE3d(RandomPose(rng, 3.0, 0).rotation(), Eigen::Vector3d(x, y, z)));
         vertex.pose = test.truth.back();
-        test.graph.vertices.push_back(vertex);
+        test.draft.vertices.push_back(vertex);
       }
     }
   }
@@ -130,13 +135,14 @@ TestGraph MakeLattice(int side, std::mt19937* rng, double rotation_noise,
       }
     }
   }
-  test.graph.RebuildIndex();
+  test.Build();
   return test;
 }
 
 // Puts the anchors at their true poses.
 void PlaceAnchors(const std::vector<int>& anchors, TestGraph* test) {
-  for (int a : anchors) test->graph.vertices[a].pose = test->truth[a];
+  for (int a : anchors) test->draft.vertices[a].pose = test->truth[a];
+  test->Build();
 }
 
 void ExpectPosesNear(const std::vector<SE3d>& actual,
@@ -160,65 +166,57 @@ void ExpectExactlyAt(const SE3d& actual, const SE3d& expected) {
 // ---------------------------------------------------------------------------
 // GaugeVertices
 
-PoseGraph GraphWithIds(const std::vector<int64_t>& ids) {
-  PoseGraph graph;
+testing::GraphDraft GraphWithIds(const std::vector<int64_t>& ids) {
+  testing::GraphDraft graph;
   for (int64_t id : ids) graph.vertices.push_back(Vertex{id, SE3d()});
-  graph.RebuildIndex();
   return graph;
 }
 
-void Connect(PoseGraph* graph, int64_t from, int64_t to) {
-  Edge edge;
-  edge.from = from;
-  edge.to = to;
-  graph->edges.push_back(edge);
+void Connect(testing::GraphDraft* graph, int64_t from, int64_t to) {
+  graph->edges.push_back(testing::MakeEdge(from, to));
 }
 
 TEST(GaugeVerticesTest, LowestIdWhenNothingIsFixed) {
-  PoseGraph graph = GraphWithIds({17, 5, 42, 9});
+  testing::GraphDraft graph = GraphWithIds({17, 5, 42, 9});
   Connect(&graph, 17, 5);
   Connect(&graph, 5, 42);
   Connect(&graph, 42, 9);
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({1}));
-  EXPECT_EQ(GaugeVertices(graph, true), std::vector<int>({1}));
-  graph.index.clear();  // works without the graph's index too
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({1}));
-  PoseGraph negative = GraphWithIds({3, -8, 0});
-  EXPECT_EQ(GaugeVertices(negative, false), std::vector<int>({1}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), false), std::vector<int>({1}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), true), std::vector<int>({1}));
+  testing::GraphDraft negative = GraphWithIds({3, -8, 0});
+  Connect(&negative, 3, -8);
+  Connect(&negative, 0, -8);
+  EXPECT_EQ(GaugeVertices(negative.Build(), false), std::vector<int>({1}));
 }
 
 TEST(GaugeVerticesTest, FixedIdsWhenThereAreAny) {
-  PoseGraph graph = GraphWithIds({17, 5, 42, 9, 30});
+  testing::GraphDraft graph = GraphWithIds({17, 5, 42, 9, 30});
   Connect(&graph, 17, 5);
   Connect(&graph, 5, 42);
   Connect(&graph, 42, 9);
   Connect(&graph, 9, 30);
   graph.fixed = {42, 30};
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({2, 4}));
-  EXPECT_EQ(GaugeVertices(graph, true), std::vector<int>({2, 4}));
-  // A fixed id that is not a vertex is ignored; if none is left, the lowest
-  // id is used.
-  graph.fixed = {42, 12345};
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({2}));
-  graph.fixed = {12345};
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({1}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), false), std::vector<int>({2, 4}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), true), std::vector<int>({2, 4}));
+  // (A fixed id that is not a vertex cannot get into a graph: the builder
+  // refuses it, PoseGraphBuilderTest.RefusesWhatBreaksTheModel….)
 }
 
 TEST(GaugeVerticesTest, OneVertexPerComponentWhenAsked) {
   // Components {17, 5}, {42, 9, 30}, {8}, {100, 64}; FIX 30.
-  PoseGraph graph = GraphWithIds({17, 5, 42, 9, 30, 8, 100, 64});
+  testing::GraphDraft graph = GraphWithIds({17, 5, 42, 9, 30, 8, 100, 64});
   Connect(&graph, 17, 5);
   Connect(&graph, 42, 9);
   Connect(&graph, 30, 9);
   Connect(&graph, 64, 100);
   graph.fixed = {30};
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({4}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), false), std::vector<int>({4}));
   // 5 (lowest of its component), 30 (fixed), 8 (alone), 64.
-  EXPECT_EQ(GaugeVertices(graph, true), std::vector<int>({1, 4, 5, 7}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), true), std::vector<int>({1, 4, 5, 7}));
   graph.fixed.clear();
   // The global lowest id (5) anchors its component; 9, 8 and 64 the others.
-  EXPECT_EQ(GaugeVertices(graph, false), std::vector<int>({1}));
-  EXPECT_EQ(GaugeVertices(graph, true), std::vector<int>({1, 3, 5, 7}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), false), std::vector<int>({1}));
+  EXPECT_EQ(GaugeVertices(graph.Build(), true), std::vector<int>({1, 3, 5, 7}));
 }
 
 TEST(GaugeVerticesTest, EmptyGraph) {
@@ -280,16 +278,17 @@ TEST(InitializeTest, AnchorsKeepTheirPoseExactly) {
   std::vector<SE3d> odometry;
   ASSERT_TRUE(InitializeOdometry(test.graph, anchors, &odometry).ok());
   for (int a : {3, 17}) {
-    ExpectExactlyAt(chordal[a], test.graph.vertices[a].pose);
-    ExpectExactlyAt(odometry[a], test.graph.vertices[a].pose);
+    ExpectExactlyAt(chordal[a], test.graph.vertices()[a].pose);
+    ExpectExactlyAt(odometry[a], test.graph.vertices()[a].pose);
   }
 }
 
 TEST(InitializeTest, SeveralFixedAnchorsAreHonoured) {
   std::mt19937 rng(4);
   TestGraph test = MakeGraph(35, &rng);
-  test.graph.fixed = {test.graph.vertices[5].id, test.graph.vertices[20].id,
-                      test.graph.vertices[34].id};
+  test.draft.fixed = {test.draft.vertices[5].id, test.draft.vertices[20].id,
+                      test.draft.vertices[34].id};
+  test.Build();
   const std::vector<int> anchors = GaugeVertices(test.graph, false);
   ASSERT_EQ(anchors, std::vector<int>({5, 20, 34}));
   PlaceAnchors(anchors, &test);
@@ -304,10 +303,12 @@ TEST(InitializeTest, SeveralFixedAnchorsAreHonoured) {
     for (int a : anchors) ExpectExactlyAt(poses[a], test.truth[a]);
   }
   // Inconsistent anchors (one moved off the truth) are still kept.
-  test.graph.vertices[20].pose = test.truth[20] * RandomPose(&rng, 0.3, 1.0);
+  test.draft.vertices[20].pose = test.truth[20] * RandomPose(&rng, 0.3, 1.0);
+  test.Build();
   std::vector<SE3d> poses;
   ASSERT_TRUE(InitializeChordal(test.graph, anchors, &poses).ok());
-  for (int a : anchors) ExpectExactlyAt(poses[a], test.graph.vertices[a].pose);
+  for (int a : anchors)
+    ExpectExactlyAt(poses[a], test.graph.vertices()[a].pose);
 }
 
 TEST(InitializeTest, OdometryComposesAlongABreadthFirstTree) {
@@ -319,9 +320,9 @@ TEST(InitializeTest, OdometryComposesAlongABreadthFirstTree) {
   const int anchor = 10;
   std::vector<SE3d> poses;
   ASSERT_TRUE(InitializeOdometry(test.graph, {anchor}, &poses).ok());
-  const SE3d& g = test.graph.vertices[anchor].pose;
+  const SE3d& g = test.graph.vertices()[anchor].pose;
   int checked = 0;
-  for (const Edge& edge : test.graph.edges) {
+  for (const Edge& edge : test.graph.edges()) {
     const int i = test.graph.IndexOf(edge.from);
     const int j = test.graph.IndexOf(edge.to);
     if (i == anchor) {
@@ -451,11 +452,12 @@ TEST(InitializeChordalTest, AutomaticSolverChoice) {
     band.truth.push_back(SE3d(RandomPose(&rng, 3.0, 0).rotation(),
                               Eigen::Vector3d(0.5 * k, 0, 0)));
     vertex.pose = band.truth.back();
-    band.graph.vertices.push_back(vertex);
+    band.draft.vertices.push_back(vertex);
   }
   for (int k = 0; k < 3000; ++k)
     for (int step = 1; step <= 3 && k + step < 3000; ++step)
       AddEdge(&band, k, k + step, &rng, 0.01, 0.01);
+  band.Build();
   ASSERT_TRUE(
       InitializeChordal(band.graph, {0}, ChordalOptions(), &poses, &report)
           .ok());
@@ -477,24 +479,24 @@ TEST(InitializeChordalTest, ConjugateGradientsThatDoNotConvergeAreAnError) {
   EXPECT_TRUE(poses.empty());
 }
 
-TEST(InitializeChordalTest, NoIndexAndSeveralComponents) {
+TEST(InitializeChordalTest, SeveralComponents) {
   std::mt19937 rng(9);
   TestGraph a = MakeGraph(12, &rng);
   TestGraph b = MakeGraph(9, &rng);
   // One graph of two components; b's ids shifted to stay distinct.
   TestGraph both = a;
-  for (size_t k = 0; k < b.graph.vertices.size(); ++k) {
-    Vertex vertex = b.graph.vertices[k];
+  for (size_t k = 0; k < b.draft.vertices.size(); ++k) {
+    Vertex vertex = b.draft.vertices[k];
     vertex.id += 5000;
-    both.graph.vertices.push_back(vertex);
+    both.draft.vertices.push_back(vertex);
     both.truth.push_back(b.truth[k]);
   }
-  for (Edge edge : b.graph.edges) {
+  for (Edge edge : b.draft.edges) {
     edge.from += 5000;
     edge.to += 5000;
-    both.graph.edges.push_back(edge);
+    both.draft.edges.push_back(edge);
   }
-  both.graph.index.clear();  // not built: a local lookup is used
+  both.Build();
 
   std::vector<SE3d> poses;
   const std::vector<int> one = GaugeVertices(both.graph, false);
@@ -524,8 +526,8 @@ TEST(InitializeChordalTest, NoIndexAndSeveralComponents) {
 TEST(InitializeTest, UnreachableVertexIsAnError) {
   std::mt19937 rng(10);
   TestGraph test = MakeGraph(10, &rng);
-  test.graph.vertices.push_back(Vertex{77777, SE3d()});
-  test.graph.RebuildIndex();
+  test.draft.vertices.push_back(Vertex{77777, SE3d()});
+  test.Build();
   std::vector<SE3d> poses;
   for (const Status& status : {InitializeChordal(test.graph, {0}, &poses),
                                InitializeOdometry(test.graph, {0}, &poses)}) {
@@ -539,20 +541,24 @@ TEST(InitializeChordalTest, EdgesWithoutInformationAreNotUsed) {
   std::mt19937 rng(11);
   TestGraph test = MakeGraph(10, &rng);
   PlaceAnchors({9}, &test);
-  // A zero-information edge that contradicts the others changes nothing.
-  Edge wrong = test.graph.edges[2];
+  // An edge with (numerically) no information that contradicts the others
+  // changes nothing: its blocks are positive definite, as the model
+  // requires, but so small that their inverses overflow, so κ = τ = 0.
+  Edge wrong = test.draft.edges[2];
   wrong.measurement = RandomPose(&rng, 2.0, 5.0);
-  wrong.information = Matrix6d::Zero();
-  test.graph.edges.push_back(wrong);
+  wrong.information = 1e-320 * Matrix6d::Identity();
+  EXPECT_EQ(ChordalWeightsOf(wrong.information).kappa, 0.0);
+  test.draft.edges.push_back(wrong);
+  test.Build();
   std::vector<SE3d> poses;
   ASSERT_TRUE(InitializeChordal(test.graph, {9}, &poses).ok());
   ExpectPosesNear(poses, test.truth, 1e-9, 1e-9);
   // If such an edge is a vertex's only link, the vertex is unreachable.
-  test.graph.vertices.push_back(Vertex{4242, SE3d()});
-  test.graph.RebuildIndex();
+  test.draft.vertices.push_back(Vertex{4242, SE3d()});
   Edge only = wrong;
   only.to = 4242;
-  test.graph.edges.push_back(only);
+  test.draft.edges.push_back(only);
+  test.Build();
   const Status status = InitializeChordal(test.graph, {9}, &poses);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("4242"), std::string::npos)
@@ -571,17 +577,8 @@ TEST(InitializeTest, BadArgumentsAreErrors) {
   EXPECT_FALSE(InitializeOdometry(test.graph, {-1}, &poses).ok());
   EXPECT_FALSE(InitializeChordal(test.graph, {0}, nullptr).ok());
   EXPECT_TRUE(poses.empty());
-  Edge dangling = test.graph.edges[0];
-  dangling.to = 31337;
-  dangling.line = 12;
-  test.graph.edges.push_back(dangling);
-  const Status status = InitializeChordal(test.graph, {0}, &poses);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("31337"), std::string::npos)
-      << status.message();
-  EXPECT_NE(status.message().find("line 12"), std::string::npos)
-      << status.message();
-  EXPECT_FALSE(InitializeOdometry(test.graph, {0}, &poses).ok());
+  // (An edge to an unknown vertex cannot get into a graph: the builder
+  // refuses it, PoseGraphBuilderTest.RefusesWhatBreaksTheModel….)
   // An empty graph needs no anchor.
   EXPECT_TRUE(InitializeChordal(PoseGraph(), {}, &poses).ok());
   EXPECT_TRUE(poses.empty());
@@ -593,7 +590,7 @@ TEST(InitializeChordalTest, AllVerticesAnchored) {
   std::vector<SE3d> poses;
   ASSERT_TRUE(InitializeChordal(test.graph, {0, 1, 2, 3, 4}, &poses).ok());
   for (int k = 0; k < 5; ++k)
-    ExpectExactlyAt(poses[k], test.graph.vertices[k].pose);
+    ExpectExactlyAt(poses[k], test.graph.vertices()[k].pose);
 }
 
 // ---------------------------------------------------------------------------
@@ -607,23 +604,20 @@ struct Benchmark {
 
 TEST(InitializeChordalDatasetTest, PublicBenchmarks) {
   const std::string folder = LIEGRAPH_DATASETS_DIR;
-  if (!std::ifstream(folder + "/sphere2500.g2o")) {
+  if (!std::filesystem::is_directory(folder))
     GTEST_SKIP() << "shared datasets not found in " << folder;
-  }
   for (const Benchmark& benchmark :
        {Benchmark{"sphere2500.g2o", 1.687e3}, Benchmark{"torus3D.g2o", 2.423e4},
         Benchmark{"parking-garage.g2o", 1.263e0}}) {
     SCOPED_TRACE(benchmark.file);
     const std::string path = folder + "/" + benchmark.file;
-    if (!std::ifstream(path)) {
-      std::printf("[ SKIPPED  ] %s not found\n", path.c_str());
-      continue;
-    }
+    // A datasets folder without one of its graphs is broken, not absent.
     PoseGraph graph;
     const Status read = ReadG2o(path, &graph);
     ASSERT_TRUE(read.ok()) << read.message();
     std::vector<SE3d> initial;
-    for (const Vertex& vertex : graph.vertices) initial.push_back(vertex.pose);
+    for (const Vertex& vertex : graph.vertices())
+      initial.push_back(vertex.pose);
     const std::vector<int> anchors = GaugeVertices(graph, true);
     std::vector<SE3d> poses;
     ChordalReport report;

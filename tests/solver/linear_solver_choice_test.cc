@@ -96,7 +96,7 @@ TEST(EstimateCholesky, MatchesEigensFactorUnderTheSameOrder) {
 
 GeneratedGraph Grid(const std::string& shape, int poses) {
   GenerateOptions options;
-  options.shape = shape;
+  EXPECT_TRUE(ParseName(shape, &options.shape)) << shape;
   options.poses = poses;
   GeneratedGraph generated;
   EXPECT_TRUE(Generate(options, &generated).ok());
@@ -105,22 +105,20 @@ GeneratedGraph Grid(const std::string& shape, int poses) {
 
 Edges Couplings(const PoseGraph& graph) {
   Edges edges;
-  for (const Edge& edge : graph.edges)
+  for (const Edge& edge : graph.edges())
     edges.emplace_back(graph.IndexOf(edge.from), graph.IndexOf(edge.to));
   return edges;
 }
 
 TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
-  GeneratedGraph sphere = Grid("sphere", 2500);
-  sphere.graph.RebuildIndex();
+  const GeneratedGraph sphere = Grid("sphere", 2500);
   std::string reason;
   EXPECT_EQ(ChooseLinearSolver(EstimateCholesky(2500, Couplings(sphere.graph)),
                                &reason),
             ceres::SPARSE_NORMAL_CHOLESKY);
   EXPECT_THAT(reason, ::testing::HasSubstr("at most"));
 
-  GeneratedGraph grid = Grid("grid", 10000);
-  grid.graph.RebuildIndex();
+  const GeneratedGraph grid = Grid("grid", 10000);
   const CholeskyEstimate estimate =
       EstimateCholesky(10000, Couplings(grid.graph));
   EXPECT_GT(estimate.flops, kMaxSparseCholeskyFlops);

@@ -10,8 +10,9 @@
 #include <random>
 #include <vector>
 
-#include "liegraph/datasets/pose_graph.h"
+#include "liegraph/core/pose_graph.h"
 #include "liegraph/manifold/se3.h"
+#include "liegraph/tests/support/graph_test_support.h"
 #include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
@@ -44,24 +45,22 @@ struct TestGraph {
 
 TestGraph MakeGraph(int n, std::mt19937* rng) {
   TestGraph test;
+  testing::GraphDraft draft;
   for (int k = 0; k < n; ++k) {
     Vertex vertex;
     vertex.id = 10 + 3 * k;
     vertex.pose = RandomPose(rng, 1.0, 2.0);
-    test.graph.vertices.push_back(vertex);
+    draft.vertices.push_back(vertex);
     test.poses.push_back(vertex.pose);
   }
   auto add = [&](int i, int j) {
-    Edge edge;
-    edge.from = test.graph.vertices[i].id;
-    edge.to = test.graph.vertices[j].id;
-    edge.measurement = test.poses[i].Inverse() * test.poses[j];
-    edge.information = RandomInformation(rng);
-    test.graph.edges.push_back(edge);
+    draft.edges.push_back(testing::MakeEdge(
+        draft.vertices[i].id, draft.vertices[j].id,
+        test.poses[i].Inverse() * test.poses[j], RandomInformation(rng)));
   };
   for (int k = 1; k < n; ++k) add(k - 1, k);
   for (int k = 3; k < n; k += 2) add(k, k - 3);
-  test.graph.RebuildIndex();
+  test.graph = draft.Build();
   return test;
 }
 
@@ -127,7 +126,7 @@ TEST(G2oChi2Test, MatchesAnIndependentComputation) {
   std::vector<SE3d> perturbed = test.poses;
   for (SE3d& pose : perturbed) pose = pose * RandomPose(&rng, 0.3, 0.5);
   double expected = 0;
-  for (const Edge& edge : test.graph.edges) {
+  for (const Edge& edge : test.graph.edges()) {
     expected += IndependentEdgeChi2(perturbed[test.graph.IndexOf(edge.from)],
                                     perturbed[test.graph.IndexOf(edge.to)],
                                     edge.measurement, edge.information);
@@ -157,15 +156,9 @@ TEST(G2oChi2Test, ErrorQuaternionTakenWithNonNegativeW) {
 
   Matrix6d information = Matrix6d::Identity();
   information(2, 5) = information(5, 2) = 0.5;  // couples t_z and q_z
-  PoseGraph graph;
-  graph.vertices = {Vertex{1, gi}, Vertex{2, gj}};
-  Edge edge;
-  edge.from = 1;
-  edge.to = 2;
-  edge.measurement = z;
-  edge.information = information;
-  graph.edges.push_back(edge);
-  graph.RebuildIndex();
+  const PoseGraph graph =
+      testing::BuildGraph({Vertex{1, gi}, Vertex{2, gj}},
+                          {testing::MakeEdge(1, 2, z, information)});
   const double chi2 = G2oChi2(graph, {gi, gj});
 
   const double expected = IndependentEdgeChi2(gi, gj, z, information);
@@ -187,7 +180,8 @@ TEST(ChordalObjectiveTest, MatchesADirectFrobeniusComputation) {
   // (10, 20, 40), rotated blocks, plus cross terms that must not matter.
   const double tau = 3.0 / (1.0 + 0.5 + 0.25);
   const double kappa = 3.0 / (2.0 * (0.1 + 0.05 + 0.025));
-  for (Edge& edge : test.graph.edges) {
+  std::vector<Edge> edges = test.graph.edges();
+  for (Edge& edge : edges) {
     const Eigen::Matrix3d V = RandomPose(&rng, 2.0, 0).RotationMatrix();
     Matrix6d information = Matrix6d::Zero();
     information.topLeftCorner<3, 3>() =
@@ -197,10 +191,11 @@ TEST(ChordalObjectiveTest, MatchesADirectFrobeniusComputation) {
     information(0, 4) = information(4, 0) = 0.1;
     edge.information = information;
   }
+  test.graph = testing::BuildGraph(test.graph.vertices(), edges);
   std::vector<SE3d> perturbed = test.poses;
   for (SE3d& pose : perturbed) pose = RandomPose(&rng, 0.2, 0.3) * pose;
   double expected = 0;
-  for (const Edge& edge : test.graph.edges) {
+  for (const Edge& edge : test.graph.edges()) {
     const Eigen::Matrix4d gi =
         perturbed[test.graph.IndexOf(edge.from)].Matrix();
     const Eigen::Matrix4d gj = perturbed[test.graph.IndexOf(edge.to)].Matrix();
@@ -241,31 +236,39 @@ TEST(MetricsTest, InvariantToAGlobalRigidMotion) {
   EXPECT_NEAR(ChordalObjective(test.graph, moved), objective, 1e-9 * objective);
 }
 
-TEST(MetricsTest, EdgesWithUnknownEndsAreSkippedAndTheIndexIsOptional) {
+TEST(MetricsTest, EdgesToVerticesWithoutAPoseAreSkipped) {
+  // Poses for the first vertices only: the edges among them count, edges to
+  // the others do not (an edge to an unknown vertex cannot get into a graph:
+  // the builder refuses it).
   std::mt19937 rng(8);
   TestGraph test = MakeGraph(8, &rng);
   std::vector<SE3d> perturbed = test.poses;
   for (SE3d& pose : perturbed) pose = pose * RandomPose(&rng, 0.2, 0.3);
-  const double chi2 = G2oChi2(test.graph, perturbed);
-  const double objective = ChordalObjective(test.graph, perturbed);
-  Edge dangling = test.graph.edges[0];
-  dangling.to = 999999;
-  test.graph.edges.push_back(dangling);
-  EXPECT_EQ(G2oChi2(test.graph, perturbed), chi2);
-  test.graph.index.clear();  // looked up through a local map
-  EXPECT_EQ(G2oChi2(test.graph, perturbed), chi2);
-  EXPECT_EQ(ChordalObjective(test.graph, perturbed), objective);
+  perturbed.resize(5);
+  double chi2 = 0;
+  int counted = 0;
+  for (int e = 0; e < test.graph.num_edges(); ++e) {
+    const EdgeEnds& ends = test.graph.ends(e);
+    if (ends.from >= 5 || ends.to >= 5) continue;
+    const Edge& edge = test.graph.edges()[e];
+    chi2 += IndependentEdgeChi2(perturbed[ends.from], perturbed[ends.to],
+                                edge.measurement, edge.information);
+    ++counted;
+  }
+  ASSERT_GT(counted, 0);
+  ASSERT_LT(counted, test.graph.num_edges());
+  EXPECT_NEAR(G2oChi2(test.graph, perturbed), chi2, 1e-10 * chi2);
+  EXPECT_GT(ChordalObjective(test.graph, perturbed), 0);
 }
 
 // ---------------------------------------------------------------------------
 
 PoseGraph GraphOf(const std::vector<int64_t>& ids,
                   const std::vector<SE3d>& poses) {
-  PoseGraph graph;
+  std::vector<Vertex> vertices;
   for (size_t k = 0; k < ids.size(); ++k)
-    graph.vertices.push_back(Vertex{ids[k], poses[k]});
-  graph.RebuildIndex();
-  return graph;
+    vertices.push_back(Vertex{ids[k], poses[k]});
+  return testing::BuildGraph(vertices, {});
 }
 
 std::vector<int64_t> Iota(int n) {
@@ -420,18 +423,21 @@ TEST(CompareToGroundTruthTest, MatchesByIdAndNeedsThreeMatches) {
   const PoseGraph two = GraphOf({5, 9, 77}, {poses[0], poses[1], SE3d()});
   const Status status = CompareToGroundTruth(two, truth, &errors);
   EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("2"), std::string::npos) << status.message();
+  EXPECT_EQ(status.message(),
+            "only 2 vertices match the ground truth by id (need 3)");
 }
 
 TEST(CompareToGroundTruthTest, NonFinitePoseIsAnError) {
+  // Only WithPoses can put a non-finite pose into a graph (the builder
+  // refuses one), as a failed solve might.
   std::vector<SE3d> poses(4);
   poses[2] =
       SE3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(std::nan(""), 0, 0));
+  const PoseGraph truth = GraphOf(Iota(4), std::vector<SE3d>(4));
   TrajectoryErrors errors;
-  EXPECT_FALSE(CompareToGroundTruth(GraphOf(Iota(4), poses),
-                                    GraphOf(Iota(4), std::vector<SE3d>(4)),
-                                    &errors)
-                   .ok());
+  const Status status =
+      CompareToGroundTruth(truth.WithPoses(poses), truth, &errors);
+  EXPECT_EQ(status.message(), "vertex 2 has a non-finite pose");
 }
 
 }  // namespace

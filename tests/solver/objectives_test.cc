@@ -12,8 +12,9 @@
 #include <random>
 
 #include "liegraph/manifold/ceres_manifolds.h"
-#include "liegraph/solver/edge_costs.h"
+#include "liegraph/solver/internal/edge_costs.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/parametrization.h"
 #include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
@@ -111,7 +112,7 @@ TEST(EdgeCosts,
   // ambient Jacobian must be the derivative w.r.t. the stored numbers.
   for (Objective objective : kObjectives) {
     for (const EdgeCase& c : EdgeCases()) {
-      SCOPED_TRACE(ToString(objective) + ", " + c.name);
+      SCOPED_TRACE(std::string(NameOf(objective)) + ", " + c.name);
       Pose xi = ToPose(c.gi), xj = ToPose(c.gj);
       xi.tail<4>() *= -1.0;        // the same rotation, w < 0
       xj.tail<4>() *= 1.0 + 1e-9;  // the same rotation, not exactly unit
@@ -140,7 +141,7 @@ TEST(EdgeCosts, AnalyticEqualsAutodiff) {
       const Pose xi = ToPose(c.gi), xj = ToPose(c.gj);
       const Evaluation a = Evaluate(*analytic, xi, xj),
                        d = Evaluate(*autodiff, xi, xj);
-      SCOPED_TRACE(ToString(objective) + ", " + c.name);
+      SCOPED_TRACE(std::string(NameOf(objective)) + ", " + c.name);
       EXPECT_LT(Relative(a.residual, d.residual), 1e-12);
       EXPECT_LT(Relative(a.d_i, d.d_i), 1e-9);
       EXPECT_LT(Relative(a.d_j, d.d_j), 1e-9);
@@ -178,8 +179,8 @@ TEST(EdgeCosts, TangentJacobiansMatchCentralDifferencesForEveryManifold) {
     for (PoseParametrization parametrization : kParametrizations) {
       const auto manifold = MakePoseManifold(parametrization);
       for (const EdgeCase& c : EdgeCases()) {
-        SCOPED_TRACE(ToString(objective) + " × " + ToString(parametrization) +
-                     ", " + c.name);
+        SCOPED_TRACE(std::string(NameOf(objective)) + " × " +
+                     std::string(NameOf(parametrization)) + ", " + c.name);
         const auto cost = MakeEdgeCost(objective, Jacobians::kAnalytic,
                                        c.measurement, c.information);
         const Pose xi = ToPose(c.gi), xj = ToPose(c.gj);
@@ -208,8 +209,8 @@ TEST(EdgeCosts, GradientCheckerPassesWithEachManifold) {
     for (PoseParametrization parametrization : kParametrizations) {
       for (const EdgeCase& c : EdgeCases()) {
         if (c.name == "error angle pi-1e-4") continue;  // its steps cross π
-        SCOPED_TRACE(ToString(objective) + " × " + ToString(parametrization) +
-                     ", " + c.name);
+        SCOPED_TRACE(std::string(NameOf(objective)) + " × " +
+                     std::string(NameOf(parametrization)) + ", " + c.name);
         const auto cost = MakeEdgeCost(objective, Jacobians::kAnalytic,
                                        c.measurement, c.information);
         const auto manifold_i = MakePoseManifold(parametrization);
@@ -267,7 +268,7 @@ TEST(EdgeCosts, WeightingUsesTheUpperCholeskyFactor) {
       cost->Evaluate(parameters, r.data(), nullptr);
       const double expected = check.e.dot(check.information * check.e);
       EXPECT_NEAR(r.squaredNorm(), expected, 1e-10 * expected)
-          << ToString(check.objective);
+          << std::string(NameOf(check.objective));
       // The lower factor on the left gives a different (wrong) value.
       const Matrix6d lower = Eigen::LLT<Matrix6d>(check.information).matrixL();
       EXPECT_GT(std::abs((lower * check.e).squaredNorm() - expected),
@@ -331,15 +332,15 @@ TEST(EdgeCosts, RejectsInformationThatIsNotPositiveDefinite) {
 TEST(ObjectiveNames, RoundTrip) {
   for (Objective o : kObjectives) {
     Objective parsed;
-    ASSERT_TRUE(ParseObjective(ToString(o), &parsed));
+    ASSERT_TRUE(ParseName(std::string(NameOf(o)), &parsed));
     EXPECT_EQ(parsed, o);
   }
-  Jacobians j;
-  EXPECT_TRUE(ParseJacobians("autodiff", &j));
+  Jacobians j = Jacobians::kAnalytic;
+  EXPECT_TRUE(ParseName("autodiff", &j));
   EXPECT_EQ(j, Jacobians::kAutodiff);
-  EXPECT_FALSE(ParseJacobians("numeric", &j));
-  Objective o;
-  EXPECT_FALSE(ParseObjective("se3", &o));
+  EXPECT_FALSE(ParseName("numeric", &j));
+  Objective o = Objective::kSe3Log;
+  EXPECT_FALSE(ParseName("se3", &o));
 }
 
 }  // namespace

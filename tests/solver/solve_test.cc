@@ -11,9 +11,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <random>
 
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/tests/support/graph_test_support.h"
 
 // The OpenMP runtime CHOLMOD brings in (weak: absent without it).
 extern "C" {
@@ -32,7 +34,7 @@ GeneratedGraph MakeGraph(const std::string& shape, int poses,
                          double rotation_sigma, double translation_sigma,
                          uint64_t seed, double outlier_ratio = 0.0) {
   GenerateOptions options;
-  options.shape = shape;
+  EXPECT_TRUE(ParseName(shape, &options.shape)) << shape;
   options.poses = poses;
   options.rotation_sigma = rotation_sigma;
   options.translation_sigma = translation_sigma;
@@ -64,7 +66,7 @@ double Ate(const PoseGraph& graph, const SolveReport& report,
            const PoseGraph& truth) {
   TrajectoryErrors errors;
   const Status status =
-      CompareToGroundTruth(WithPoses(graph, report.poses), truth, &errors);
+      CompareToGroundTruth(graph.WithPoses(report.poses), truth, &errors);
   EXPECT_TRUE(status.ok()) << status.message();
   return errors.ate_rmse_m;
 }
@@ -85,8 +87,8 @@ TEST(Solve, EveryParametrizationAndDerivativeReachesTheSameMinimum) {
         options.parametrization = p;
         options.jacobians = j;
         const SolveReport report = SolveOrDie(g.graph, options);
-        SCOPED_TRACE(ToString(objective) + " " + ToString(p) + " " +
-                     ToString(j));
+        SCOPED_TRACE(std::string(NameOf(objective)) + " " +
+                     std::string(NameOf(p)) + " " + std::string(NameOf(j)));
         EXPECT_NEAR(report.initial_cost, reference.initial_cost,
                     1e-12 * reference.initial_cost);  // same start
         EXPECT_NEAR(report.final_cost, reference.final_cost,
@@ -125,14 +127,7 @@ TEST(Solve, ChordalInitialisationReachesTheGroundTruthBasin) {
   SolveOptions options = Tight();
   options.init = Initialization::kFile;
   const SolveReport from_truth =
-      SolveOrDie(WithPoses(g.graph,
-                           [&] {
-                             std::vector<SE3d> poses;
-                             for (const Vertex& v : g.ground_truth.vertices)
-                               poses.push_back(v.pose);
-                             return poses;
-                           }()),
-                 options);
+      SolveOrDie(g.graph.WithPoses(g.ground_truth.poses()), options);
   options.init = Initialization::kOdometry;
   const SolveReport from_odometry = SolveOrDie(g.graph, options);
   options.init = Initialization::kChordal;
@@ -185,39 +180,40 @@ TEST(Solve, MaxIterationsZeroEvaluatesTheStart) {
 }
 
 TEST(Solve, HoldsTheGaugeConstant) {
-  GeneratedGraph g = MakeGraph("sphere", 100, 0.05, 0.1, 6);
+  const GeneratedGraph g = MakeGraph("sphere", 100, 0.05, 0.1, 6);
   // FIX vertex 17: it keeps its pose exactly.
-  g.graph.fixed = {17};
-  const SolveReport fixed = SolveOrDie(g.graph, SolveOptions());
+  testing::GraphDraft draft = testing::DraftOf(g.graph);
+  draft.fixed = {17};
+  PoseGraph graph = draft.Build();
+  const SolveReport fixed = SolveOrDie(graph, SolveOptions());
   EXPECT_EQ(fixed.fixed_vertices, 1);
-  EXPECT_EQ(fixed.poses[g.graph.IndexOf(17)].Matrix(),
-            g.graph.vertices[g.graph.IndexOf(17)].pose.Matrix());
+  EXPECT_EQ(fixed.poses[graph.IndexOf(17)].Matrix(),
+            graph.vertices()[graph.IndexOf(17)].pose.Matrix());
   // No FIX: the lowest id.
-  g.graph.fixed.clear();
-  for (Vertex& v : g.graph.vertices) v.id += 1000;
-  for (Edge& e : g.graph.edges) e.from += 1000, e.to += 1000;
-  g.graph.RebuildIndex();
-  const SolveReport lowest = SolveOrDie(g.graph, SolveOptions());
-  EXPECT_EQ(lowest.poses[g.graph.IndexOf(1000)].Matrix(),
-            g.graph.vertices[g.graph.IndexOf(1000)].pose.Matrix());
+  draft.fixed.clear();
+  for (Vertex& v : draft.vertices) v.id += 1000;
+  for (Edge& e : draft.edges) e.from += 1000, e.to += 1000;
+  graph = draft.Build();
+  const SolveReport lowest = SolveOrDie(graph, SolveOptions());
+  EXPECT_EQ(lowest.poses[graph.IndexOf(1000)].Matrix(),
+            graph.vertices()[graph.IndexOf(1000)].pose.Matrix());
 }
 
 PoseGraph TwoComponents() {
-  GeneratedGraph a = MakeGraph("corridor", 60, 0.01, 0.05, 1);
-  GeneratedGraph b = MakeGraph("corridor", 60, 0.01, 0.05, 2);
-  PoseGraph graph = a.graph;
-  for (Vertex v : b.graph.vertices) {
+  const GeneratedGraph a = MakeGraph("corridor", 60, 0.01, 0.05, 1);
+  const GeneratedGraph b = MakeGraph("corridor", 60, 0.01, 0.05, 2);
+  testing::GraphDraft graph = testing::DraftOf(a.graph);
+  for (Vertex v : b.graph.vertices()) {
     v.id += 10000;
     graph.vertices.push_back(v);
   }
-  for (Edge e : b.graph.edges) {
+  for (Edge e : b.graph.edges()) {
     e.from += 10000;
     e.to += 10000;
     graph.edges.push_back(e);
   }
   graph.fixed.clear();
-  graph.RebuildIndex();
-  return graph;
+  return graph.Build();
 }
 
 TEST(Solve, RefusesADisconnectedGraphUnlessEachComponentIsFixed) {
@@ -225,8 +221,9 @@ TEST(Solve, RefusesADisconnectedGraphUnlessEachComponentIsFixed) {
   SolveReport report;
   Status status = Solve(graph, SolveOptions(), &report);
   ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
   EXPECT_THAT(status.message(), HasSubstr("2 connected components"));
-  EXPECT_THAT(status.message(), HasSubstr("--fix_each_component"));
+  EXPECT_EQ(status.suggested_option(), "fix_each_component=true");
   SolveOptions options;
   options.fix_each_component = true;
   status = Solve(graph, options, &report);
@@ -237,75 +234,106 @@ TEST(Solve, RefusesADisconnectedGraphUnlessEachComponentIsFixed) {
 }
 
 TEST(Solve, InformationThatIsNotPositiveDefinite) {
-  GeneratedGraph g = MakeGraph("sphere", 100, 0.05, 0.1, 8);
-  g.graph.source = "made.g2o";
+  const GeneratedGraph generated = MakeGraph("sphere", 100, 0.05, 0.1, 8);
+  testing::GraphDraft draft = testing::DraftOf(generated.graph);
+  draft.source = "made.g2o";
   // Two edges whose blocks are positive definite but the full matrix is not.
   for (int k : {5, 40}) {
-    Edge& e = g.graph.edges[k];
+    Edge& e = draft.edges[k];
     e.information = Matrix6d::Identity();
     e.information(0, 3) = e.information(3, 0) = 2.0;
     e.line = 100 + k;
-    e.information_not_positive_definite = true;
   }
+  const PoseGraph graph = draft.Build();
   SolveReport report;
-  Status status = Solve(g.graph, SolveOptions(), &report);
+  Status status = Solve(graph, SolveOptions(), &report);
   ASSERT_FALSE(status.ok());
   EXPECT_THAT(status.message(), HasSubstr("made.g2o:105: "));
   EXPECT_THAT(status.message(), HasSubstr("2 edges"));
-  EXPECT_THAT(status.message(), HasSubstr("--information_fix=clamp"));
+  EXPECT_EQ(status.suggested_option(), "information_fix=clamp");
   SolveOptions options;
   options.information_fix = InformationFix::kClamp;
-  status = Solve(g.graph, options, &report);
+  status = Solve(graph, options, &report);
   ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_EQ(report.information_clamped, 2);
   EXPECT_TRUE(report.usable);
   // chordal reads only the blocks: no complaint, nothing clamped.
   options = SolveOptions();
   options.objective = Objective::kChordal;
-  status = Solve(g.graph, options, &report);
+  status = Solve(graph, options, &report);
   ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_EQ(report.information_clamped, 0);
 }
 
-TEST(ClampInformation, GivesTheNearestPositiveDefiniteMatrix) {
-  Matrix6d m = Matrix6d::Identity() * 10;
-  m(0, 3) = m(3, 0) = 20.0;  // eigenvalues 30 and −10 in that plane
-  const Matrix6d c = ClampInformation(m);
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(c);
-  EXPECT_GE(eigen.eigenvalues().minCoeff(),
-            kInformationClampRelativeFloor * 30 * (1 - 1e-9));
-  EXPECT_TRUE(Eigen::LLT<Matrix6d>(c).info() == Eigen::Success);
-  // A positive-definite matrix is unchanged.
-  EXPECT_LT(
-      (ClampInformation(Matrix6d::Identity() * 3) - Matrix6d::Identity() * 3)
-          .norm(),
-      1e-14);
-  // Only the negative direction u = (e0 − e3)/√2 changed: m + 10 uuᵀ (to the
-  // floor).
-  EXPECT_NEAR(c(0, 0), 15.0, 1e-4);
-  EXPECT_NEAR(c(0, 3), 15.0, 1e-4);
-  EXPECT_NEAR(c(1, 1), 10.0, 1e-12);
+// Ceres measures the gradient as ‖x − Plus(x, −g)‖∞ in the stored numbers.
+// At poses whose rotation is a half-turn (w = 0), a Plus that made w ≥ 0
+// would flip the sign of about half of them for any small step and report
+// |grad| ≈ 2 however small g is; the manifolds keep the sign, so the
+// reported value is the size of the (small) gradient and the gradient
+// tolerance can stop a solve.
+TEST(Solve, TheReportedGradientIsSmallNearAMinimumAtHalfTurns) {
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  testing::GraphDraft draft;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(noise(rng), noise(rng), noise(rng)).normalized();
+    const SE3d pose(Eigen::Quaterniond(0, axis.x(), axis.y(), axis.z()),
+                    Eigen::Vector3d(k, 0, 0));
+    ASSERT_EQ(pose.rotation().w(), 0.0);
+    draft.vertices.push_back({k, pose});
+  }
+  for (int k = 1; k < 12; ++k) {
+    for (int j : {k - 1, k - 3}) {
+      if (j < 0) continue;
+      Vector6<double> xi;
+      for (int c = 0; c < 6; ++c) xi(c) = noise(rng);
+      draft.edges.push_back(testing::MakeEdge(j, k,
+                                              draft.vertices[j].pose.Inverse() *
+                                                  draft.vertices[k].pose *
+                                                  se3::Exp(xi)));
+    }
+  }
+  const PoseGraph graph = draft.Build();
+  for (PoseParametrization p :
+       {PoseParametrization::kSe3, PoseParametrization::kSe3Left,
+        PoseParametrization::kSo3xR3}) {
+    SolveOptions options;
+    options.init = Initialization::kFile;
+    options.parametrization = p;
+    options.max_iterations = 0;
+    const SolveReport start = SolveOrDie(graph, options);
+    ASSERT_EQ(start.summary.iterations.size(), 1u);
+    EXPECT_LT(start.summary.iterations[0].gradient_max_norm, 0.5) << NameOf(p);
+    options.max_iterations = 50;
+    options.gradient_tolerance = 1e-6;
+    options.function_tolerance = 0;
+    options.parameter_tolerance = 0;
+    const SolveReport solved = SolveOrDie(graph, options);
+    EXPECT_THAT(solved.message, HasSubstr("Gradient tolerance reached"))
+        << NameOf(p);
+  }
 }
 
 TEST(Solve, RejectsEmptyGraphs) {
   PoseGraph graph;
-  graph.source = "empty.g2o";
+  PoseGraphBuilder("empty.g2o").Build(&graph);
   SolveReport report;
   EXPECT_THAT(Solve(graph, SolveOptions(), &report).message(),
               HasSubstr("empty.g2o: the graph has no vertices"));
 }
 
 TEST(SolveNames, RoundTrip) {
-  Initialization init;
-  EXPECT_TRUE(ParseInitialization("odometry", &init));
+  Initialization init = Initialization::kFile;
+  EXPECT_TRUE(ParseName("odometry", &init));
   EXPECT_EQ(init, Initialization::kOdometry);
-  EXPECT_FALSE(ParseInitialization("gps", &init));
-  Loss loss;
-  EXPECT_TRUE(ParseLoss("cauchy", &loss));
-  EXPECT_EQ(ToString(loss), "cauchy");
-  InformationFix fix;
-  EXPECT_TRUE(ParseInformationFix("clamp", &fix));
-  EXPECT_FALSE(ParseInformationFix("ignore", &fix));
+  EXPECT_FALSE(ParseName("gps", &init));
+  Loss loss = Loss::kNone;
+  EXPECT_TRUE(ParseName("cauchy", &loss));
+  EXPECT_EQ(std::string(NameOf(loss)), "cauchy");
+  InformationFix fix = InformationFix::kRefuse;
+  EXPECT_TRUE(ParseName("clamp", &fix));
+  EXPECT_FALSE(ParseName("ignore", &fix));
 }
 
 // Solve() caps CHOLMOD's OpenMP regions for the solve only: the runtime's

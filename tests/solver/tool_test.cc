@@ -134,7 +134,7 @@ TEST_F(SolveTool, WritesTheSolutionTrajectoryAndSummary) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   PoseGraph solved;
   ASSERT_TRUE(ReadG2o(Path("out.g2o"), &solved).ok());
-  EXPECT_EQ(solved.vertices.size(), 200u);
+  EXPECT_EQ(solved.vertices().size(), 200u);
   EXPECT_EQ(Lines(Slurp(Path("out.tum"))), 200);
   const std::string json = Slurp(Path("s.json"));
   EXPECT_THAT(json, HasSubstr("\"objective\": \"g2o\""));

@@ -1,8 +1,8 @@
 // The concrete cost functions behind MakeEdgeCost (objectives.h), for callers
 // that want one directly (tests, benchmarks): analytic ceres::SizedCostFunction
 // classes, and the autodiff twin of each objective's residual (residuals.h).
-#ifndef LIEGRAPH_SOLVER_EDGE_COSTS_H_
-#define LIEGRAPH_SOLVER_EDGE_COSTS_H_
+#ifndef LIEGRAPH_SOLVER_INTERNAL_EDGE_COSTS_H_
+#define LIEGRAPH_SOLVER_INTERNAL_EDGE_COSTS_H_
 
 #include <ceres/sized_cost_function.h>
 
@@ -80,4 +80,4 @@ std::unique_ptr<ceres::CostFunction> MakeAutodiffEdgeCost(
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_SOLVER_EDGE_COSTS_H_
+#endif  // LIEGRAPH_SOLVER_INTERNAL_EDGE_COSTS_H_

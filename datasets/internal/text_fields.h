@@ -1,8 +1,8 @@
 // Tokenising one line of a text format: whitespace-separated fields with '#'
 // comments, and strict number parsing (the whole field must be a number;
 // "1.0abc", "nan", "inf", hex and out-of-range values are rejected).
-#ifndef LIEGRAPH_DATASETS_TEXT_FIELDS_H_
-#define LIEGRAPH_DATASETS_TEXT_FIELDS_H_
+#ifndef LIEGRAPH_DATASETS_INTERNAL_TEXT_FIELDS_H_
+#define LIEGRAPH_DATASETS_INTERNAL_TEXT_FIELDS_H_
 
 #include <cstdint>
 #include <string>
@@ -35,4 +35,4 @@ void AppendInt64(int64_t value, std::string* out);
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_DATASETS_TEXT_FIELDS_H_
+#endif  // LIEGRAPH_DATASETS_INTERNAL_TEXT_FIELDS_H_

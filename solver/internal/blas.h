@@ -2,8 +2,8 @@
 // libraries can be loaded into one process (Debian's Ceres brings ATLAS's,
 // the system's libblas.so.3 may be another); the first one loaded that
 // defines dgemm_ wins, and that choice decides most of a solve's time.
-#ifndef LIEGRAPH_SOLVER_BLAS_H_
-#define LIEGRAPH_SOLVER_BLAS_H_
+#ifndef LIEGRAPH_SOLVER_INTERNAL_BLAS_H_
+#define LIEGRAPH_SOLVER_INTERNAL_BLAS_H_
 
 #include <string>
 
@@ -15,4 +15,4 @@ std::string BlasLibraryInUse();
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_SOLVER_BLAS_H_
+#endif  // LIEGRAPH_SOLVER_INTERNAL_BLAS_H_

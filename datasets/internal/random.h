@@ -2,8 +2,8 @@
 // output sequence the standard fixes) with our own uniform and Gaussian
 // transforms, since the std:: distributions are implementation-defined.
 // The same seed gives the same numbers with every standard library.
-#ifndef LIEGRAPH_DATASETS_RANDOM_H_
-#define LIEGRAPH_DATASETS_RANDOM_H_
+#ifndef LIEGRAPH_DATASETS_INTERNAL_RANDOM_H_
+#define LIEGRAPH_DATASETS_INTERNAL_RANDOM_H_
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -42,4 +42,4 @@ class Random {
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_DATASETS_RANDOM_H_
+#endif  // LIEGRAPH_DATASETS_INTERNAL_RANDOM_H_

@@ -1,20 +1,20 @@
 // Exact comparison of pose graphs, for round-trip checks (tests, fuzzing).
-#ifndef LIEGRAPH_DATASETS_GRAPH_EQUALITY_H_
-#define LIEGRAPH_DATASETS_GRAPH_EQUALITY_H_
+#ifndef LIEGRAPH_DATASETS_INTERNAL_GRAPH_EQUALITY_H_
+#define LIEGRAPH_DATASETS_INTERNAL_GRAPH_EQUALITY_H_
 
 #include <string>
 
-#include "liegraph/datasets/pose_graph.h"
+#include "liegraph/core/pose_graph.h"
 
 namespace liegraph {
 
 // "" when `a` and `b` have the same vertices (ids and poses), edges (ids,
-// measurements, information, not-positive-definite flags) in the same order
+// measurements, information, positive-definite flags) in the same order
 // and the same fixed set, all doubles compared with ==. Otherwise the first
-// difference, e.g. "vertex 3: poses differ". Edge::line, source and index
-// are not compared.
+// difference, e.g. "vertex 3: poses differ". Edge::line and source are not
+// compared.
 std::string FirstDifference(const PoseGraph& a, const PoseGraph& b);
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_DATASETS_GRAPH_EQUALITY_H_
+#endif  // LIEGRAPH_DATASETS_INTERNAL_GRAPH_EQUALITY_H_

@@ -1,13 +1,13 @@
 // The true trajectories of the synthetic shapes: poses walked in order
 // (odometry links k−1 → k) plus the loop closures j → k (j < k − 1) that a
 // robot on that path would observe. Used by Generate (generate.h).
-#ifndef LIEGRAPH_DATASETS_TRAJECTORIES_H_
-#define LIEGRAPH_DATASETS_TRAJECTORIES_H_
+#ifndef LIEGRAPH_DATASETS_INTERNAL_TRAJECTORIES_H_
+#define LIEGRAPH_DATASETS_INTERNAL_TRAJECTORIES_H_
 
 #include <utility>
 #include <vector>
 
-#include "liegraph/datasets/random.h"
+#include "liegraph/datasets/internal/random.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
@@ -46,4 +46,4 @@ Trajectory RandomWalkTrajectory(int poses, Random* random);
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_DATASETS_TRAJECTORIES_H_
+#endif  // LIEGRAPH_DATASETS_INTERNAL_TRAJECTORIES_H_

@@ -1,8 +1,8 @@
 // The residual of each objective (see objectives.h) as a templated functor on
 // two 7-double pose blocks: the definition that the analytic cost functions
 // are validated against, and what ceres::AutoDiffCostFunction differentiates.
-#ifndef LIEGRAPH_SOLVER_RESIDUALS_H_
-#define LIEGRAPH_SOLVER_RESIDUALS_H_
+#ifndef LIEGRAPH_SOLVER_INTERNAL_RESIDUALS_H_
+#define LIEGRAPH_SOLVER_INTERNAL_RESIDUALS_H_
 
 #include <Eigen/Core>
 #include <cmath>
@@ -84,4 +84,4 @@ struct ChordalResidual {
 
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_SOLVER_RESIDUALS_H_
+#endif  // LIEGRAPH_SOLVER_INTERNAL_RESIDUALS_H_

@@ -1,63 +1,19 @@
-// ConnectedComponents, and the small building blocks of the datasets layer:
-// field splitting, strict numbers, information packing, positive
-// definiteness, stable quaternions and the reproducible random numbers.
-#include "liegraph/datasets/pose_graph.h"
-
+// The small building blocks of the datasets layer: field splitting, strict
+// numbers, information packing and the reproducible random numbers.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "liegraph/datasets/information.h"
-#include "liegraph/datasets/random.h"
-#include "liegraph/datasets/text_fields.h"
+#include "liegraph/datasets/internal/random.h"
+#include "liegraph/datasets/internal/text_fields.h"
+#include "liegraph/datasets/internal/upper_triangle.h"
 
 namespace liegraph {
 namespace {
 
 using ::testing::ElementsAre;
-
-PoseGraph GraphWithEdges(int vertices,
-                         const std::vector<std::pair<int, int>>& edges) {
-  PoseGraph graph;
-  for (int k = 0; k < vertices; ++k) graph.vertices.push_back({10 * k, SE3d()});
-  for (const auto& [from, to] : edges) {
-    Edge edge;
-    edge.from = 10 * from;
-    edge.to = 10 * to;
-    graph.edges.push_back(edge);
-  }
-  return graph;
-}
-
-TEST(ConnectedComponentsTest, NumbersComponentsByTheirFirstVertex) {
-  PoseGraph graph = GraphWithEdges(7, {{5, 6}, {1, 3}, {3, 0}, {4, 5}});
-  graph.RebuildIndex();
-  std::vector<int> component;
-  EXPECT_EQ(ConnectedComponents(graph, &component), 3);
-  EXPECT_THAT(component, ElementsAre(0, 0, 1, 0, 2, 2, 2));
-}
-
-TEST(ConnectedComponentsTest, WorksWithoutACurrentIndexAndIgnoresUnknownIds) {
-  PoseGraph graph = GraphWithEdges(3, {{0, 1}});
-  Edge dangling;
-  dangling.from = 20;
-  dangling.to = 999;
-  graph.edges.push_back(dangling);
-  std::vector<int> component;
-  EXPECT_EQ(ConnectedComponents(graph, &component), 2);
-  EXPECT_THAT(component, ElementsAre(0, 0, 1));
-  EXPECT_EQ(ConnectedComponents(PoseGraph(), nullptr), 0);
-}
-
-TEST(ConnectedComponentsTest, LongChainIsOneComponent) {
-  std::vector<std::pair<int, int>> edges;
-  for (int k = 1; k < 100000; ++k) edges.emplace_back(k, k - 1);
-  PoseGraph graph = GraphWithEdges(100000, edges);
-  graph.RebuildIndex();
-  EXPECT_EQ(ConnectedComponents(graph, nullptr), 1);
-}
 
 TEST(TextFieldsTest, SplitsOnSpacesTabsAndCrAndStopsAtComments) {
   EXPECT_THAT(SplitFields("  a\tbb  c\r"), ElementsAre("a", "bb", "c"));
@@ -104,20 +60,6 @@ TEST(InformationTest, UpperTrianglePacksRowByRowAndRoundTrips) {
   EXPECT_EQ(information(5, 5), 21);
   EXPECT_EQ(information, information.transpose());
   EXPECT_EQ(UpperTriangle(information), upper);
-}
-
-TEST(InformationTest, PositiveDefinitenessSurvivesExtremeScales) {
-  EXPECT_TRUE(
-      IsPositiveDefinite(Eigen::Matrix3d(1e300 * Eigen::Matrix3d::Identity())));
-  EXPECT_TRUE(IsPositiveDefinite(
-      Eigen::Matrix3d(1e-300 * Eigen::Matrix3d::Identity())));
-  Eigen::Matrix3d huge = Eigen::Matrix3d::Constant(1e308);
-  huge.diagonal().setConstant(1.7e308);
-  EXPECT_TRUE(IsPositiveDefinite(huge));
-  huge(0, 1) = huge(1, 0) = 1.7e308;  // singular leading 2×2 block
-  EXPECT_FALSE(IsPositiveDefinite(huge));
-  EXPECT_FALSE(IsPositiveDefinite(Eigen::Matrix3d(Eigen::Matrix3d::Zero())));
-  EXPECT_FALSE(IsPositiveDefinite(Matrix6d(-Matrix6d::Identity())));
 }
 
 TEST(RandomTest, UsesTheStandardMersenneTwisterSequence) {

@@ -1,0 +1,98 @@
+// The stages Solve() chains (solve.h), each a function of its own so that it
+// can be tested on its own:
+//   CheckGraph → GaugeVertices (initialize.h) → InitialPoses →
+//   PoseGraphProblem::Build → ChooseLinearSolverSetup → RunCeres →
+//   FillReport.
+#ifndef LIEGRAPH_SOLVER_INTERNAL_SOLVE_STAGES_H_
+#define LIEGRAPH_SOLVER_INTERNAL_SOLVE_STAGES_H_
+
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+namespace internal {
+
+// What CheckGraph found: the information each edge is solved with (the
+// graph's own, or its clamped replacement), how many were clamped and how
+// many connected components there are.
+class CheckedGraph {
+ public:
+  const Matrix6d& information(const PoseGraph& graph, int edge) const {
+    return clamped_.empty() ? graph.edges()[edge].information : clamped_[edge];
+  }
+  int clamped_edges() const { return clamped_edges_; }
+  int components() const { return components_; }
+
+ private:
+  friend Status CheckGraph(const PoseGraph&, const SolveOptions&,
+                           CheckedGraph*);
+  std::vector<Matrix6d> clamped_;  // empty: nothing clamped
+  int clamped_edges_ = 0;
+  int components_ = 1;
+};
+
+// Stage 1: refuses a graph the options cannot solve (invalid input: no
+// vertices or edges; several components without fix_each_component;
+// information the objective cannot use, unless information_fix clamps it).
+Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
+                  CheckedGraph* checked);
+
+// Stage 3: the poses the optimiser starts from.
+Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
+                    Initialization init, std::vector<SE3d>* poses);
+
+// Stage 4: the ceres::Problem — one 7-double block per vertex, one cost per
+// edge, the anchors held constant.
+class PoseGraphProblem {
+ public:
+  Status Build(const PoseGraph& graph, const CheckedGraph& checked,
+               const std::vector<SE3d>& poses, const std::vector<int>& anchors,
+               const SolveOptions& options);
+  ceres::Problem& problem() { return *problem_; }
+  // The poses the blocks hold now (canonical quaternions).
+  std::vector<SE3d> Poses() const;
+
+ private:
+  std::vector<std::array<double, 7>> blocks_;
+  std::unique_ptr<ceres::Manifold> manifold_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::unique_ptr<ceres::Problem> problem_;
+};
+
+// Stage 5: the linear solver, the sparse library and the function tolerance
+// that go with the graph, and why.
+struct LinearSolverSetup {
+  ceres::LinearSolverType type = ceres::SPARSE_NORMAL_CHOLESKY;
+  ceres::SparseLinearAlgebraLibraryType library = ceres::SUITE_SPARSE;
+  CholeskyEstimate estimate;  // only when a choice needed it
+  std::string reason;
+  double function_tolerance = kDirectFunctionTolerance;
+};
+LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
+                                          const std::vector<int>& anchors,
+                                          const SolveOptions& options);
+
+// Stage 6: runs Ceres with `options` and `setup` on the problem.
+Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
+                ceres::Problem* problem, ceres::Solver::Summary* summary);
+
+// Stage 7: the report from Ceres' summary and the poses before and after.
+void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
+                std::vector<SE3d> initial_poses, std::vector<SE3d> poses,
+                SolveReport* report);
+
+}  // namespace internal
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_INTERNAL_SOLVE_STAGES_H_

@@ -1,0 +1,261 @@
+// The stages of Solve() (internal/solve_stages.h).
+#include "liegraph/solver/internal/solve_stages.h"
+
+#include <ceres/types.h>
+
+#include <algorithm>
+#include <sstream>
+#include <thread>
+
+#include "liegraph/core/graph_algorithms.h"
+#include "liegraph/core/information.h"
+#include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/openmp_thread_cap.h"
+#include "liegraph/solver/metrics.h"
+
+namespace liegraph {
+namespace internal {
+namespace {
+
+// "file:line: " for an edge read from a file, else "source: edge i -> j: ".
+std::string EdgeLocation(const PoseGraph& graph, const Edge& edge) {
+  std::ostringstream out;
+  out << graph.source();
+  if (edge.line > 0) {
+    out << ":" << edge.line << ": ";
+  } else {
+    out << ": edge " << edge.from << " -> " << edge.to << ": ";
+  }
+  return out.str();
+}
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
+  switch (loss) {
+    case Loss::kNone:
+      return nullptr;
+    case Loss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(scale);
+    case Loss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(scale);
+  }
+  return nullptr;
+}
+
+class CallbackAdapter final : public ceres::IterationCallback {
+ public:
+  explicit CallbackAdapter(
+      const std::function<void(const ceres::IterationSummary&)>& f)
+      : f_(f) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& summary) override {
+    f_(summary);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(const ceres::IterationSummary&)>& f_;
+};
+
+}  // namespace
+
+Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
+                  CheckedGraph* checked) {
+  *checked = CheckedGraph();
+  if (graph.vertices().empty())
+    return InvalidInputError(graph.source() + ": the graph has no vertices");
+  if (graph.edges().empty())
+    return InvalidInputError(graph.source() + ": the graph has no edges");
+  checked->components_ = ConnectedComponents(graph.topology());
+  if (checked->components_ > 1 && !options.fix_each_component) {
+    return InvalidInputError(graph.source() + ": the graph has " +
+                             std::to_string(checked->components_) +
+                             " connected components")
+        .WithSuggestedOption("fix_each_component=true");
+  }
+  if (!UsesFullInformation(options.objective)) return Status::Ok();
+  const Edge* first = nullptr;
+  int bad = 0;
+  for (const Edge& edge : graph.edges()) {
+    if (edge.information_positive_definite) continue;
+    if (first == nullptr) first = &edge;
+    ++bad;
+  }
+  if (bad == 0) return Status::Ok();
+  if (options.information_fix == InformationFix::kRefuse) {
+    return InvalidInputError(
+               EdgeLocation(graph, *first) +
+               "information matrix is not positive definite (" +
+               std::to_string(bad) + " edge" + (bad == 1 ? "" : "s") +
+               " like this); the chordal objective reads only its diagonal "
+               "blocks")
+        .WithSuggestedOption("information_fix=clamp");
+  }
+  checked->clamped_.reserve(graph.num_edges());
+  for (const Edge& edge : graph.edges()) {
+    checked->clamped_.push_back(
+        edge.information_positive_definite
+            ? edge.information
+            : NearestPositiveDefinite(edge.information));
+  }
+  checked->clamped_edges_ = bad;
+  return Status::Ok();
+}
+
+Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
+                    Initialization init, std::vector<SE3d>* poses) {
+  *poses = graph.poses();
+  Status status;
+  if (init == Initialization::kOdometry) {
+    status = InitializeOdometry(graph, anchors, poses);
+  } else if (init == Initialization::kChordal) {
+    status = InitializeChordal(graph, anchors, poses);
+  }
+  return status.ok() ? status
+                     : status.WithPrefix(std::string(NameOf(init)) +
+                                         " initialisation: ");
+}
+
+Status PoseGraphProblem::Build(const PoseGraph& graph,
+                               const CheckedGraph& checked,
+                               const std::vector<SE3d>& poses,
+                               const std::vector<int>& anchors,
+                               const SolveOptions& options) {
+  blocks_.resize(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) poses[k].ToArray(blocks_[k].data());
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  manifold_ = MakePoseManifold(options.parametrization);
+  loss_ = MakeLoss(options.loss, options.loss_scale);
+  for (auto& block : blocks_)
+    problem_->AddParameterBlock(block.data(), 7, manifold_.get());
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    const Edge& edge = graph.edges()[e];
+    std::unique_ptr<ceres::CostFunction> cost =
+        MakeEdgeCost(options.objective, options.jacobians, edge.measurement,
+                     checked.information(graph, e));
+    if (cost == nullptr) {
+      return InvalidInputError(
+          EdgeLocation(graph, edge) + "information cannot weight the " +
+          std::string(NameOf(options.objective)) + " objective");
+    }
+    problem_->AddResidualBlock(cost.release(), loss_.get(),
+                               blocks_[graph.ends(e).from].data(),
+                               blocks_[graph.ends(e).to].data());
+  }
+  for (const int k : anchors)
+    problem_->SetParameterBlockConstant(blocks_[k].data());
+  return Status::Ok();
+}
+
+std::vector<SE3d> PoseGraphProblem::Poses() const {
+  std::vector<SE3d> poses;
+  poses.reserve(blocks_.size());
+  for (const auto& block : blocks_)
+    poses.push_back(SE3d::FromArray(block.data()));
+  return poses;
+}
+
+LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
+                                          const std::vector<int>& anchors,
+                                          const SolveOptions& options) {
+  LinearSolverSetup setup;
+  // The estimate is needed to choose the linear solver, or the library of a
+  // sparse Cholesky (given or to be chosen).
+  const bool needs_estimate =
+      !options.linear_solver.has_value() ||
+      (!options.sparse_library.has_value() &&
+       *options.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY);
+  if (needs_estimate) {
+    const FreeVertices free = NumberFreeVertices(graph.num_vertices(), anchors);
+    setup.estimate =
+        EstimateCholesky(free.count(), FreeCouplings(graph.topology(), free));
+  }
+  if (options.linear_solver.has_value()) {
+    setup.type = *options.linear_solver;
+    setup.reason = "given";
+  } else {
+    setup.type = ChooseLinearSolver(setup.estimate, &setup.reason);
+  }
+  if (options.sparse_library.has_value()) {
+    setup.library = *options.sparse_library;
+  } else {
+    std::string why;
+    setup.library = ChooseSparseLibrary(setup.estimate, &why);
+    if (setup.type == ceres::SPARSE_NORMAL_CHOLESKY) setup.reason += "; " + why;
+  }
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
+    setup.library = ceres::EIGEN_SPARSE;
+  const bool iterative =
+      setup.type == ceres::CGNR || setup.type == ceres::ITERATIVE_SCHUR;
+  setup.function_tolerance = options.function_tolerance.value_or(
+      iterative ? kIterativeFunctionTolerance : kDirectFunctionTolerance);
+  return setup;
+}
+
+Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
+                ceres::Problem* problem, ceres::Solver::Summary* summary) {
+  ceres::Solver::Options ceres_options;
+  ceres_options.minimizer_type = ceres::TRUST_REGION;
+  ceres_options.trust_region_strategy_type = options.trust_region;
+  ceres_options.linear_solver_type = setup.type;
+  ceres_options.sparse_linear_algebra_library_type = setup.library;
+  ceres_options.num_threads =
+      options.num_threads > 0
+          ? options.num_threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  ceres_options.eta = options.cg_tolerance;
+  ceres_options.max_linear_solver_iterations = options.max_cg_iterations;
+  ceres_options.max_num_iterations = options.max_iterations;
+  ceres_options.function_tolerance = setup.function_tolerance;
+  ceres_options.gradient_tolerance = options.gradient_tolerance;
+  ceres_options.parameter_tolerance = options.parameter_tolerance;
+  ceres_options.initial_trust_region_radius =
+      options.initial_trust_region_radius;
+  ceres_options.max_trust_region_radius = options.max_trust_region_radius;
+  ceres_options.logging_type = ceres::SILENT;
+  ceres_options.minimizer_progress_to_stdout = false;
+  std::unique_ptr<CallbackAdapter> callback;
+  if (options.on_iteration) {
+    callback = std::make_unique<CallbackAdapter>(options.on_iteration);
+    ceres_options.callbacks.push_back(callback.get());
+  }
+  std::string invalid;
+  if (!ceres_options.IsValid(&invalid))
+    return InvalidArgumentError("solver options: " + invalid);
+  const OpenMpThreadCap cap(options.openmp_threads);
+  ceres::Solve(ceres_options, problem, summary);
+  return Status::Ok();
+}
+
+void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
+                std::vector<SE3d> initial_poses, std::vector<SE3d> poses,
+                SolveReport* report) {
+  const ceres::Solver::Summary& s = report->summary;
+  report->usable = s.IsSolutionUsable();
+  report->termination = ceres::TerminationTypeToString(s.termination_type);
+  report->message = s.message;
+  report->iterations = std::max(0, static_cast<int>(s.iterations.size()) - 1);
+  report->solve_seconds = s.total_time_in_seconds;
+  report->evaluation_seconds = s.residual_evaluation_time_in_seconds +
+                               s.jacobian_evaluation_time_in_seconds;
+  report->linear_solver_seconds = s.linear_solver_time_in_seconds;
+  report->initial_cost = s.initial_cost;
+  report->final_cost = s.final_cost;
+  report->linear_solver = s.linear_solver_type_used;
+  report->sparse_library = s.sparse_linear_algebra_library_type;
+  report->cholesky_estimate = setup.estimate;
+  report->linear_solver_reason = setup.reason;
+  report->function_tolerance = setup.function_tolerance;
+  report->g2o_chi2_initial = G2oChi2(graph, initial_poses);
+  report->g2o_chi2_final = G2oChi2(graph, poses);
+  report->chordal_initial = ChordalObjective(graph, initial_poses);
+  report->chordal_final = ChordalObjective(graph, poses);
+  report->initial_poses = std::move(initial_poses);
+  report->poses = std::move(poses);
+}
+
+}  // namespace internal
+}  // namespace liegraph
