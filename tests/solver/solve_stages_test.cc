@@ -1,0 +1,129 @@
+// The stages Solve() chains, each on its own (internal/solve_stages.h).
+#include "liegraph/solver/internal/solve_stages.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "liegraph/core/information.h"
+#include "liegraph/datasets/generate.h"
+#include "liegraph/solver/initialize.h"
+#include "liegraph/tests/support/graph_test_support.h"
+
+namespace liegraph {
+namespace internal {
+namespace {
+
+using ::testing::HasSubstr;
+
+PoseGraph Generated(GeneratorShape shape, int poses) {
+  GenerateOptions options;
+  options.shape = shape;
+  options.poses = poses;
+  GeneratedGraph generated;
+  EXPECT_TRUE(Generate(options, &generated).ok());
+  return generated.graph;
+}
+
+TEST(CheckGraphTest, ClampsOnlyTheEdgesThatNeedItWhenAsked) {
+  testing::GraphDraft draft =
+      testing::DraftOf(Generated(GeneratorShape::kSphere, 50));
+  Matrix6d indefinite = Matrix6d::Identity();
+  indefinite(1, 4) = indefinite(4, 1) = 3.0;
+  draft.edges[7].information = indefinite;
+  const PoseGraph graph = draft.Build();
+  CheckedGraph checked;
+  SolveOptions options;
+  const Status refused = CheckGraph(graph, options, &checked);
+  EXPECT_EQ(refused.code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(refused.suggested_option(), "information_fix=clamp");
+  options.information_fix = InformationFix::kClamp;
+  ASSERT_TRUE(CheckGraph(graph, options, &checked).ok());
+  EXPECT_EQ(checked.clamped_edges(), 1);
+  EXPECT_EQ(checked.information(graph, 7), NearestPositiveDefinite(indefinite));
+  EXPECT_EQ(checked.information(graph, 8), graph.edges()[8].information);
+  options.objective = Objective::kChordal;  // reads only the blocks
+  ASSERT_TRUE(CheckGraph(graph, options, &checked).ok());
+  EXPECT_EQ(checked.clamped_edges(), 0);
+}
+
+TEST(InitialPosesTest, FileKeepsTheVerticesAndErrorsNameTheStage) {
+  const PoseGraph graph = Generated(GeneratorShape::kTorus, 60);
+  std::vector<SE3d> poses;
+  ASSERT_TRUE(InitialPoses(graph, {0}, Initialization::kFile, &poses).ok());
+  for (int k = 0; k < graph.num_vertices(); ++k)
+    EXPECT_EQ(poses[k].Matrix(), graph.vertices()[k].pose.Matrix());
+  const Status status =
+      InitialPoses(graph, {}, Initialization::kOdometry, &poses);
+  EXPECT_THAT(status.message(), HasSubstr("odometry initialisation: "));
+}
+
+TEST(PoseGraphProblemTest, HoldsTheAnchorsAndReadsBackTheStart) {
+  const PoseGraph graph = Generated(GeneratorShape::kGrid, 27);
+  CheckedGraph checked;
+  ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
+  PoseGraphProblem problem;
+  ASSERT_TRUE(
+      problem.Build(graph, checked, graph.poses(), {0, 5}, SolveOptions())
+          .ok());
+  EXPECT_EQ(problem.problem().NumParameterBlocks(), graph.num_vertices());
+  EXPECT_EQ(problem.problem().NumResidualBlocks(), graph.num_edges());
+  const std::vector<SE3d> start = problem.Poses();
+  for (int k = 0; k < graph.num_vertices(); ++k)
+    EXPECT_EQ(start[k].Matrix(), graph.vertices()[k].pose.Matrix());
+  // The anchors are constant: Ceres gives them no gradient; the others
+  // (the graph is noisy) have one.
+  ceres::Problem::EvaluateOptions evaluate;
+  std::vector<double> gradient;
+  problem.problem().Evaluate(evaluate, nullptr, nullptr, &gradient, nullptr);
+  ASSERT_EQ(gradient.size(), 6u * graph.num_vertices());
+  const Eigen::Map<const Eigen::MatrixXd> per_vertex(gradient.data(), 6,
+                                                     graph.num_vertices());
+  for (int k = 0; k < graph.num_vertices(); ++k) {
+    if (k == 0 || k == 5) {
+      EXPECT_EQ(per_vertex.col(k).norm(), 0.0) << k;
+    } else {
+      EXPECT_GT(per_vertex.col(k).norm(), 0.0) << k;
+    }
+  }
+}
+
+TEST(ChooseLinearSolverSetupTest, GivenOrChosenWithTheToleranceThatGoes) {
+  const PoseGraph graph = Generated(GeneratorShape::kSphere, 100);
+  SolveOptions options;
+  LinearSolverSetup setup = ChooseLinearSolverSetup(graph, {0}, options);
+  EXPECT_EQ(setup.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_GT(setup.estimate.flops, 0);
+  EXPECT_EQ(setup.function_tolerance, kDirectFunctionTolerance);
+  options.linear_solver = ceres::CGNR;
+  options.sparse_library = ceres::EIGEN_SPARSE;
+  setup = ChooseLinearSolverSetup(graph, {0}, options);
+  EXPECT_EQ(setup.type, ceres::CGNR);
+  EXPECT_EQ(setup.reason, "given");
+  EXPECT_EQ(setup.estimate.flops, 0);  // nothing was chosen from it
+  EXPECT_EQ(setup.function_tolerance, kIterativeFunctionTolerance);
+  options.function_tolerance = 1e-3;
+  EXPECT_EQ(ChooseLinearSolverSetup(graph, {0}, options).function_tolerance,
+            1e-3);
+}
+
+TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
+  const PoseGraph graph = Generated(GeneratorShape::kSphere, 30);
+  CheckedGraph checked;
+  ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
+  PoseGraphProblem problem;
+  ASSERT_TRUE(
+      problem.Build(graph, checked, graph.poses(), {0}, SolveOptions()).ok());
+  SolveOptions options;
+  options.linear_solver = ceres::DENSE_SCHUR;  // needs an ordering; none here
+  LinearSolverSetup setup = ChooseLinearSolverSetup(graph, {0}, options);
+  setup.library = ceres::SUITE_SPARSE;
+  options.max_iterations = -1;  // and Ceres refuses this
+  ceres::Solver::Summary summary;
+  const Status status = RunCeres(options, setup, &problem.problem(), &summary);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("solver options: "));
+}
+
+}  // namespace
+}  // namespace internal
+}  // namespace liegraph
