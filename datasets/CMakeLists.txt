@@ -6,6 +6,7 @@
 #   generate.h/.cc                 synthetic graphs: noise, outliers, truth
 #   atomic_file.h/.cc              temporary file + rename
 #   internal/trajectories.h        the shapes' true paths and loop closures
+#   internal/line_reader.h         bounded-memory line reading, text check
 #   internal/text_fields.h         line splitting, strict numbers
 #   internal/upper_triangle.h      EDGE_SE3:QUAT information packing
 #   internal/graph_equality.h      exact graph comparison (tests, fuzzing)
@@ -18,6 +19,7 @@ set(LIEGRAPH_DATASETS_SOURCES
     g2o_write.cc
     generate.cc
     graph_equality.cc
+    line_reader.cc
     random.cc
     text_fields.cc
     trajectories.cc

@@ -59,6 +59,12 @@ bool WriteAll(int fd, const std::string& contents) {
 
 Status WriteFileAtomically(const std::string& path,
                            const std::string& contents) {
+  if (path == kStandardStream) {
+    std::fflush(stdout);
+    if (!WriteAll(STDOUT_FILENO, contents))
+      return CannotWrite("<stdout>", ErrnoText(errno));
+    return Status::Ok();
+  }
   if (path.empty()) return CannotWrite(path, "empty file name");
   if (!std::filesystem::path(path).has_filename())
     return CannotWrite(path, ErrnoText(EISDIR));

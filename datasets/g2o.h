@@ -6,6 +6,11 @@
 // - Fields are separated by runs of spaces and tabs; CRLF line ends, blank
 //   lines, '#' comments (whole-line or trailing) and a missing final newline
 //   are accepted. Ids are any 64-bit integers, in any order.
+// - Input that is not text is refused at once: "file: not a text file" for
+//   NUL bytes, control characters or bytes that are not UTF-8 in its first
+//   MiB; a line longer than kMaxLineBytes (1 MiB) is "file:line: line longer
+//   than 1048576 bytes". Reading needs memory for the graph and one block
+//   (1 MiB), whatever the input.
 // - VERTEX_SE3:QUAT id x y z qx qy qz qw
 //   EDGE_SE3:QUAT i j x y z qx qy qz qw I11 I12 … I16 I22 … I66 (the upper
 //   triangle of the 6×6 information over [t; vec(q)], row by row)
@@ -40,6 +45,7 @@
 
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
+#include "liegraph/datasets/atomic_file.h"
 
 namespace liegraph {
 
@@ -51,9 +57,9 @@ struct G2oReadReport {
   int components = 0;                         // connected components
 };
 
-// Reads the file at `path` (named `path` in messages). On error *graph is
-// unchanged; *report (optional) is always overwritten with what was found
-// up to the error.
+// Reads the file at `path` (named `path` in messages), or standard input
+// for "-" (named "<stdin>"). On error *graph is unchanged; *report
+// (optional) is always overwritten with what was found up to the error.
 Status ReadG2o(const std::string& path, PoseGraph* graph,
                G2oReadReport* report = nullptr);
 
@@ -69,7 +75,8 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
 // back exactly the same doubles.
 std::string FormatG2o(const PoseGraph& graph);
 
-// Writes FormatG2o(graph) atomically (see atomic_file.h). Errors: "path:
+// Writes FormatG2o(graph) atomically, or to standard output for "-" (see
+// atomic_file.h). Errors: "path:
 // cannot write: reason", an I/O error, or invalid input for a graph whose
 // poses (moved by WithPoses) are not finite.
 Status WriteG2o(const PoseGraph& graph, const std::string& path);
@@ -78,7 +85,7 @@ Status WriteG2o(const PoseGraph& graph, const std::string& path);
 // vertex id, in ascending id order, 17 significant digits.
 std::string FormatTum(const PoseGraph& graph);
 
-// Writes FormatTum(graph) atomically.
+// Writes FormatTum(graph) like WriteG2o.
 Status WriteTum(const PoseGraph& graph, const std::string& path);
 
 }  // namespace liegraph

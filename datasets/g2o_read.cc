@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <string_view>
 #include <system_error>
@@ -14,6 +15,7 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
+#include "liegraph/datasets/internal/line_reader.h"
 #include "liegraph/datasets/internal/text_fields.h"
 #include "liegraph/datasets/internal/upper_triangle.h"
 
@@ -60,7 +62,8 @@ class G2oParser {
   explicit G2oParser(const std::string& name) : name_(name), builder_(name) {}
 
   Status ParseLine(std::string_view text, int line) {
-    const std::vector<std::string_view> fields = SplitFields(text);
+    SplitFields(text, &fields_);
+    const std::vector<std::string_view>& fields = fields_;
     if (fields.empty()) return Status::Ok();
     const std::string_view tag = fields[0];
     if (tag == kVertexTag) return ParseVertex(fields, line);
@@ -247,6 +250,7 @@ class G2oParser {
 
   const std::string name_;
   PoseGraphBuilder builder_;
+  std::vector<std::string_view> fields_;  // of the line being parsed
   std::vector<UnknownTag> unknown_tags_;  // in order of appearance
   std::unordered_map<std::string, size_t> unknown_tag_position_;
   std::vector<std::string> warnings_;
@@ -261,19 +265,12 @@ class G2oParser {
 Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
                 G2oReadReport* report) {
   G2oParser parser(name);
+  LineReader lines(in, name);
   Status status;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    if (line == std::numeric_limits<int>::max()) {
-      status = InvalidInputError(name + ": too many lines");
-      break;
-    }
-    status = parser.ParseLine(text, ++line);
-    if (!status.ok()) break;
-  }
-  if (status.ok() && in.bad())
-    status = InvalidInputError(name + ": cannot read: input error");
+  std::string_view text;
+  while (status.ok() && lines.Next(&text))
+    status = parser.ParseLine(text, lines.line_number());
+  if (status.ok()) status = lines.status();
   PoseGraph parsed;
   G2oReadReport found;
   const Status finished = parser.Finish(&parsed, &found);
@@ -285,6 +282,8 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
 
 Status ReadG2o(const std::string& path, PoseGraph* graph,
                G2oReadReport* report) {
+  if (path == kStandardStream)
+    return ParseG2o(std::cin, "<stdin>", graph, report);
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored))
     return InvalidInputError(

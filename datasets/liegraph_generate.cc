@@ -29,8 +29,11 @@ DEFINE_double(rotation_sigma, 0.01, "rotation noise per axis, rad");
 DEFINE_double(translation_sigma, 0.05, "translation noise per axis, m");
 DEFINE_double(outlier_ratio, 0.0,
               "fraction of loop closures replaced by random poses");
-DEFINE_string(output, "", "g2o file for the noisy graph");
-DEFINE_string(ground_truth, "", "g2o file for the true poses and exact edges");
+DEFINE_string(output, "",
+              "g2o file for the noisy graph (- for standard output)");
+DEFINE_string(ground_truth, "",
+              "g2o file for the true poses and exact edges (- for standard "
+              "output)");
 
 namespace liegraph {
 namespace {
@@ -65,9 +68,12 @@ int Run() {
   if (!status.ok()) return ReportFailure(status);
   int outliers = 0;
   for (const bool outlier : generated.edge_is_outlier) outliers += outlier;
-  std::cout << NameOf(options.shape) << ": " << generated.graph.num_vertices()
-            << " poses, " << generated.graph.num_edges() << " edges ("
-            << outliers << " outliers)\n";
+  const bool to_stdout =
+      FLAGS_output == kStandardStream || FLAGS_ground_truth == kStandardStream;
+  (to_stdout ? std::cerr : std::cout)
+      << NameOf(options.shape) << ": " << generated.graph.num_vertices()
+      << " poses, " << generated.graph.num_edges() << " edges (" << outliers
+      << " outliers)\n";
   return kExitSuccess;
 }
 

@@ -23,9 +23,17 @@ std::string_view StripPlus(std::string_view field) {
 }  // namespace
 
 std::vector<std::string_view> SplitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  SplitFields(line, &fields);
+  return fields;
+}
+
+void SplitFields(std::string_view line,
+                 std::vector<std::string_view>* fields_out) {
+  std::vector<std::string_view>& fields = *fields_out;
+  fields.clear();
   const size_t comment = line.find('#');
   if (comment != std::string_view::npos) line = line.substr(0, comment);
-  std::vector<std::string_view> fields;
   size_t k = 0;
   while (k < line.size()) {
     while (k < line.size() && IsSeparator(line[k])) ++k;
@@ -33,7 +41,6 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
     while (k < line.size() && !IsSeparator(line[k])) ++k;
     if (k > begin) fields.push_back(line.substr(begin, k - begin));
   }
-  return fields;
 }
 
 bool ParseFiniteDouble(std::string_view field, double* value,

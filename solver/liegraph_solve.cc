@@ -51,15 +51,19 @@ namespace lg = liegraph;
 
 DEFINE_string(
     input, "",
-    "g2o file to solve (VERTEX_SE3:QUAT / EDGE_SE3:QUAT / FIX); "
-    "empty: the embedded default, a generated sphere with ground truth");
-DEFINE_string(output, "", "write the optimised graph here (g2o, atomically)");
-DEFINE_string(
-    output_tum, "",
-    "write the optimised trajectory here (TUM: id tx ty tz qx qy qz qw)");
+    "g2o file to solve (VERTEX_SE3:QUAT / EDGE_SE3:QUAT / FIX), - for "
+    "standard input; empty: the embedded default, a generated sphere with "
+    "ground truth");
+DEFINE_string(output, "",
+              "write the optimised graph here (g2o, atomically; - for "
+              "standard output)");
+DEFINE_string(output_tum, "",
+              "write the optimised trajectory here (TUM: id tx ty tz qx qy qz "
+              "qw; - for standard output)");
 DEFINE_string(ground_truth, "",
               "g2o file with the true poses (matched by id): report ATE/RPE");
-DEFINE_string(summary_json, "", "write a JSON summary of the run here");
+DEFINE_string(summary_json, "",
+              "write a JSON summary of the run here (- for standard output)");
 DEFINE_string(objective, "se3log", lg::ChoicesHelp<lg::Objective>("objective"));
 DEFINE_validator(objective, &lg::IsNameOf<lg::Objective>);
 DEFINE_string(parametrization, "se3",
@@ -164,13 +168,41 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   options->openmp_threads = FLAGS_openmp_threads;
   options->cg_tolerance = FLAGS_cg_tolerance;
   options->max_cg_iterations = FLAGS_max_cg_iterations;
-  for (const std::string* path :
-       {&FLAGS_output, &FLAGS_output_tum, &FLAGS_summary_json}) {
-    if (!path->empty() && (*path == FLAGS_input || *path == FLAGS_ground_truth))
+  return ValidateSolveOptions(*options);
+}
+
+bool IsStandardStream(const std::string& path) {
+  return path == kStandardStream;
+}
+
+// Whether some output goes to standard output (then the summary does not).
+bool WritesToStandardOutput() {
+  return IsStandardStream(FLAGS_output) || IsStandardStream(FLAGS_output_tum) ||
+         IsStandardStream(FLAGS_summary_json);
+}
+
+// Inputs and outputs that cannot go together.
+Status CheckPaths() {
+  const std::string* outputs[] = {&FLAGS_output, &FLAGS_output_tum,
+                                  &FLAGS_summary_json};
+  int to_stdout = 0;
+  for (const std::string* path : outputs) {
+    if (IsStandardStream(*path)) {
+      ++to_stdout;
+    } else if (!path->empty() &&
+               (*path == FLAGS_input || *path == FLAGS_ground_truth)) {
       return InvalidArgumentError(
           "refusing to overwrite an input file with an output: " + *path);
+    }
   }
-  return ValidateSolveOptions(*options);
+  if (to_stdout > 1)
+    return InvalidArgumentError(
+        "only one of --output, --output_tum and --summary_json can be - "
+        "(standard output)");
+  if (IsStandardStream(FLAGS_input) && IsStandardStream(FLAGS_ground_truth))
+    return InvalidArgumentError(
+        "--input and --ground_truth cannot both be - (standard input)");
+  return Status::Ok();
 }
 
 // The graph to solve, and the ground truth when there is one.
@@ -201,7 +233,7 @@ Status ReadInputs(Inputs* inputs) {
     if (!status.ok()) return status;
     for (const std::string& warning : read_report.warnings)
       std::cerr << "warning: " << warning << "\n";
-    inputs->dataset = FLAGS_input;
+    inputs->dataset = FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
   }
   if (FLAGS_ground_truth.empty()) return Status::Ok();
   inputs->have_truth = true;
@@ -296,39 +328,46 @@ Status WriteOutputs(const Inputs& inputs, const SolveOptions& options,
   return status;
 }
 
+// On standard output, or on standard error when an output goes there.
 void PrintSummary(const Inputs& inputs, const SolveOptions& options,
                   const SolveReport& report, const TrajectoryErrors* errors) {
-  std::printf("dataset          %s\n", inputs.dataset.c_str());
-  std::printf("graph            %d poses, %d edges, %d fixed\n",
-              inputs.graph.num_vertices(), inputs.graph.num_edges(),
-              report.fixed_vertices);
-  std::printf(
+  std::FILE* out = WritesToStandardOutput() ? stderr : stdout;
+  std::fprintf(out, "dataset          %s\n", inputs.dataset.c_str());
+  std::fprintf(out, "graph            %d poses, %d edges, %d fixed\n",
+               inputs.graph.num_vertices(), inputs.graph.num_edges(),
+               report.fixed_vertices);
+  std::fprintf(
+      out,
       "configuration    objective=%s parametrization=%s jacobians=%s init=%s "
       "loss=%s\n",
       NameOf(options.objective).data(), NameOf(options.parametrization).data(),
       NameOf(options.jacobians).data(), NameOf(options.init).data(),
       NameOf(options.loss).data());
-  std::printf("linear solver    %s (%s)\n", NameOf(report.linear_solver).data(),
-              report.linear_solver_reason.c_str());
+  std::fprintf(out, "linear solver    %s (%s)\n",
+               NameOf(report.linear_solver).data(),
+               report.linear_solver_reason.c_str());
   if (report.information_clamped > 0)
-    std::printf("information      %d edges clamped to positive definite\n",
-                report.information_clamped);
-  std::printf("termination      %s after %d iterations (%s)\n",
-              report.termination.c_str(), report.iterations,
-              report.message.c_str());
-  std::printf(
+    std::fprintf(out,
+                 "information      %d edges clamped to positive definite\n",
+                 report.information_clamped);
+  std::fprintf(out, "termination      %s after %d iterations (%s)\n",
+               report.termination.c_str(), report.iterations,
+               report.message.c_str());
+  std::fprintf(
+      out,
       "time             init %.3f s, solve %.3f s (evaluation %.3f s, linear "
       "solver %.3f s)\n",
       report.init_seconds, report.solve_seconds, report.evaluation_seconds,
       report.linear_solver_seconds);
-  std::printf("cost (objective) %.9e -> %.9e\n", report.initial_cost,
-              report.final_cost);
-  std::printf("g2o chi2         %.9e -> %.9e\n", report.g2o_chi2_initial,
-              report.g2o_chi2_final);
-  std::printf("chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
-              report.chordal_final);
+  std::fprintf(out, "cost (objective) %.9e -> %.9e\n", report.initial_cost,
+               report.final_cost);
+  std::fprintf(out, "g2o chi2         %.9e -> %.9e\n", report.g2o_chi2_initial,
+               report.g2o_chi2_final);
+  std::fprintf(out, "chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
+               report.chordal_final);
   if (errors != nullptr) {
-    std::printf(
+    std::fprintf(
+        out,
         "vs ground truth  ATE %.6f m, rotation %.6f deg, RPE %.6f m (%d "
         "poses)\n",
         errors->ate_rmse_m, errors->rotation_rmse_deg, errors->rpe_rmse_m,
@@ -340,6 +379,7 @@ int Run() {
   SolveOptions options;
   Inputs inputs;
   Status status = SolveOptionsFromFlags(&options);
+  if (status.ok()) status = CheckPaths();
   if (status.ok()) status = ReadInputs(&inputs);
   if (!status.ok()) return ReportFailure(status);
   if (!FLAGS_quiet) options.on_iteration = PrintProgress;

@@ -12,8 +12,10 @@
 namespace liegraph {
 
 // The fields of `line`, split at runs of spaces, tabs, CR, VT and FF; the
-// text from the first '#' on is a comment and ignored.
+// text from the first '#' on is a comment and ignored. The second form
+// reuses *fields' storage (one allocation per file, not per line).
 std::vector<std::string_view> SplitFields(std::string_view line);
+void SplitFields(std::string_view line, std::vector<std::string_view>* fields);
 
 // Parses the whole of `field` as a finite double (an optional leading '+'
 // is accepted). On failure returns false and sets *reason to e.g.

@@ -397,13 +397,22 @@ TEST(G2oRejectTest, ReportsTheFirstBadLine) {
 }
 
 TEST(G2oRejectTest, LongOrBinaryFieldsAreQuotedShortAndPrintable) {
-  const std::string junk = std::string(100, 'z') + "\x01\x7f";
+  // Control bytes in the first MiB make the input "not a text file"; past
+  // it they reach the parser, which quotes them short and printable.
+  std::string comments;
+  while (comments.size() < (size_t{1} << 20) + 1000)
+    comments += "# a comment line of some sixty bytes, to pass the first MiB\n";
+  const std::string junk = std::string(100, 'z') + "\x01\x7f\xc3\xa9";
   PoseGraph graph;
-  const Status status = Parse(VertexLine(0, junk + " 0 0 0 0 0 1"), &graph);
+  const Status status =
+      Parse(comments + VertexLine(0, junk + " 0 0 0 0 0 1"), &graph);
   ASSERT_FALSE(status.ok());
   EXPECT_THAT(status.message(),
               HasSubstr("('" + std::string(40, 'z') + "...')"));
   EXPECT_LT(status.message().size(), 120u);
+  const Status short_junk =
+      Parse(comments + VertexLine(0, "z\x01\x7f\xc3\xa9 0 0 0 0 0 1"), &graph);
+  EXPECT_THAT(short_junk.message(), HasSubstr("('z" + std::string(4, '?') + "')"));
 }
 
 TEST(G2oRejectTest, ReportIsOverwrittenOnError) {

@@ -102,6 +102,24 @@ TEST(GenerateToolTest, WritesReadableReproducibleFiles) {
   }
 }
 
+TEST(GenerateToolTest, DashWritesTheGraphToStandardOutput) {
+  TempDir dir;
+  ASSERT_EQ(RunGenerate(dir, "--shape=grid --poses=30 --output=" +
+                                 dir.File("file.g2o"))
+                .exit_code,
+            0);
+  const std::string command = std::string("'") + LIEGRAPH_GENERATE_BINARY +
+                              "' --shape=grid --poses=30 --output=- >'" +
+                              dir.File("stdout.g2o") + "' 2>'" +
+                              dir.File("stderr.txt") + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(FileContents(dir.File("stdout.g2o")),
+            FileContents(dir.File("file.g2o")));
+  // The one-line summary moves to standard error.
+  EXPECT_EQ(FileContents(dir.File("stderr.txt")),
+            "grid: 30 poses, 58 edges (0 outliers)\n");
+}
+
 TEST(GenerateToolTest, UnwritableOutputExitsWithThree) {
   TempDir dir;
   const ToolRun run = RunGenerate(

@@ -211,5 +211,63 @@ TEST_F(SolveTool, RefusesToOverwriteItsInput) {
   EXPECT_EQ(Slurp(Path("g.g2o")), before);
 }
 
+// Standard streams: "-" reads standard input and writes standard output, so
+// the tools sit in a pipe; the result is the same as through files.
+TEST_F(SolveTool, GenerateIntoSolveThroughAPipeEqualsThroughFiles) {
+  ASSERT_EQ(RunGenerate("--shape=torus --poses=300 --seed=4 --output=" +
+                        Path("g.g2o"))
+                .exit_code,
+            0);
+  ASSERT_EQ(RunSolve("--quiet --input=" + Path("g.g2o") +
+                     " --output=" + Path("files.g2o"))
+                .exit_code,
+            0);
+  const std::string pipe = std::string(LIEGRAPH_GENERATE_BINARY) +
+                           " --shape=torus --poses=300 --seed=4 --output=- | " +
+                           LIEGRAPH_SOLVE_BINARY +
+                           " --quiet --input=- --output=- >" +
+                           Path("piped.g2o") + " 2>" + Path("piped.err");
+  ASSERT_EQ(std::system(pipe.c_str()), 0) << Slurp(Path("piped.err"));
+  EXPECT_EQ(Slurp(Path("piped.g2o")), Slurp(Path("files.g2o")));
+  // With the graph on standard output, the summary moves to standard error.
+  EXPECT_THAT(Slurp(Path("piped.err")), HasSubstr("termination"));
+  EXPECT_THAT(Slurp(Path("piped.err")), HasSubstr("dataset          <stdin>"));
+}
+
+TEST_F(SolveTool, AnEndlessLineOnStandardInputIsRefusedInBoundedMemory) {
+  // 50 MB without a newline, under a 300 MB address-space limit: reading
+  // it whole would not fit (it did not, before the line cap).
+  const std::string command =
+      "bash -c \"ulimit -v 300000; head -c 50000000 /dev/zero | tr '\\\\0' a"
+      " | " +
+      std::string(LIEGRAPH_SOLVE_BINARY) +
+      " --input=- --output=" + Path("out.g2o") + "\" 2>" + Path("err.txt");
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(Slurp(Path("err.txt")),
+            "liegraph_solve: <stdin>:1: line longer than 1048576 bytes\n");
+  EXPECT_FALSE(fs::exists(Path("out.g2o")));
+}
+
+TEST_F(SolveTool, BinaryInputIsNotAG2oFile) {
+  const RunResult run =
+      RunSolve("--input=" + std::string(LIEGRAPH_SOLVE_BINARY));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "liegraph_solve: " + std::string(LIEGRAPH_SOLVE_BINARY) +
+                         ": not a text file\n");
+}
+
+TEST_F(SolveTool, StandardStreamsCannotBeSharedByTwoFiles) {
+  for (const std::string& arguments :
+       {std::string("--output=- --summary_json=-"),
+        std::string("--output_tum=- --output=-"),
+        std::string("--input=- --ground_truth=-")}) {
+    const RunResult run = RunSolve(arguments);
+    EXPECT_EQ(run.exit_code, 2) << arguments;
+    EXPECT_EQ(Lines(run.err), 1) << run.err;
+  }
+}
+
 }  // namespace
 }  // namespace liegraph
