@@ -112,7 +112,11 @@ Status BasicPoseGraphBuilder<Group>::AddEdge(int64_t from, int64_t to,
   edge.from = from;
   edge.to = to;
   edge.measurement = measurement;
-  edge.information = 0.5 * (information + information.transpose());
+  // Symmetrised only when it is not symmetric already (so the reader's
+  // matrices are kept bit for bit), as ½Ω + ½Ωᵀ, which cannot overflow.
+  edge.information = information;
+  if (information != information.transpose())
+    edge.information = 0.5 * information + 0.5 * information.transpose();
   edge.line = line;
   constexpr int kT = Group::kTranslationSize;
   constexpr int kR = Group::kRotationDof;
