@@ -279,6 +279,9 @@ std::string SummaryJson(const Inputs& inputs, const SolveOptions& options,
   json.Add("openmp_threads", options.openmp_threads);
   json.Add("function_tolerance", report.function_tolerance);
   json.Add("initial_trust_region_radius", options.initial_trust_region_radius);
+  json.Add("cg_tolerance", options.cg_tolerance);
+  json.Add("max_cg_iterations", options.max_cg_iterations);
+  json.Add("heap", FLAGS_heap);
   json.Add("iterations", report.iterations);
   json.Add("init_seconds", report.init_seconds);
   json.Add("solve_seconds", report.solve_seconds);

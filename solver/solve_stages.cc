@@ -4,6 +4,7 @@
 #include <ceres/types.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <thread>
 
@@ -237,6 +238,15 @@ void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
   report->usable = s.IsSolutionUsable();
   report->termination = ceres::TerminationTypeToString(s.termination_type);
   report->message = s.message;
+  // Ceres may "converge" at a start whose cost overflows (it stops on the
+  // NaN gradient): that is no solution.
+  if (report->usable && !std::isfinite(s.final_cost)) {
+    report->usable = false;
+    report->termination = "FAILURE";
+    report->message =
+        "the cost is not finite (" + std::to_string(s.final_cost) +
+        "): poses or measurements too large for the information";
+  }
   report->iterations = std::max(0, static_cast<int>(s.iterations.size()) - 1);
   report->solve_seconds = s.total_time_in_seconds;
   report->evaluation_seconds = s.residual_evaluation_time_in_seconds +

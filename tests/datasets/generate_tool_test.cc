@@ -39,6 +39,7 @@ ToolRun RunGenerate(const TempDir& dir, const std::string& arguments) {
 }
 
 void ExpectBadFlags(const std::string& arguments, const std::string& message) {
+  ASSERT_FALSE(message.empty()) << "an empty message matches anything";
   TempDir dir;
   const ToolRun run =
       RunGenerate(dir, arguments + " --output=" + dir.File("out.g2o") +
@@ -66,7 +67,8 @@ TEST(GenerateToolTest, BadFlagsExitWithTwoAndTouchNothing) {
   ExpectBadFlags("--outlier_ratio 2", "outlier_ratio must be in [0, 1]");
   ExpectBadFlags("--shape=grid --rings=3", "rings and per_ring apply only");
   ExpectBadFlags("stray", "unexpected argument 'stray'");
-  ExpectBadFlags("--poses", "");  // swallows "--output=…" as its value
+  // --poses takes the next argument, "--output=…", as its value.
+  ExpectBadFlags("--poses", "specified for int32 flag 'poses'");
 }
 
 TEST(GenerateToolTest, NothingToWriteIsABadFlag) {

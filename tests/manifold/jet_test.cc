@@ -82,7 +82,7 @@ TEST(Jet, Se3DerivativesEqualTheAnalyticJacobians) {
   std::mt19937_64 rng(6);
   for (const Vec3& w : RotationVectors()) {
     Vec6 xi;
-    xi << 2.0 * Vec3::Random(), w;
+    xi << 2.0 * testing::RandomVector3(&rng), w;
     const Eigen::Matrix<Jet6, 6, 1> d = Seed<Jet6, 6>(Vec6::Zero().eval());
     const SE3<Jet6> inverse = se3::Exp(xi).Inverse().cast<Jet6>();
     const Eigen::Matrix<Jet6, 6, 1> r = se3::Log(

@@ -34,7 +34,7 @@ std::vector<Vec6> TestTwists() {
   for (double theta : SpecialAngles()) {
     for (int k = 0; k < 4; ++k) {
       Vec6 xi;
-      xi.head<3>() = 2.0 * Vec3::Random();
+      xi.head<3>() = 2.0 * testing::RandomVector3(&rng);
       xi.tail<3>() = theta * RandomUnitVector(&rng);
       result.push_back(xi);
     }
@@ -125,7 +125,7 @@ TEST(Se3Pose, CompositionInverseAndActions) {
     EXPECT_LT(((a * b).Matrix() - a.Matrix() * b.Matrix()).norm(), 1e-13);
     EXPECT_LT((a.Inverse().Matrix() - a.Matrix().inverse()).norm(), 1e-13);
     EXPECT_LT(((a * a.Inverse()).Matrix() - Mat4::Identity()).norm(), 1e-14);
-    const Vec3 x = Vec3::Random();
+    const Vec3 x = testing::RandomVector3(&rng);
     EXPECT_LT(
         (a.TransformPoint(x) - (a.Matrix() * x.homogeneous()).head<3>()).norm(),
         1e-13);
@@ -220,11 +220,46 @@ TEST(Se3Jacobians, MatchCentralDifferences) {
   }
 }
 
+// Σ_k (s·ad ξ)^k / (k + 1)! in long double, with ad(ξ) = [ω̂ v̂; 0 ω̂] built
+// here: Jl(ξ) for s = +1, Jr(ξ) for s = −1 (an independent reference for
+// both, which the library computes one from the other).
+Mat6 JacobianSeries(const Vec6& xi, int s) {
+  using M = Eigen::Matrix<long double, 6, 6>;
+  const Eigen::Matrix<long double, 6, 1> x = xi.cast<long double>();
+  M ad = M::Zero();
+  ad.topLeftCorner<3, 3>() =
+      so3::Hat(Eigen::Matrix<long double, 3, 1>(x.tail<3>()));
+  ad.bottomRightCorner<3, 3>() = ad.topLeftCorner<3, 3>();
+  ad.topRightCorner<3, 3>() =
+      so3::Hat(Eigen::Matrix<long double, 3, 1>(x.head<3>()));
+  ad *= static_cast<long double>(s);
+  M sum = M::Identity(), power = M::Identity();
+  long double factorial = 1;
+  for (int k = 1; k < 100; ++k) {
+    power = power * ad;
+    factorial *= k + 1;
+    const M term = power / factorial;
+    sum += term;
+    if (term.norm() < 1e-30L * (1 + sum.norm())) break;
+  }
+  return sum.cast<double>();
+}
+
+TEST(Se3Jacobians, EqualTheirSeries) {
+  for (const Vec6& xi : TestTwists()) {
+    EXPECT_LT(RelativeError(se3::LeftJacobian(xi), JacobianSeries(xi, 1)),
+              1e-13)
+        << xi.transpose();
+    EXPECT_LT(RelativeError(se3::RightJacobian(xi), JacobianSeries(xi, -1)),
+              1e-13)
+        << xi.transpose();
+  }
+}
+
 TEST(Se3Jacobians, Identities) {
   for (const Vec6& xi : TestTwists()) {
     const Mat6 Jr = se3::RightJacobian(xi), Jl = se3::LeftJacobian(xi);
     const double scale = std::max(1.0, xi.squaredNorm());
-    EXPECT_LT((Jl - se3::RightJacobian(Vec6(-xi))).norm(), 1e-15 * scale);
     EXPECT_LT((se3::Adjoint(se3::Exp(xi)) * Jr - Jl).norm(), 1e-13 * scale)
         << xi.transpose();
     EXPECT_LT((Jr * se3::RightJacobianInverse(xi) - Mat6::Identity()).norm(),
@@ -270,6 +305,11 @@ TEST(Se3Numerics, NoNanOrInfForAnyFiniteInput) {
     EXPECT_TRUE(se3::LeftJacobianInverse(xi).allFinite()) << xi.transpose();
     EXPECT_TRUE(se3::RightJacobianInverse(xi).allFinite()) << xi.transpose();
     EXPECT_TRUE(se3::Adjoint(g).allFinite());
+    EXPECT_TRUE(se3::SmallAdjoint(xi).allFinite()) << xi.transpose();
+    for (const SE3d& from : {SE3d(), se3::Exp(Vec6(0.5 * xi))})
+      for (const double s : {0.0, 0.3, 1.0})
+        EXPECT_TRUE(se3::Interpolate(from, g, s).Matrix().allFinite())
+            << xi.transpose() << " s " << s;
   }
   // The large-angle coupling block agrees with the ordinary one where both
   // are accurate (θ² just below the switch, evaluated in long double).

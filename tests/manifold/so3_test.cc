@@ -58,7 +58,8 @@ Mat3 MatrixExponentialSeries(const Vec3& w) {
 TEST(So3Hat, IsTheCrossProductAndVeeInvertsIt) {
   std::mt19937_64 rng(1);
   for (int k = 0; k < 20; ++k) {
-    const Vec3 w = Vec3::Random(), v = Vec3::Random();
+    const Vec3 w = testing::RandomVector3(&rng),
+               v = testing::RandomVector3(&rng);
     EXPECT_LT((so3::Hat(w) * v - w.cross(v)).norm(), 1e-15);
     EXPECT_EQ(so3::Vee(so3::Hat(w)), w);
     EXPECT_EQ(Mat3(so3::Hat(w).transpose()), Mat3(-so3::Hat(w)));
@@ -85,10 +86,12 @@ TEST(So3Log, InvertsExpInsideTheInjectivityRadius) {
     if (w.norm() <= kPi - 1e-9) ws.push_back(w);
   for (int k = 0; k < 1000; ++k)
     ws.push_back(RandomRotationVector(&rng, kPi - 1e-9));
+  // Relative: full accuracy at θ = 1e-15 and 1e-12 too (a Log that
+  // returned 0 at tiny angles would fail here).
   for (const Vec3& w : ws) {
-    const double tolerance = 1e-12 * std::max(1.0, w.norm());
-    EXPECT_LT((so3::Log(so3::Exp(w)) - w).norm(), tolerance) << w.transpose();
-    EXPECT_LT((so3::LogQuaternion(so3::ExpQuaternion(w)) - w).norm(), tolerance)
+    const double tolerance = 1e-13 * w.norm();
+    EXPECT_LE((so3::Log(so3::Exp(w)) - w).norm(), tolerance) << w.transpose();
+    EXPECT_LE((so3::LogQuaternion(so3::ExpQuaternion(w)) - w).norm(), tolerance)
         << w.transpose();
   }
 }
@@ -116,7 +119,7 @@ TEST(So3Log, ExpOfLogIsTheRotation) {
   std::vector<Mat3> rotations;
   for (const Vec3& w : TestRotationVectors()) rotations.push_back(so3::Exp(w));
   for (int k = 0; k < 1000; ++k)
-    rotations.push_back(Eigen::Quaterniond::UnitRandom().toRotationMatrix());
+    rotations.push_back(testing::RandomQuaternion(&rng).toRotationMatrix());
   for (const Mat3& R : rotations) {
     const Vec3 w = so3::Log(R);
     EXPECT_LE(w.norm(), kPi * (1 + 1e-15));
@@ -203,16 +206,80 @@ TEST(So3Jacobians, MatchCentralDifferences) {
   }
 }
 
+// Σ_k (s ω̂)^k / (k + 1)! in long double: Jl for s = +1, Jr for s = −1, the
+// series the closed forms sum (an independent reference for both, which
+// the library computes one from the other).
+Mat3 JacobianSeries(const Vec3& w, int s) {
+  using M = Eigen::Matrix<long double, 3, 3>;
+  const M W = static_cast<long double>(s) * so3::Hat(w.cast<long double>());
+  M sum = M::Identity(), power = M::Identity();
+  long double factorial = 1;
+  for (int k = 1; k < 80; ++k) {
+    power = power * W;
+    factorial *= k + 1;
+    const M term = power / factorial;
+    sum += term;
+    if (term.norm() < 1e-30L * (1 + sum.norm())) break;
+  }
+  return sum.cast<double>();
+}
+
+TEST(So3Jacobians, EqualTheirSeries) {
+  for (const Vec3& w : TestRotationVectors()) {
+    EXPECT_LT(RelativeError(so3::LeftJacobian(w), JacobianSeries(w, 1)), 1e-14)
+        << w.transpose();
+    EXPECT_LT(RelativeError(so3::RightJacobian(w), JacobianSeries(w, -1)),
+              1e-14)
+        << w.transpose();
+  }
+}
+
 TEST(So3Jacobians, Identities) {
   for (const Vec3& w : TestRotationVectors()) {
     const Mat3 Jr = so3::RightJacobian(w), Jl = so3::LeftJacobian(w);
-    EXPECT_LT((Jl - so3::RightJacobian(Vec3(-w))).norm(), 1e-15);
+    EXPECT_LT((Jl - Jr.transpose()).norm(), 1e-15);
     EXPECT_LT((Jl - so3::Exp(w) * Jr).norm(), 1e-14);
     EXPECT_LT((Jr * so3::RightJacobianInverse(w) - Mat3::Identity()).norm(),
               1e-13);
     EXPECT_LT((Jl * so3::LeftJacobianInverse(w) - Mat3::Identity()).norm(),
               1e-13);
     EXPECT_LT((Jr * w - w).norm(), 1e-15 * std::max(1.0, w.norm()));
+  }
+}
+
+// Beyond π the inverse Jacobians are still exact (up to 2π − 1e-3, where Jl
+// becomes singular at 2π); beyond that they are those of the principal
+// rotation vector of the same rotation, and finite.
+TEST(So3Jacobians, InversesBeyondAHalfTurn) {
+  for (const Vec3& axis : TestAxes()) {
+    for (double theta : {kPi + 1e-3, 4.0, 5.0, 6.0, 2 * kPi - 2e-3}) {
+      const Vec3 w = theta * axis;
+      for (const int s : {1, -1}) {
+        const Mat3 J = JacobianSeries(w, s);
+        const Mat3 inverse =
+            s > 0 ? so3::LeftJacobianInverse(w) : so3::RightJacobianInverse(w);
+        EXPECT_LT((J * inverse - Mat3::Identity()).norm(),
+                  1e-9 * J.norm() * inverse.norm())
+            << theta;
+      }
+    }
+    for (double theta : {2 * kPi - 0.9e-3, 2 * kPi, 2 * kPi + 0.5, 10.0, 1e5}) {
+      const Vec3 w = theta * axis;
+      const Vec3 principal = so3::LogQuaternion(so3::ExpQuaternion(w));
+      ASSERT_LE(principal.norm(), kPi + 1e-12);
+      EXPECT_LT((so3::Exp(principal) - so3::Exp(w)).norm(), 1e-9);
+      EXPECT_LT(
+          (so3::LeftJacobianInverse(w) - so3::LeftJacobianInverse(principal))
+              .norm(),
+          1e-9)
+          << theta;
+      EXPECT_LT(
+          (so3::RightJacobianInverse(w) - so3::RightJacobianInverse(principal))
+              .norm(),
+          1e-9)
+          << theta;
+      EXPECT_TRUE(so3::LeftJacobianInverse(w).allFinite());
+    }
   }
 }
 

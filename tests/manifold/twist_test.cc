@@ -1,5 +1,6 @@
 // Tests of manifold/twist.h: body and spatial velocities of trajectories,
-// the change of observer (note eqs. 78–80) and eq. 81, numerically.
+// the change of observer and eq. 81 of the seminar note (docs/math.md,
+// "Velocities"), numerically; finite results at extreme inputs.
 #include "liegraph/manifold/twist.h"
 
 #include <gtest/gtest.h>
@@ -80,7 +81,7 @@ TEST(Twist, ChangeOfObserverMovesPointVelocities) {
   for (int k = 0; k < 20; ++k) {
     const Trajectory g_cw = RandomTrajectory(&rng);
     const SE3d g = RandomPose(&rng);
-    const Vec3 X0 = Vec3::Random();
+    const Vec3 X0 = testing::RandomVector3(&rng);
     const double t = 0.4, h = 1e-5;
     const Vec6 V_c = SpatialVelocity(g_cw(t), g_cw.Derivative(t));
     const Vec6 V = ChangeObserver(g, V_c);
@@ -108,6 +109,31 @@ TEST(Twist, Equation81) {
     // The same twist is minus the body velocity of g_wc.
     EXPECT_LT((V_c_cw + BodyVelocity(g_wc(t), g_wc_dot)).norm(), 1e-8);
   }
+}
+
+// Finite in, finite out, wherever the exact result is representable: poses
+// and velocities up to 1e150 (their products then stay below 1e300), and
+// down to 1e-300.
+TEST(Twist, NoNanOrInfAtExtremeInputs) {
+  const double inputs[] = {0.0, 1e-300, 1e-150, 1e-8, 1.0, 1e8, 1e150};
+  for (const double scale : inputs) {
+    Vec6 xi;
+    xi << scale, -scale, 0.5 * scale, 2.0, -1.0, 0.5;
+    const SE3d g = se3::Exp(xi);
+    Mat4 g_dot = g.Matrix() * se3::Hat(Vec6(scale * Vec6::Ones()));
+    EXPECT_TRUE(SpatialVelocity(g, g_dot).allFinite()) << scale;
+    EXPECT_TRUE(BodyVelocity(g, g_dot).allFinite()) << scale;
+    EXPECT_TRUE(ChangeObserver(g, Vec6(scale * Vec6::Ones())).allFinite())
+        << scale;
+    for (const double dt : {1e-100, 1.0, 1e100})
+      EXPECT_TRUE(BodyVelocityBetween(SE3d(), g, dt).allFinite())
+          << scale << " " << dt;
+  }
+  // A rotation of 1e300 rad (reduced inside Exp) moved by a small pose.
+  Vec6 huge_turn;
+  huge_turn << 1, 2, 3, 1e300, -1e300, 1e300;
+  const SE3d g = se3::Exp(huge_turn);
+  EXPECT_TRUE(ChangeObserver(g, huge_turn).allFinite());
 }
 
 }  // namespace

@@ -4,12 +4,14 @@ liegraph_test(solver_objectives_test SOURCES objectives_test.cc DEPS liegraph::s
 liegraph_test(solver_solve_test SOURCES solve_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_public_graphs_test SOURCES public_graphs_test.cc DEPS liegraph::solver liegraph::datasets)
 if(LIEGRAPH_BUILD_TOOLS)
-  liegraph_test(solver_tool_test SOURCES tool_test.cc DEPS liegraph::datasets)
-  target_compile_definitions(solver_tool_test PRIVATE
-      LIEGRAPH_SOLVE_BINARY="$<TARGET_FILE:liegraph_solve>"
-      LIEGRAPH_GENERATE_BINARY="$<TARGET_FILE:liegraph_generate>"
-      LIEGRAPH_BLAS_LIBRARY="${LIEGRAPH_BLAS_LIBRARY}")
-  add_dependencies(solver_tool_test liegraph_solve liegraph_generate)
+  foreach(test tool tool_flags)
+    liegraph_test(solver_${test}_test SOURCES ${test}_test.cc DEPS liegraph::datasets)
+    target_compile_definitions(solver_${test}_test PRIVATE
+        LIEGRAPH_SOLVE_BINARY="$<TARGET_FILE:liegraph_solve>"
+        LIEGRAPH_GENERATE_BINARY="$<TARGET_FILE:liegraph_generate>"
+        LIEGRAPH_BLAS_LIBRARY="${LIEGRAPH_BLAS_LIBRARY}")
+    add_dependencies(solver_${test}_test liegraph_solve liegraph_generate)
+  endforeach()
 endif()
 liegraph_test(solver_linear_solver_choice_test SOURCES linear_solver_choice_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_solve_stages_test SOURCES solve_stages_test.cc DEPS liegraph::solver liegraph::datasets)

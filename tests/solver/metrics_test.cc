@@ -13,6 +13,7 @@
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/manifold/se3.h"
 #include "liegraph/tests/support/graph_test_support.h"
+#include "liegraph/tests/support/independent_metrics.h"
 #include "liegraph/tests/support/lie_test_support.h"
 
 namespace liegraph {
@@ -64,18 +65,7 @@ TestGraph MakeGraph(int n, std::mt19937* rng) {
   return test;
 }
 
-// The g2o χ² of one edge, computed through 4×4 matrices and the axis-angle
-// of the error rotation (vec(q) = sin(θ/2)·axis, w = cos(θ/2) ≥ 0).
-double IndependentEdgeChi2(const SE3d& gi, const SE3d& gj, const SE3d& z,
-                           const Matrix6d& information) {
-  const Eigen::Matrix4d E =
-      z.Matrix().inverse() * gi.Matrix().inverse() * gj.Matrix();
-  const Eigen::AngleAxisd angle_axis(Eigen::Matrix3d(E.topLeftCorner<3, 3>()));
-  Vector6<double> e;
-  e.head<3>() = E.topRightCorner<3, 1>();
-  e.tail<3>() = std::sin(angle_axis.angle() / 2) * angle_axis.axis();
-  return e.dot(information * e);
-}
+using testing::IndependentEdgeChi2;
 
 TEST(ChordalWeightsOfTest, DiagonalInformationHasTheClosedForm) {
   Matrix6d information = Matrix6d::Zero();

@@ -239,9 +239,14 @@ TEST(EdgeCosts, GradientCheckerPassesWithEachManifold) {
 }
 
 TEST(EdgeCosts, WeightingUsesTheUpperCholeskyFactor) {
-  // ‖r‖² = eᵀ Ω' e with Ω' = SΩS (log objectives) or Ω (g2o), for a fully
-  // non-diagonal Ω; the lower factor applied on the left would not give it.
+  // r = U e with UᵀU = Ω' (U upper triangular, Eigen's llt().matrixU()),
+  // Ω' = SΩS for the log objectives (S = diag(1, 1, 1, ½, ½, ½), written out
+  // here) and Ω for g2o, so ‖r‖² = eᵀΩ'e for a fully non-diagonal Ω. The
+  // lower factor applied on the left (Ceres' pose_graph_3d example) would
+  // give a different value.
   std::mt19937_64 rng(5);
+  Matrix6d S = Matrix6d::Identity();
+  S.diagonal().tail<3>().setConstant(0.5);
   for (int k = 0; k < 10; ++k) {
     const SE3d gi = RandomPose(&rng), gj = RandomPose(&rng);
     const SE3d measurement =
@@ -251,7 +256,7 @@ TEST(EdgeCosts, WeightingUsesTheUpperCholeskyFactor) {
     Vec6 e_se3 = se3::Log(error), e_so3r3, e_g2o;
     e_so3r3 << error.translation(), so3::LogQuaternion(error.rotation());
     e_g2o << error.translation(), error.rotation().vec();
-    const Matrix6d omega_log = InformationOverRotationVector(omega);
+    const Matrix6d omega_log = S * omega * S;
     struct {
       Objective objective;
       Vec6 e;
@@ -260,18 +265,19 @@ TEST(EdgeCosts, WeightingUsesTheUpperCholeskyFactor) {
                   {Objective::kSo3R3Log, e_so3r3, omega_log},
                   {Objective::kG2o, e_g2o, omega}};
     for (const auto& check : checks) {
+      SCOPED_TRACE(std::string(NameOf(check.objective)));
       const auto cost = MakeEdgeCost(check.objective, Jacobians::kAnalytic,
                                      measurement, omega);
       const Pose xi = ToPose(gi), xj = ToPose(gj);
       const double* parameters[2] = {xi.data(), xj.data()};
       Vec6 r;
       cost->Evaluate(parameters, r.data(), nullptr);
+      const Eigen::LLT<Matrix6d> llt(check.information);
+      const Matrix6d upper = llt.matrixU(), lower = llt.matrixL();
+      EXPECT_LT((r - upper * check.e).norm(), 1e-9 * r.norm());
       const double expected = check.e.dot(check.information * check.e);
-      EXPECT_NEAR(r.squaredNorm(), expected, 1e-10 * expected)
-          << std::string(NameOf(check.objective));
-      // The lower factor on the left gives a different (wrong) value.
-      const Matrix6d lower = Eigen::LLT<Matrix6d>(check.information).matrixL();
-      EXPECT_GT(std::abs((lower * check.e).squaredNorm() - expected),
+      EXPECT_NEAR(r.squaredNorm(), expected, 1e-10 * expected);
+      EXPECT_GT(std::abs(r.squaredNorm() - (lower * check.e).squaredNorm()),
                 1e-6 * expected);
     }
   }

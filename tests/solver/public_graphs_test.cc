@@ -4,9 +4,15 @@
 //   certified optimum (Rosen et al., IJRR 2019, Table 2) to 4 significant
 //   digits;
 // - objective g2o from the chordal initialisation ends at a g2o χ² no higher
-//   than the best that g2o, Ceres' example and GTSAM reach (measured on this
-//   machine class; torus3D: g2o's LM from the chordal start, the best known).
+//   than the best that g2o, Ceres' example and GTSAM reach and not more than
+//   0.2 % below it (those values: ../shared/datasets/README.md, "Best g2o χ²
+//   known", measured with the peers on this machine class; torus3D: g2o's LM
+//   from the chordal start). The χ² is that of the written solution, read
+//   back and evaluated by an independent implementation
+//   (tests/support/independent_metrics.h).
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +20,7 @@
 
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/solver/solve.h"
+#include "liegraph/tests/support/independent_metrics.h"
 
 namespace liegraph {
 namespace {
@@ -84,7 +91,17 @@ TEST_P(G2oChi2, NoHigherThanThePeers) {
   const Status status = Solve(graph, options, &report);
   ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_TRUE(report.usable) << report.message;
-  EXPECT_LE(report.g2o_chi2_final, GetParam().value);
+  // Write the solution, read it back, evaluate the χ² another way.
+  const std::string path = ::testing::TempDir() + "liegraph_public_" +
+                           std::to_string(::getpid()) + "_" + GetParam().file;
+  ASSERT_TRUE(WriteG2o(graph.WithPoses(report.poses), path).ok());
+  PoseGraph written;
+  ASSERT_TRUE(ReadG2o(path, &written).ok());
+  std::filesystem::remove(path);
+  const double chi2 = testing::IndependentG2oChi2(written, written.poses());
+  EXPECT_NEAR(chi2, report.g2o_chi2_final, 1e-9 * chi2);
+  EXPECT_LE(chi2, GetParam().value);
+  EXPECT_GE(chi2, 0.998 * GetParam().value);
 }
 
 INSTANTIATE_TEST_SUITE_P(

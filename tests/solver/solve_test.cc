@@ -15,7 +15,9 @@
 
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/initialize.h"
 #include "liegraph/tests/support/graph_test_support.h"
+#include "liegraph/tests/support/independent_metrics.h"
 
 // The OpenMP runtime CHOLMOD brings in (weak: absent without it).
 extern "C" {
@@ -115,8 +117,17 @@ TEST(Solve, ReportedMetricsAreConsistentWithTheObjective) {
               1e-9 * report.chordal_initial);
   EXPECT_NEAR(report.chordal_final, 2 * report.final_cost,
               1e-9 * report.chordal_final);
-  EXPECT_EQ(report.chordal_initial,
-            ChordalObjective(g.graph, report.initial_poses));
+  // And each is the objective of the reported poses, computed another way.
+  EXPECT_NEAR(report.chordal_initial,
+              testing::IndependentChordalObjective(g.graph,
+                                                   report.initial_poses),
+              1e-9 * report.chordal_initial);
+  EXPECT_NEAR(report.chordal_final,
+              testing::IndependentChordalObjective(g.graph, report.poses),
+              1e-9 * report.chordal_final);
+  EXPECT_NEAR(report.g2o_chi2_final,
+              testing::IndependentG2oChi2(g.graph, report.poses),
+              1e-9 * report.g2o_chi2_final);
 }
 
 TEST(Solve, ChordalInitialisationReachesTheGroundTruthBasin) {
@@ -172,11 +183,20 @@ TEST(Solve, MaxIterationsZeroEvaluatesTheStart) {
   const SolveReport report = SolveOrDie(g.graph, options);
   EXPECT_EQ(report.final_cost, report.initial_cost);
   EXPECT_EQ(report.iterations, 0);
-  for (size_t k = 0; k < report.poses.size(); ++k)
+  // The start is the odometry initialisation, exactly, and the reported χ²
+  // is that of the start.
+  std::vector<SE3d> odometry;
+  ASSERT_TRUE(InitializeOdometry(g.graph, {0}, &odometry).ok());
+  for (size_t k = 0; k < report.poses.size(); ++k) {
     EXPECT_EQ(report.poses[k].Matrix(), report.initial_poses[k].Matrix());
-  // The start of odometry initialisation is the composed chain, as generated.
-  EXPECT_NEAR(report.g2o_chi2_initial, G2oChi2(g.graph, report.initial_poses),
+    // (read back from the blocks, which normalise the quaternion)
+    EXPECT_LT((report.initial_poses[k].Matrix() - odometry[k].Matrix()).norm(),
+              1e-13);
+  }
+  EXPECT_NEAR(report.g2o_chi2_initial,
+              testing::IndependentG2oChi2(g.graph, odometry),
               1e-9 * report.g2o_chi2_initial);
+
 }
 
 TEST(Solve, HoldsTheGaugeConstant) {
@@ -342,6 +362,7 @@ TEST(SolveOpenMp, RestoresTheRuntimeSettings) {
   if (omp_get_max_active_levels == nullptr)
     GTEST_SKIP() << "no OpenMP runtime loaded";
   const GeneratedGraph generated = MakeGraph("sphere", 100, 0.01, 0.05, 3);
+  const int caller_levels = omp_get_max_active_levels();
   omp_set_max_active_levels(3);
   const int dynamic = omp_get_dynamic(), threads = omp_get_max_threads();
   for (int cap : {1, 2, 0}) {
@@ -354,6 +375,7 @@ TEST(SolveOpenMp, RestoresTheRuntimeSettings) {
     EXPECT_EQ(omp_get_dynamic(), dynamic) << "cap " << cap;
     EXPECT_EQ(omp_get_max_threads(), threads) << "cap " << cap;
   }
+  omp_set_max_active_levels(caller_levels);  // the next test's runtime
 }
 
 }  // namespace

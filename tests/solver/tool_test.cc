@@ -3,7 +3,9 @@
 // summary and the written graph and trajectory.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <string>
 
 #include "liegraph/datasets/g2o.h"
+#include "tool_test_support.h"
 
 namespace liegraph {
 namespace {
@@ -20,63 +23,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class SolveTool : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ =
-        fs::path(::testing::TempDir()) /
-        ("liegraph_tool_" +
-         std::string(
-             ::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  RunResult RunSolve(const std::string& arguments) const {
-    return Exec(LIEGRAPH_SOLVE_BINARY, arguments);
-  }
-  RunResult RunGenerate(const std::string& arguments) const {
-    return Exec(LIEGRAPH_GENERATE_BINARY, arguments);
-  }
-  std::string Path(const std::string& name) const {
-    return (dir_ / name).string();
-  }
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-  }
-
- private:
-  RunResult Exec(const std::string& binary,
-                 const std::string& arguments) const {
-    const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
-    const std::string command =
-        binary + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(command.c_str());
-    RunResult run;
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    run.out = Slurp(out);
-    run.err = Slurp(err);
-    return run;
-  }
-  fs::path dir_;
-};
-
-int Lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
+using testing::Lines;
+using testing::RunResult;
+using testing::Slurp;
+using SolveTool = testing::ToolTest;
 
 TEST_F(SolveTool, EmbeddedDefaultSolvesAGeneratedSphere) {
   const RunResult run = RunSolve("--quiet --summary_json=" + Path("s.json"));

@@ -22,6 +22,19 @@ inline std::vector<double> SpecialAngles() {
           1.0 - 1e-9, 1.0,   1.0 + 1e-9, kPi / 2, kPi - 1e-6, kPi - 1e-9, kPi};
 }
 
+// Uniform in [−1, 1]³ from the test's own generator (not Eigen's Random(),
+// which draws from the global std::rand state and so depends on run order).
+inline Eigen::Vector3d RandomVector3(std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
+}
+
+// A uniformly random unit quaternion (normalised 4-D Gaussian).
+inline Eigen::Quaterniond RandomQuaternion(std::mt19937_64* rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Eigen::Quaterniond(n(*rng), n(*rng), n(*rng), n(*rng)).normalized();
+}
+
 inline Eigen::Vector3d RandomUnitVector(std::mt19937_64* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector3d u(n(*rng), n(*rng), n(*rng));
