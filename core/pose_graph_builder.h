@@ -90,6 +90,26 @@ class BasicPoseGraphBuilder {
 using PoseGraphBuilder = BasicPoseGraphBuilder<SE3d>;
 extern template class BasicPoseGraphBuilder<SE3d>;
 
+// `graph` with only the edges e with keep[e] (every vertex and the fixed
+// ones kept, the same source).
+template <typename Group>
+BasicPoseGraph<Group> KeepEdges(const BasicPoseGraph<Group>& graph,
+                                const std::vector<char>& keep) {
+  BasicPoseGraphBuilder<Group> builder(graph.source());
+  for (const auto& vertex : graph.vertices())
+    builder.AddVertex(vertex.id, vertex.pose);
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!keep[e]) continue;
+    const auto& edge = graph.edges()[e];
+    builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information,
+                    edge.line);
+  }
+  for (const int v : graph.fixed()) builder.Fix(graph.vertices()[v].id);
+  BasicPoseGraph<Group> result;
+  builder.Build(&result);  // valid: a part of a valid graph
+  return result;
+}
+
 }  // namespace liegraph
 
 #endif  // LIEGRAPH_CORE_POSE_GRAPH_BUILDER_H_

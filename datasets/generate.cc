@@ -147,6 +147,7 @@ std::string Description(const GenerateOptions& options, const Layout& layout) {
 
 // The diagonal of the bounding box of the positions (at least 1 m).
 double TrajectoryScale(const std::vector<SE3d>& poses) {
+  if (poses.empty()) return 1.0;
   Eigen::Vector3d low = poses[0].translation(), high = low;
   for (const SE3d& pose : poses) {
     low = low.cwiseMin(pose.translation());
@@ -314,6 +315,59 @@ Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
   result.ground_truth =
       MakeGraph(description + " (ground truth)", truth, exact, information);
   *out = std::move(result);
+  return Status::Ok();
+}
+
+PoseGraph TrueGraph(const GeneratedGraph& generated) {
+  std::vector<char> keep(generated.ground_truth.num_edges(), 1);
+  for (size_t e = 0; e < keep.size(); ++e)
+    keep[e] = !generated.edge_is_outlier[e];
+  return KeepEdges(generated.ground_truth, keep);
+}
+
+Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
+                   PoseGraph* out, std::vector<bool>* is_outlier) {
+  if (count < 0)
+    return InvalidArgumentError("add_outliers must be >= 0 (got " +
+                                std::to_string(count) + ")");
+  if (count > 0 && (graph.num_vertices() < 2 || graph.num_edges() == 0))
+    return InvalidArgumentError(
+        "add_outliers needs a graph with at least 2 vertices and an edge");
+  PoseGraphBuilder builder(graph.source() + " with " + std::to_string(count) +
+                           " outliers (seed " + std::to_string(seed) + ")");
+  builder.Reserve(graph.num_vertices(), graph.num_edges() + count);
+  for (const Vertex& vertex : graph.vertices())
+    builder.AddVertex(vertex.id, vertex.pose);
+  for (const Edge& edge : graph.edges())
+    builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information,
+                    edge.line);
+  for (const int v : graph.fixed()) builder.Fix(graph.vertices()[v].id);
+  std::vector<bool> outlier(graph.num_edges(), false);
+  if (count > 0) {
+    // The information of the edge of median trace.
+    std::vector<std::pair<double, int>> traces;
+    for (int e = 0; e < graph.num_edges(); ++e)
+      traces.emplace_back(graph.edges()[e].information.trace(), e);
+    std::nth_element(traces.begin(), traces.begin() + traces.size() / 2,
+                     traces.end());
+    const Matrix6d information =
+        graph.edges()[traces[traces.size() / 2].second].information;
+    const double scale = TrajectoryScale(graph.poses());
+    Random random(Random::StreamSeed(seed, kOutlierStream));
+    const uint64_t n = static_cast<uint64_t>(graph.num_vertices());
+    for (int k = 0; k < count; ++k) {
+      const uint64_t i = random.UniformIndex(n);
+      const uint64_t j = (i + 1 + random.UniformIndex(n - 1)) % n;  // ≠ i
+      builder.AddEdge(graph.vertices()[i].id, graph.vertices()[j].id,
+                      RandomRelativePose(scale, &random), information);
+      outlier.push_back(true);
+    }
+  }
+  PoseGraph result;
+  const Status status = builder.Build(&result);
+  if (!status.ok()) return status;
+  *out = std::move(result);
+  if (is_outlier != nullptr) *is_outlier = std::move(outlier);
   return Status::Ok();
 }
 

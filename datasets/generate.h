@@ -66,7 +66,8 @@ struct GeneratedGraph {
   // from the true pose of vertex 0.
   PoseGraph graph;
   // Same vertices and edges with the true poses and exact measurements
-  // (outlier edges included, with their true relative pose).
+  // (outlier edges included, with their true relative pose, so that it is
+  // index-aligned with `graph`; TrueGraph() leaves them out).
   PoseGraph ground_truth;
   std::vector<bool> edge_is_outlier;  // per edge of `graph`
   // Per edge: true for the odometry edges k−1 → k.
@@ -76,6 +77,22 @@ struct GeneratedGraph {
 // Builds the graph; on error (an invalid argument such as "rotation_sigma
 // must be > 0 (got 0)") *out is untouched.
 Status Generate(const GenerateOptions& options, GeneratedGraph* out);
+
+// The ground truth as a file holds it: the true poses and only the true
+// edges (an outlier's "measurement" is no true motion). liegraph_solve
+// --ground_truth tells outliers from inliers by it: an edge is an outlier
+// when the truth has no edge between the same two vertices.
+PoseGraph TrueGraph(const GeneratedGraph& generated);
+
+// The benchmark protocol of the robust-SLAM papers (Sünderhauf & Protzel's
+// Vertigo): `graph` with `count` wrong loop closures appended, each between
+// two random distinct vertices, with a random relative pose (a uniform
+// rotation, a translation uniform in a cube whose side is the diagonal of
+// the bounding box of the vertices' positions) and the information of a
+// typical edge of the graph (the one of median trace). Reproducible from
+// `seed`. *is_outlier marks the added edges (per edge of *out).
+Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
+                   PoseGraph* out, std::vector<bool>* is_outlier);
 
 }  // namespace liegraph
 

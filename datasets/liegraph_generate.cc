@@ -1,17 +1,25 @@
 // liegraph_generate: writes a synthetic pose graph (noisy measurements,
-// odometry initial guess) and/or its ground truth as g2o files. A thin
-// command-line front end over liegraph::Generate (generate.h).
+// odometry initial guess) and/or its ground truth as g2o files, or adds
+// wrong loop closures to an existing graph. A thin command-line front end
+// over liegraph::Generate and liegraph::AddOutliers (generate.h).
 //
 //   liegraph_generate --shape=sphere --rings=50 --per_ring=50 --seed=7
 //       --output=sphere.g2o --ground_truth=sphere_truth.g2o
+//   liegraph_generate --input=garage.g2o --add_outliers=100 --seed=3
+//       --output=garage_outliers.g2o --ground_truth=garage_truth.g2o
+//
+// The ground truth holds the true poses and only the true edges, which is
+// how liegraph_solve --ground_truth tells outliers from inliers.
 //
 // Exit status (tools/command_line.h): 0 written; 2 bad flags (one line on
 // stderr, no file touched); 3 a file could not be written.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <iostream>
 #include <string>
 
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/generate.h"
 #include "liegraph/tools/command_line.h"
@@ -29,8 +37,17 @@ DEFINE_double(rotation_sigma, 0.01, "rotation noise per axis, rad");
 DEFINE_double(translation_sigma, 0.05, "translation noise per axis, m");
 DEFINE_double(outlier_ratio, 0.0,
               "fraction of loop closures replaced by random poses");
+DEFINE_string(input, "",
+              "g2o file to add outliers to (with --add_outliers) instead of "
+              "generating a graph; - for standard input");
+DEFINE_int32(add_outliers, 0,
+             "with --input: wrong loop closures to add (random vertex pairs, "
+             "random relative poses, a typical edge's information)");
 DEFINE_string(output, "",
               "g2o file for the noisy graph (- for standard output)");
+DEFINE_string(output_inliers, "",
+              "g2o file for the noisy graph without its outliers (the "
+              "outlier-free solve robust solves are compared with)");
 DEFINE_string(ground_truth, "",
               "g2o file for the true poses and exact edges (- for standard "
               "output)");
@@ -38,13 +55,16 @@ DEFINE_string(ground_truth, "",
 namespace liegraph {
 namespace {
 
+// The outputs' checks, then (options not null) the generator's options.
 Status OptionsFromFlags(GenerateOptions* options) {
-  if (FLAGS_output.empty() && FLAGS_ground_truth.empty())
+  if (FLAGS_output.empty() && FLAGS_ground_truth.empty() &&
+      FLAGS_output_inliers.empty())
     return InvalidArgumentError(
         "nothing to write: give --output and/or --ground_truth");
   if (FLAGS_output == FLAGS_ground_truth)
     return InvalidArgumentError(
         "--output and --ground_truth must be different files");
+  if (options == nullptr) return Status::Ok();
   ParseName(FLAGS_shape, &options->shape);  // checked by its validator
   options->poses = FLAGS_poses;
   options->rings = FLAGS_rings;
@@ -56,23 +76,76 @@ Status OptionsFromFlags(GenerateOptions* options) {
   return Status::Ok();
 }
 
+// The flags that describe a generated graph, which do not apply with
+// --input.
+Status CheckInputMode() {
+  if (FLAGS_input.empty()) {
+    if (FLAGS_add_outliers != 0)
+      return InvalidArgumentError(
+          "--add_outliers applies with --input (generated graphs take "
+          "--outlier_ratio)");
+    return Status::Ok();
+  }
+  for (const char* flag :
+       {"shape", "poses", "rings", "per_ring", "rotation_sigma",
+        "translation_sigma", "outlier_ratio"}) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(flag).is_default)
+      return InvalidArgumentError("--" + std::string(flag) +
+                                  " does not apply with --input");
+  }
+  if (FLAGS_output == FLAGS_input || FLAGS_ground_truth == FLAGS_input)
+    return InvalidArgumentError(
+        "refusing to overwrite the input file with an output: " + FLAGS_input);
+  return Status::Ok();
+}
+
+// The graph and its truth: generated, or read and corrupted; *is_outlier
+// marks the outliers among graph's edges.
+Status MakeGraphs(std::string* what, PoseGraph* graph, PoseGraph* truth,
+                  std::vector<bool>* is_outlier) {
+  if (FLAGS_input.empty()) {
+    GenerateOptions options;
+    GeneratedGraph generated;
+    Status status = OptionsFromFlags(&options);
+    if (status.ok()) status = Generate(options, &generated);
+    if (!status.ok()) return status;
+    *graph = generated.graph;
+    *truth = TrueGraph(generated);
+    *is_outlier = generated.edge_is_outlier;
+    *what = std::string(NameOf(options.shape));
+  } else {
+    Status status = OptionsFromFlags(nullptr);
+    if (status.ok()) status = ReadG2o(FLAGS_input, truth);
+    if (status.ok())
+      status = AddOutliers(*truth, FLAGS_add_outliers, FLAGS_seed, graph,
+                           is_outlier);
+    if (!status.ok()) return status;
+    *what = FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
+  }
+  return Status::Ok();
+}
+
 int Run() {
-  GenerateOptions options;
-  GeneratedGraph generated;
-  Status status = OptionsFromFlags(&options);
-  if (status.ok()) status = Generate(options, &generated);
+  std::string what;
+  PoseGraph graph, truth;
+  std::vector<bool> is_outlier;
+  Status status = CheckInputMode();
+  if (status.ok()) status = MakeGraphs(&what, &graph, &truth, &is_outlier);
   if (status.ok() && !FLAGS_output.empty())
-    status = WriteG2o(generated.graph, FLAGS_output);
+    status = WriteG2o(graph, FLAGS_output);
+  if (status.ok() && !FLAGS_output_inliers.empty()) {
+    std::vector<char> keep(is_outlier.size());
+    for (size_t e = 0; e < keep.size(); ++e) keep[e] = !is_outlier[e];
+    status = WriteG2o(KeepEdges(graph, keep), FLAGS_output_inliers);
+  }
   if (status.ok() && !FLAGS_ground_truth.empty())
-    status = WriteG2o(generated.ground_truth, FLAGS_ground_truth);
+    status = WriteG2o(truth, FLAGS_ground_truth);
   if (!status.ok()) return ReportFailure(status);
-  int outliers = 0;
-  for (const bool outlier : generated.edge_is_outlier) outliers += outlier;
   const bool to_stdout =
       FLAGS_output == kStandardStream || FLAGS_ground_truth == kStandardStream;
   (to_stdout ? std::cerr : std::cout)
-      << NameOf(options.shape) << ": " << generated.graph.num_vertices()
-      << " poses, " << generated.graph.num_edges() << " edges (" << outliers
+      << what << ": " << graph.num_vertices() << " poses, " << graph.num_edges()
+      << " edges (" << std::count(is_outlier.begin(), is_outlier.end(), true)
       << " outliers)\n";
   return kExitSuccess;
 }

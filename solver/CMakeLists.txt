@@ -10,18 +10,23 @@
 #   internal/openmp_thread_cap.h   SuiteSparse's OpenMP threads
 #   internal/blas.h                which BLAS the factorisation calls
 #   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
+#   liegraph_solve_output.cc       its progress lines, summaries and outputs
+#                                  (internal/liegraph_solve_output.h)
 #
 # It links the serial OpenBLAS ahead of Ceres' BLAS (see the top-level
 # CMakeLists.txt).
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
-          parametrization.cc solve.cc solve_stages.cc openmp_thread_cap.cc blas.cc
+          parametrization.cc robust.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
           linear_solver_choice.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres
        ${CMAKE_DL_LIBS})
+# The chordal initialisation factors its large systems with CHOLMOD directly
+# (Eigen's CholmodSupport), the SuiteSparse library Ceres is built with.
+target_link_libraries(liegraph_solver PRIVATE SuiteSparse::CHOLMOD)
 
 if(LIEGRAPH_BUILD_TOOLS)
-  add_executable(liegraph_solve liegraph_solve.cc)
+  add_executable(liegraph_solve liegraph_solve.cc liegraph_solve_output.cc)
   target_link_libraries(liegraph_solve PRIVATE liegraph::solver liegraph::datasets
                         liegraph_command_line gflags glog::glog)
   liegraph_warnings(liegraph_solve)

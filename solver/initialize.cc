@@ -3,6 +3,7 @@
 // least squares with Eigen's solvers (SimplicialLDLT or ConjugateGradient).
 #include "liegraph/solver/initialize.h"
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -13,11 +14,16 @@
 #include <utility>
 
 #include "liegraph/core/graph_algorithms.h"
+#include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/metrics.h"
 
 namespace liegraph {
 namespace {
+
+using internal::GncOutcome;
+using internal::GncSchedule;
+using internal::RunGncSchedule;
 
 // kAutomatic uses conjugate gradients when the sparse Cholesky of the 3N×3N
 // rotation system would be expensive: when its AMD-ordered factor needs more
@@ -105,17 +111,50 @@ class NormalEquations {
 
 // Solves H X = B column by column. X holds the warm start, which only
 // conjugate gradients use; *cg_iterations is the most any column took.
+// A sparse Cholesky whose symbolic analysis (the fill-reducing order, the
+// elimination tree) is done once for a pattern and kept, since the robust
+// stages solve the same pattern with new weights many times: Eigen's
+// simplicial LDLᵀ for small factors, CHOLMOD's supernodal LLᵀ (on the BLAS
+// the solver links) for large ones, the same rule as the solver's
+// (kMaxSimplicialFlops, linear_solver_choice.h).
+struct FactorCache {
+  bool supernodal = false;
+  bool analysed = false;
+  Eigen::SimplicialLDLT<SparseMatrix> simplicial;
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> cholmod;
+};
+
+// Factors H (analysing its pattern the first time) and solves H X = B;
+// false if H is not positive definite.
+bool FactorAndSolve(const SparseMatrix& H, const Unknowns& B,
+                    FactorCache* cache, Unknowns* X) {
+  if (cache->supernodal) {
+    if (!cache->analysed) cache->cholmod.analyzePattern(H);
+    cache->analysed = true;
+    cache->cholmod.factorize(H);
+    if (cache->cholmod.info() != Eigen::Success) return false;
+    *X = cache->cholmod.solve(B);
+    return cache->cholmod.info() == Eigen::Success;
+  }
+  if (!cache->analysed) cache->simplicial.analyzePattern(H);  // AMD order
+  cache->analysed = true;
+  cache->simplicial.factorize(H);
+  if (cache->simplicial.info() != Eigen::Success ||
+      !(cache->simplicial.vectorD().minCoeff() > 0))
+    return false;
+  *X = cache->simplicial.solve(B);
+  return true;
+}
+
 Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
                             bool use_cg, const ChordalOptions& options,
-                            Unknowns* X, int* cg_iterations) {
+                            Unknowns* X, int* cg_iterations,
+                            FactorCache* cache) {
   if (H.rows() == 0) return Status::Ok();
   if (!use_cg) {
-    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(H);  // AMD order
-    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+    if (!FactorAndSolve(H, B, cache, X))
       return NumericalFailureError(
           "the chordal system is singular or indefinite");
-    }
-    *X = ldlt.solve(B);
     return Status::Ok();
   }
   // Jacobi-preconditioned (Eigen's default DiagonalPreconditioner).
@@ -215,58 +254,80 @@ ChordalEdges UsableChordalEdges(const PoseGraph& graph) {
   return edges;
 }
 
-bool ChordalUsesCg(const PoseGraph& graph, const ChordalEdges& edges,
-                   const FreeVertices& free, const ChordalOptions& options) {
+// How the two stages solve their systems: conjugate gradients for both, or
+// each a sparse Cholesky, simplicial or supernodal by its factor's flops
+// (the translation system's factor has a ninth of the blocks' size: 1/27 of
+// the rotation system's flops).
+struct ChordalSolvers {
+  bool cg = false;
+  FactorCache rotation;
+  FactorCache translation;
+};
+
+void ChooseChordalSolvers(const PoseGraph& graph, const ChordalEdges& edges,
+                          const FreeVertices& free,
+                          const ChordalOptions& options,
+                          ChordalSolvers* solvers) {
+  const double flops =
+      EstimateCholesky(free.count(),
+                       FreeCouplings(graph.topology(), free, edges.usable), 3)
+          .flops;
   switch (options.linear_solver) {
     case ChordalOptions::LinearSolver::kAutomatic: {
-      const double flops =
-          EstimateCholesky(free.count(),
-                           FreeCouplings(graph.topology(), free, edges.usable),
-                           3)
-              .flops;
       const bool dense =
           2.0 * edges.count >= kMinCgAverageDegree * graph.num_vertices();
-      return flops > kCgAboveCholeskyFlops ||
-             (dense && flops > kCgAboveCholeskyFlopsIfDense);
+      solvers->cg = flops > kCgAboveCholeskyFlops ||
+                    (dense && flops > kCgAboveCholeskyFlopsIfDense);
+      break;
     }
     case ChordalOptions::LinearSolver::kSparseCholesky:
-      return false;
+      solvers->cg = false;
+      break;
     case ChordalOptions::LinearSolver::kConjugateGradient:
-      return true;
+      solvers->cg = true;
+      break;
   }
-  return false;
+  solvers->rotation.supernodal = flops > kMaxSimplicialFlops;
+  solvers->translation.supernodal = flops / 27 > kMaxSimplicialFlops;
 }
 
-// Step 1: the relaxed rotations, projected to SO(3). The unknown of vertex v
-// is X_v = R_vᵀ (its 3 columns are the 3 right-hand sides):
-// κ‖R_j − R_i A‖²_F = κ‖X_j − Aᵀ X_i‖²_F. Warm start: the rotations composed
-// along the forest. `rotation` holds the anchors' rotations on entry.
+// The factor of edge e's weight in a robust stage (1 when `scale` is empty),
+// floored so that a vertex whose edges all lose their weight keeps a
+// solvable system.
+double Scale(const std::vector<double>& scale, int e) {
+  return scale.empty() ? 1.0 : std::max(scale[e], 1e-9);
+}
+
 Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
                         const SpanningForest& forest, const FreeVertices& free,
                         bool use_cg, const ChordalOptions& options,
+                        const std::vector<double>& scale, bool warm_start,
                         std::vector<Eigen::Matrix3d>* rotation,
-                        int* cg_iterations) {
+                        int* cg_iterations, FactorCache* cache) {
   NormalEquations<3> equations(free, edges.count);
   auto fixed = [rotation](int v) { return (*rotation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
     if (!edges.usable[e]) continue;
-    equations.Add(graph.ends(e).from, graph.ends(e).to, edges.weights[e].kappa,
+    equations.Add(graph.ends(e).from, graph.ends(e).to,
+                  Scale(scale, e) * edges.weights[e].kappa,
                   graph.edges()[e].measurement.RotationMatrix(),
                   Eigen::Matrix3d::Zero(), fixed);
   }
-  ComposeAlongForest(
-      graph, forest,
-      [](const Eigen::Matrix3d& other, const Edge& edge, bool forwards) {
-        const Eigen::Matrix3d A = edge.measurement.RotationMatrix();
-        return forwards ? Eigen::Matrix3d(other * A)
-                        : Eigen::Matrix3d(other * A.transpose());
-      },
-      rotation);
+  if (warm_start)
+    ComposeAlongForest(
+        graph, forest,
+        [](const Eigen::Matrix3d& other, const Edge& edge, bool forwards) {
+          const Eigen::Matrix3d A = edge.measurement.RotationMatrix();
+          return forwards ? Eigen::Matrix3d(other * A)
+                          : Eigen::Matrix3d(other * A.transpose());
+        },
+        rotation);
   Unknowns x(3 * free.count(), 3);
   for (int a = 0; a < free.count(); ++a)
     x.middleRows<3>(3 * a) = (*rotation)[free.vertices[a]].transpose();
-  const Status status = SolveNormalEquations(
-      equations.Matrix(), equations.rhs(), use_cg, options, &x, cg_iterations);
+  const Status status =
+      SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg, options,
+                           &x, cg_iterations, cache);
   if (!status.ok()) return status.WithPrefix("chordal rotations: ");
   for (int a = 0; a < free.count(); ++a) {
     const Eigen::Matrix3d relaxed = x.middleRows<3>(3 * a).transpose();
@@ -285,20 +346,21 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
                            const FreeVertices& free, bool use_cg,
                            const ChordalOptions& options,
                            const std::vector<Eigen::Matrix3d>& rotation,
+                           const std::vector<double>& scale, bool warm_start,
                            std::vector<Eigen::Vector3d>* translation,
-                           int* cg_iterations) {
+                           int* cg_iterations, FactorCache* cache) {
   NormalEquations<1> equations(free, edges.count);
   auto fixed = [translation](int v) { return (*translation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
     if (!edges.usable[e]) continue;
     const int i = graph.ends(e).from;
     equations.Add(
-        i, graph.ends(e).to, edges.weights[e].tau,
+        i, graph.ends(e).to, Scale(scale, e) * edges.weights[e].tau,
         Eigen::Matrix<double, 1, 1>(1.0),
         (rotation[i] * graph.edges()[e].measurement.translation()).transpose(),
         fixed);
   }
-  for (const int v : forest.order) {
+  for (const int v : warm_start ? forest.order : std::vector<int>()) {
     const int e = forest.parent_edge[v];
     const EdgeEnds& ends = graph.ends(e);
     const Eigen::Vector3d& z = graph.edges()[e].measurement.translation();
@@ -311,15 +373,147 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
   Unknowns y(free.count(), 3);
   for (int a = 0; a < free.count(); ++a)
     y.row(a) = (*translation)[free.vertices[a]].transpose();
-  const Status status = SolveNormalEquations(
-      equations.Matrix(), equations.rhs(), use_cg, options, &y, cg_iterations);
+  const Status status =
+      SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg, options,
+                           &y, cg_iterations, cache);
   if (!status.ok()) return status.WithPrefix("chordal translations: ");
   for (int a = 0; a < free.count(); ++a)
     (*translation)[free.vertices[a]] = y.row(a).transpose();
   return Status::Ok();
 }
 
+// κ‖R_j − R_i R̃‖²_F and τ‖t_j − t_i − R_i t̃‖² of every edge (0 for unusable
+// ones).
+std::vector<double> RotationResiduals(
+    const PoseGraph& graph, const ChordalEdges& edges,
+    const std::vector<Eigen::Matrix3d>& rotation) {
+  std::vector<double> squared(graph.num_edges(), 0.0);
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!edges.usable[e]) continue;
+    const EdgeEnds& ends = graph.ends(e);
+    squared[e] =
+        edges.weights[e].kappa *
+        (rotation[ends.to] -
+         rotation[ends.from] * graph.edges()[e].measurement.RotationMatrix())
+            .squaredNorm();
+  }
+  return squared;
+}
+
+std::vector<double> TranslationResiduals(
+    const PoseGraph& graph, const ChordalEdges& edges,
+    const std::vector<Eigen::Matrix3d>& rotation,
+    const std::vector<Eigen::Vector3d>& translation) {
+  std::vector<double> squared(graph.num_edges(), 0.0);
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!edges.usable[e]) continue;
+    const EdgeEnds& ends = graph.ends(e);
+    squared[e] =
+        edges.weights[e].tau *
+        (translation[ends.to] - translation[ends.from] -
+         rotation[ends.from] * graph.edges()[e].measurement.translation())
+            .squaredNorm();
+  }
+  return squared;
+}
+
+bool ChordalOutlier(Robust kind, double weight, double squared,
+                    double threshold) {
+  return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
+}
+
+// The two stages with graduated non-convexity on each (ChordalOptions).
+Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
+                           const SpanningForest& forest,
+                           const FreeVertices& free, ChordalSolvers* solvers,
+                           const ChordalOptions& options,
+                           std::vector<Eigen::Matrix3d>* rotation,
+                           std::vector<Eigen::Vector3d>* translation,
+                           ChordalReport* report) {
+  const int m = graph.num_edges();
+  std::vector<char> trusted = options.trusted;
+  trusted.resize(m, 0);
+  for (int e = 0; e < m; ++e)
+    if (!edges.usable[e]) trusted[e] = 1;  // no weight to change
+  GncSchedule schedule;
+  schedule.kind = options.robust;
+  schedule.mu_step = options.gnc_mu_step;
+  schedule.max_iterations = options.gnc_max_iterations;
+
+  // Rotations: the least-squares start, then the schedule.
+  const bool use_cg = solvers->cg;
+  FactorCache& rotation_factor = solvers->rotation;
+  FactorCache& translation_factor = solvers->translation;
+  Status status = ChordalRotations(
+      graph, edges, forest, free, use_cg, options, {}, true, rotation,
+      &report->rotation_cg_iterations, &rotation_factor);
+  if (!status.ok()) return status;
+  schedule.threshold = options.rotation_threshold;
+  GncOutcome rotations;
+  status = RunGncSchedule(
+      schedule, trusted, RotationResiduals(graph, edges, *rotation),
+      [&](const std::vector<double>& weights) {
+        return ChordalRotations(
+            graph, edges, forest, free, use_cg, options, weights, false,
+            rotation, &report->rotation_cg_iterations, &rotation_factor);
+      },
+      [&] { return RotationResiduals(graph, edges, *rotation); }, {},
+      &rotations);
+  if (!status.ok()) return status;
+  report->rotation_gnc_iterations = rotations.iterations;
+  report->outliers.assign(m, 0);
+  for (int e = 0; e < m; ++e)
+    report->outliers[e] =
+        ChordalOutlier(options.robust, rotations.weights[e],
+                       rotations.squared[e], options.rotation_threshold);
+
+  // Translations, the rotation outliers left out (their residual counts as
+  // infinite, so their weight is 0).
+  std::vector<double> scale(m, 1.0);
+  for (int e = 0; e < m; ++e)
+    if (report->outliers[e]) scale[e] = 0;
+  status = ChordalTranslations(
+      graph, edges, forest, free, use_cg, options, *rotation, scale, true,
+      translation, &report->translation_cg_iterations, &translation_factor);
+  if (!status.ok()) return status;
+  const auto residuals = [&] {
+    std::vector<double> squared =
+        TranslationResiduals(graph, edges, *rotation, *translation);
+    for (int e = 0; e < m; ++e)
+      if (report->outliers[e]) squared[e] = HUGE_VAL;
+    return squared;
+  };
+  schedule.threshold = options.translation_threshold;
+  GncOutcome translations;
+  status = RunGncSchedule(
+      schedule, trusted, residuals(),
+      [&](const std::vector<double>& weights) {
+        return ChordalTranslations(graph, edges, forest, free, use_cg, options,
+                                   *rotation, weights, false, translation,
+                                   &report->translation_cg_iterations,
+                                   &translation_factor);
+      },
+      residuals, {}, &translations);
+  if (!status.ok()) return status;
+  report->translation_gnc_iterations = translations.iterations;
+  for (int e = 0; e < m; ++e)
+    report->outliers[e] =
+        report->outliers[e] ||
+        ChordalOutlier(options.robust, translations.weights[e],
+                       translations.squared[e], options.translation_threshold);
+  report->final_mu = rotations.mu;
+  return Status::Ok();
+}
+
 }  // namespace
+
+double ChordalRotationThreshold(double inlier_probability) {
+  return 4 * ChiSquareQuantile(inlier_probability, 3);
+}
+
+double ChordalTranslationThreshold(double inlier_probability) {
+  return ChiSquareQuantile(inlier_probability, 3);
+}
 
 std::vector<int> GaugeVertices(const PoseGraph& graph,
                                bool fix_each_component) {
@@ -408,7 +602,9 @@ Status InitializeChordal(const PoseGraph& graph,
                           " through edges with positive-definite information");
   }
   const FreeVertices free = NumberFreeVertices(n, sorted_anchors);
-  const bool use_cg = ChordalUsesCg(graph, edges, free, options);
+  ChordalSolvers solvers;
+  ChooseChordalSolvers(graph, edges, free, options, &solvers);
+  const bool use_cg = solvers.cg;
   report->rotation_used_cg = report->translation_used_cg =
       use_cg && free.count() > 0;
 
@@ -418,12 +614,19 @@ Status InitializeChordal(const PoseGraph& graph,
     rotation[v] = graph.vertices()[v].pose.RotationMatrix();
     translation[v] = graph.vertices()[v].pose.translation();
   }
-  status = ChordalRotations(graph, edges, forest, free, use_cg, options,
-                            &rotation, &report->rotation_cg_iterations);
-  if (status.ok())
-    status = ChordalTranslations(graph, edges, forest, free, use_cg, options,
-                                 rotation, &translation,
-                                 &report->translation_cg_iterations);
+  if (options.robust != Robust::kNone) {
+    status = RobustChordalStages(graph, edges, forest, free, &solvers, options,
+                                 &rotation, &translation, report);
+  } else {
+    status = ChordalRotations(graph, edges, forest, free, use_cg, options, {},
+                              true, &rotation, &report->rotation_cg_iterations,
+                              &solvers.rotation);
+    if (status.ok())
+      status = ChordalTranslations(graph, edges, forest, free, use_cg, options,
+                                   rotation, {}, true, &translation,
+                                   &report->translation_cg_iterations,
+                                   &solvers.translation);
+  }
   if (!status.ok()) return status;
 
   std::vector<SE3d> result(n);

@@ -10,6 +10,7 @@
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/manifold/se3.h"
+#include "liegraph/solver/robust.h"
 
 namespace liegraph {
 
@@ -52,7 +53,27 @@ struct ChordalOptions {
   // 0: Eigen's default (twice the number of unknowns). Reaching the limit is
   // an error.
   int cg_max_iterations = 0;
+
+  // Robust chordal initialisation (robust != none): graduated non-convexity
+  // (robust.h) on each of the two linear stages, so that wrong edges do not
+  // pull the start. The rotation stage reweights by κ‖R_j − R_i R̃‖²_F
+  // against rotation_threshold; the translation stage (without the edges
+  // the rotations rejected) by τ‖t_j − t_i − R_i t̃‖² against
+  // translation_threshold. `trusted` (one entry per edge, or empty) holds
+  // edges at weight 1.
+  Robust robust = Robust::kNone;
+  double rotation_threshold = 0;
+  double translation_threshold = 0;
+  std::vector<char> trusted;
+  double gnc_mu_step = 1.4;
+  int gnc_max_iterations = 100;
 };
+
+// The chordal stages' thresholds for an inlier probability: for isotropic
+// information an inlier's rotation residual κ‖ΔR‖²_F is ≈ 4·χ²₃ (‖ΔR‖²_F ≈
+// 2θ², κ = 2/σ²) and its translation residual τ‖Δt‖² ≈ χ²₃.
+double ChordalRotationThreshold(double inlier_probability);
+double ChordalTranslationThreshold(double inlier_probability);
 
 // What InitializeChordal did (for logs and tests).
 struct ChordalReport {
@@ -61,6 +82,12 @@ struct ChordalReport {
   // The most iterations any of the 3 right-hand sides took (0 without CG).
   int rotation_cg_iterations = 0;
   int translation_cg_iterations = 0;
+  // Robust initialisation: the edges either stage judged outliers (one
+  // entry per edge), each stage's GNC steps, and where μ ended.
+  std::vector<char> outliers;
+  int rotation_gnc_iterations = 0;
+  int translation_gnc_iterations = 0;
+  double final_mu = 0;
 };
 
 // Chordal initialisation (Carlone, Tron, Daniilidis, Dellaert, ICRA 2015):

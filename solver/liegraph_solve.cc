@@ -22,11 +22,10 @@
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/generate.h"
-#include "liegraph/solver/internal/blas.h"
+#include "liegraph/solver/internal/liegraph_solve_output.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
-#include "liegraph/tools/json_object.h"
 
 namespace liegraph {
 namespace {
@@ -64,6 +63,9 @@ DEFINE_string(ground_truth, "",
               "g2o file with the true poses (matched by id): report ATE/RPE");
 DEFINE_string(summary_json, "",
               "write a JSON summary of the run here (- for standard output)");
+DEFINE_string(output_inliers, "",
+              "write the optimised graph without the edges a robust solve "
+              "judged outliers here (g2o; - for standard output)");
 DEFINE_string(objective, "se3log", lg::ChoicesHelp<lg::Objective>("objective"));
 DEFINE_validator(objective, &lg::IsNameOf<lg::Objective>);
 DEFINE_string(parametrization, "se3",
@@ -79,6 +81,29 @@ DEFINE_string(loss, "none", lg::ChoicesHelp<lg::Loss>("robust loss"));
 DEFINE_validator(loss, &lg::IsNameOf<lg::Loss>);
 DEFINE_double(loss_scale, lg::SolveOptions().loss_scale,
               "scale of the robust loss (in units of the whitened residual)");
+DEFINE_string(robust, "none",
+              lg::ChoicesHelp<lg::Robust>(
+                  "outlier-robust solving by graduated non-convexity"));
+DEFINE_validator(robust, &lg::IsNameOf<lg::Robust>);
+DEFINE_double(inlier_threshold, lg::SolveOptions().inlier_threshold,
+              "robust: probability of the chi-squared distribution (6 dof) of "
+              "an edge's whitened squared residual below which it is an "
+              "inlier (0.9999: 27.86)");
+DEFINE_string(trusted_edges, "odometry",
+              lg::ChoicesHelp<lg::TrustedEdges>(
+                  "robust: edges held as known inliers (odometry: between "
+                  "consecutive ids)"));
+DEFINE_validator(trusted_edges, &lg::IsNameOf<lg::TrustedEdges>);
+DEFINE_string(gnc_start, "chordal",
+              lg::ChoicesHelp<lg::GncStart>(
+                  "robust: where GNC starts (chordal: its schedule on the "
+                  "chordal initialisation; least_squares: a least-squares "
+                  "solve of every edge)"));
+DEFINE_validator(gnc_start, &lg::IsNameOf<lg::GncStart>);
+DEFINE_double(gnc_mu_step, lg::SolveOptions().gnc_mu_step,
+              "robust: factor by which GNC moves mu after each reweighting");
+DEFINE_int32(gnc_max_iterations, lg::SolveOptions().gnc_max_iterations,
+             "robust: GNC reweightings, at most");
 DEFINE_string(information_fix, "refuse",
               lg::ChoicesHelp<lg::InformationFix>(
                   "edges whose 6x6 information is not positive definite"));
@@ -153,6 +178,12 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   ParseName(FLAGS_loss, &options->loss);
   ParseName(FLAGS_information_fix, &options->information_fix);
   ParseName(FLAGS_trust_region, &options->trust_region);
+  ParseName(FLAGS_robust, &options->robust);
+  ParseName(FLAGS_trusted_edges, &options->trusted_edges);
+  ParseName(FLAGS_gnc_start, &options->gnc_start);
+  options->inlier_threshold = FLAGS_inlier_threshold;
+  options->gnc_mu_step = FLAGS_gnc_mu_step;
+  options->gnc_max_iterations = FLAGS_gnc_max_iterations;
   ParseAutoOr(FLAGS_linear_solver, &options->linear_solver);
   ParseAutoOr(FLAGS_sparse_library, &options->sparse_library);
   if (!gflags::GetCommandLineFlagInfoOrDie("function_tolerance").is_default)
@@ -175,16 +206,23 @@ bool IsStandardStream(const std::string& path) {
   return path == kStandardStream;
 }
 
+OutputPaths Outputs() {
+  return {FLAGS_output, FLAGS_output_tum, FLAGS_output_inliers,
+          FLAGS_summary_json};
+}
+
 // Whether some output goes to standard output (then the summary does not).
 bool WritesToStandardOutput() {
-  return IsStandardStream(FLAGS_output) || IsStandardStream(FLAGS_output_tum) ||
-         IsStandardStream(FLAGS_summary_json);
+  const OutputPaths paths = Outputs();
+  return IsStandardStream(paths.output) || IsStandardStream(paths.output_tum) ||
+         IsStandardStream(paths.output_inliers) ||
+         IsStandardStream(paths.summary_json);
 }
 
 // Inputs and outputs that cannot go together.
 Status CheckPaths() {
   const std::string* outputs[] = {&FLAGS_output, &FLAGS_output_tum,
-                                  &FLAGS_summary_json};
+                                  &FLAGS_output_inliers, &FLAGS_summary_json};
   int to_stdout = 0;
   for (const std::string* path : outputs) {
     if (IsStandardStream(*path)) {
@@ -197,8 +235,8 @@ Status CheckPaths() {
   }
   if (to_stdout > 1)
     return InvalidArgumentError(
-        "only one of --output, --output_tum and --summary_json can be - "
-        "(standard output)");
+        "only one of --output, --output_tum, --output_inliers and "
+        "--summary_json can be - (standard output)");
   if (IsStandardStream(FLAGS_input) && IsStandardStream(FLAGS_ground_truth))
     return InvalidArgumentError(
         "--input and --ground_truth cannot both be - (standard input)");
@@ -240,169 +278,39 @@ Status ReadInputs(Inputs* inputs) {
   return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr);
 }
 
-double PeakResidentMegabytes() {
-  struct rusage usage;
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;  // Linux reports kilobytes
-}
-
-void PrintProgress(const ceres::IterationSummary& it) {
-  char line[160];
-  std::snprintf(line, sizeof(line),
-                "iter %4d  cost %.9e  |grad| %.3e  |step| %.3e  %s  %.3f s\n",
-                it.iteration, it.cost, it.gradient_max_norm, it.step_norm,
-                it.step_is_successful ? "ok " : "rej",
-                it.cumulative_time_in_seconds);
-  std::cerr << line;
-}
-
-std::string SummaryJson(const Inputs& inputs, const SolveOptions& options,
-                        const SolveReport& report,
-                        const TrajectoryErrors* errors) {
-  JsonObject json;
-  json.Add("dataset", inputs.dataset);
-  json.Add("poses", inputs.graph.num_vertices());
-  json.Add("edges", inputs.graph.num_edges());
-  json.Add("objective", NameOf(options.objective));
-  json.Add("parametrization", NameOf(options.parametrization));
-  json.Add("jacobians", NameOf(options.jacobians));
-  json.Add("init", NameOf(options.init));
-  json.Add("loss", NameOf(options.loss));
-  json.Add("loss_scale", options.loss_scale);
-  json.Add("trust_region", NameOf(options.trust_region));
-  json.Add("linear_solver", NameOf(report.linear_solver));
-  json.Add("linear_solver_reason", report.linear_solver_reason);
-  json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
-  json.Add("sparse_library", NameOf(report.sparse_library));
-  json.Add("blas", BlasLibraryInUse());
-  json.Add("num_threads", report.summary.num_threads_used);
-  json.Add("openmp_threads", options.openmp_threads);
-  json.Add("function_tolerance", report.function_tolerance);
-  json.Add("initial_trust_region_radius", options.initial_trust_region_radius);
-  json.Add("cg_tolerance", options.cg_tolerance);
-  json.Add("max_cg_iterations", options.max_cg_iterations);
-  json.Add("heap", FLAGS_heap);
-  json.Add("iterations", report.iterations);
-  json.Add("init_seconds", report.init_seconds);
-  json.Add("solve_seconds", report.solve_seconds);
-  json.Add("evaluation_seconds", report.evaluation_seconds);
-  json.Add("linear_solver_seconds", report.linear_solver_seconds);
-  json.Add("termination", report.termination);
-  json.Add("usable", report.usable);
-  json.Add("initial_cost", report.initial_cost);
-  json.Add("final_cost", report.final_cost);
-  json.Add("g2o_chi2_initial", report.g2o_chi2_initial);
-  json.Add("g2o_chi2_final", report.g2o_chi2_final);
-  json.Add("chordal_initial", report.chordal_initial);
-  json.Add("chordal_final", report.chordal_final);
-  json.Add("components", report.components);
-  json.Add("fixed_vertices", report.fixed_vertices);
-  json.Add("information_clamped", report.information_clamped);
-  json.Add("peak_rss_mb", PeakResidentMegabytes());
-  // One row per Ceres iteration: iteration, cost, |gradient|_max, |step|,
-  // cumulative seconds (from the start of the solve), step accepted.
-  std::vector<std::vector<double>> trace;
-  for (const ceres::IterationSummary& it : report.summary.iterations) {
-    trace.push_back({static_cast<double>(it.iteration), it.cost,
-                     it.gradient_max_norm, it.step_norm,
-                     it.cumulative_time_in_seconds,
-                     it.step_is_successful ? 1.0 : 0.0});
-  }
-  json.AddRows("trace", trace);
-  if (errors != nullptr) {
-    json.Add("ate_rmse_m", errors->ate_rmse_m);
-    json.Add("rotation_rmse_deg", errors->rotation_rmse_deg);
-    json.Add("rpe_rmse_m", errors->rpe_rmse_m);
-  }
-  return json.str();
-}
-
-// The outputs that were asked for, each written atomically.
-Status WriteOutputs(const Inputs& inputs, const SolveOptions& options,
-                    const SolveReport& report, const TrajectoryErrors* errors) {
-  const PoseGraph solution = inputs.graph.WithPoses(report.poses);
-  Status status;
-  if (!FLAGS_output.empty()) status = WriteG2o(solution, FLAGS_output);
-  if (status.ok() && !FLAGS_output_tum.empty())
-    status = WriteTum(solution, FLAGS_output_tum);
-  if (status.ok() && !FLAGS_summary_json.empty())
-    status = WriteFileAtomically(FLAGS_summary_json,
-                                 SummaryJson(inputs, options, report, errors));
-  return status;
-}
-
-// On standard output, or on standard error when an output goes there.
-void PrintSummary(const Inputs& inputs, const SolveOptions& options,
-                  const SolveReport& report, const TrajectoryErrors* errors) {
-  std::FILE* out = WritesToStandardOutput() ? stderr : stdout;
-  std::fprintf(out, "dataset          %s\n", inputs.dataset.c_str());
-  std::fprintf(out, "graph            %d poses, %d edges, %d fixed\n",
-               inputs.graph.num_vertices(), inputs.graph.num_edges(),
-               report.fixed_vertices);
-  std::fprintf(
-      out,
-      "configuration    objective=%s parametrization=%s jacobians=%s init=%s "
-      "loss=%s\n",
-      NameOf(options.objective).data(), NameOf(options.parametrization).data(),
-      NameOf(options.jacobians).data(), NameOf(options.init).data(),
-      NameOf(options.loss).data());
-  std::fprintf(out, "linear solver    %s (%s)\n",
-               NameOf(report.linear_solver).data(),
-               report.linear_solver_reason.c_str());
-  if (report.information_clamped > 0)
-    std::fprintf(out,
-                 "information      %d edges clamped to positive definite\n",
-                 report.information_clamped);
-  std::fprintf(out, "termination      %s after %d iterations (%s)\n",
-               report.termination.c_str(), report.iterations,
-               report.message.c_str());
-  std::fprintf(
-      out,
-      "time             init %.3f s, solve %.3f s (evaluation %.3f s, linear "
-      "solver %.3f s)\n",
-      report.init_seconds, report.solve_seconds, report.evaluation_seconds,
-      report.linear_solver_seconds);
-  std::fprintf(out, "cost (objective) %.9e -> %.9e\n", report.initial_cost,
-               report.final_cost);
-  std::fprintf(out, "g2o chi2         %.9e -> %.9e\n", report.g2o_chi2_initial,
-               report.g2o_chi2_final);
-  std::fprintf(out, "chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
-               report.chordal_final);
-  if (errors != nullptr) {
-    std::fprintf(
-        out,
-        "vs ground truth  ATE %.6f m, rotation %.6f deg, RPE %.6f m (%d "
-        "poses)\n",
-        errors->ate_rmse_m, errors->rotation_rmse_deg, errors->rpe_rmse_m,
-        errors->matched);
-  }
-}
-
 int Run() {
-  SolveOptions options;
+  SolveToolRun run;
   Inputs inputs;
-  Status status = SolveOptionsFromFlags(&options);
+  Status status = SolveOptionsFromFlags(&run.options);
   if (status.ok()) status = CheckPaths();
   if (status.ok()) status = ReadInputs(&inputs);
   if (!status.ok()) return ReportFailure(status);
-  if (!FLAGS_quiet) options.on_iteration = PrintProgress;
+  if (!FLAGS_quiet) {
+    run.options.on_iteration = PrintIterationProgress;
+    run.options.on_gnc_step = PrintGncProgress;
+  }
+  run.dataset = inputs.dataset;
+  run.graph = &inputs.graph;
+  run.heap = FLAGS_heap;
 
-  SolveReport report;
-  status = Solve(inputs.graph, options, &report);
+  status = Solve(inputs.graph, run.options, &run.report);
   if (!status.ok()) return ReportFailure(status);
-  TrajectoryErrors errors;
   if (inputs.have_truth) {
-    status = CompareToGroundTruth(inputs.graph.WithPoses(report.poses),
+    TrajectoryErrors errors;
+    status = CompareToGroundTruth(inputs.graph.WithPoses(run.report.poses),
                                   inputs.truth, &errors);
     if (!status.ok()) return ReportFailure(status.WithPrefix("ground truth: "));
+    run.errors = errors;
+    if (run.options.robust != Robust::kNone)
+      run.classification = ClassifyOutliers(
+          inputs.graph, run.report.outlier_edges, inputs.truth);
   }
-  const TrajectoryErrors* compared = inputs.have_truth ? &errors : nullptr;
-  status = WriteOutputs(inputs, options, report, compared);
+  status = WriteOutputs(run, Outputs());
   if (!status.ok()) return ReportFailure(status);
   if (FLAGS_ceres_report)
-    std::fprintf(stderr, "%s\n", report.summary.FullReport().c_str());
-  PrintSummary(inputs, options, report, compared);
-  return report.usable ? kExitSuccess : kExitSolverFailed;
+    std::fprintf(stderr, "%s\n", run.report.summary.FullReport().c_str());
+  PrintSummary(run, WritesToStandardOutput() ? stderr : stdout);
+  return run.report.usable ? kExitSuccess : kExitSolverFailed;
 }
 
 // A solve touches tens of megabytes of fresh heap (the graph, the chordal

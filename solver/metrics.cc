@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <utility>
 
@@ -165,6 +166,38 @@ Status CompareToGroundTruth(const PoseGraph& estimate, const PoseGraph& truth,
   errors->rotation_rmse_deg = kRadiansToDegrees * std::sqrt(angle_sum / m);
   errors->rpe_rmse_m = std::sqrt(relative_sum / (m - 1));
   return Status::Ok();
+}
+
+OutlierClassification ClassifyOutliers(const PoseGraph& graph,
+                                       const std::vector<int>& outlier_edges,
+                                       const PoseGraph& truth) {
+  // The true edges, by their ends (as ids, unordered), with multiplicity.
+  std::map<std::pair<int64_t, int64_t>, int> true_edges;
+  const auto key = [](int64_t a, int64_t b) {
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  for (const Edge& edge : truth.edges()) ++true_edges[key(edge.from, edge.to)];
+  std::vector<char> truly_outlier(graph.num_edges(), 0);
+  OutlierClassification result;
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    const Edge& edge = graph.edges()[e];
+    int& count = true_edges[key(edge.from, edge.to)];
+    if (count > 0) {
+      --count;
+    } else {
+      truly_outlier[e] = 1;
+      ++result.true_outliers;
+    }
+  }
+  result.found = static_cast<int>(outlier_edges.size());
+  for (const int e : outlier_edges) result.true_positives += truly_outlier[e];
+  if (result.found > 0)
+    result.precision =
+        static_cast<double>(result.true_positives) / result.found;
+  if (result.true_outliers > 0)
+    result.recall =
+        static_cast<double>(result.true_positives) / result.true_outliers;
+  return result;
 }
 
 }  // namespace liegraph

@@ -56,6 +56,20 @@ struct TrajectoryErrors {
 Status CompareToGroundTruth(const PoseGraph& estimate, const PoseGraph& truth,
                             TrajectoryErrors* errors);
 
+// How well a robust solve told outliers from inliers, against a ground truth
+// whose edges are the true ones: an edge of `graph` is truly an outlier when
+// `truth` has no edge between the same two ids (counted with multiplicity).
+struct OutlierClassification {
+  int true_outliers = 0;
+  int found = 0;  // edges judged outliers
+  int true_positives = 0;
+  double precision = 1;  // true positives / found (1 when none is found)
+  double recall = 1;     // true positives / true outliers (1 when none)
+};
+OutlierClassification ClassifyOutliers(const PoseGraph& graph,
+                                       const std::vector<int>& outlier_edges,
+                                       const PoseGraph& truth);
+
 }  // namespace liegraph
 
 #endif  // LIEGRAPH_SOLVER_METRICS_H_

@@ -2,12 +2,15 @@
 // SolveOptions.
 #include "liegraph/solver/solve.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
 
 namespace liegraph {
@@ -27,6 +30,38 @@ Status Require(bool ok, const char* name, const char* what, double value) {
 }
 
 bool NonNegativeFinite(double x) { return std::isfinite(x) && x >= 0; }
+
+// After the first solve of a robust solve, GNC on the nonlinear problem.
+// From a robust chordal start, whose schedule has classified the edges:
+// TLS goes on at the μ that schedule ended at, after a Geman–McClure pass at
+// μ = 1 (soft weights, which let wrongly rejected inliers pull the solution
+// back before the binary TLS weights settle: on a generated torus with 70 %
+// wrong closures this takes the ATE from up to 8× that of the outlier-free
+// solve back to 1×; bench/robust.md); GM goes on at μ = 1. From a
+// least-squares start: the published schedule.
+Status RunRobustStages(const PoseGraph& graph, const SolveOptions& options,
+                       const internal::LinearSolverSetup& setup,
+                       const internal::RobustStart& start,
+                       internal::PoseGraphProblem* problem,
+                       internal::SolveTotals* totals, SolveReport* report) {
+  constexpr double kWarmUpCostTolerance = 1e-3;
+  constexpr double kFinalCostTolerance = 1e-5;
+  if (start.outliers.empty())
+    return internal::RunGnc(graph, options, options.robust, setup, {},
+                            kFinalCostTolerance, problem, &report->summary,
+                            totals, report);
+  if (options.robust == Robust::kGncTls) {
+    const Status status = internal::RunGnc(
+        graph, options, Robust::kGncGm, setup, 1.0, kWarmUpCostTolerance,
+        problem, &report->summary, totals, report);
+    if (!status.ok()) return status;
+  }
+  const double mu =
+      options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
+  return internal::RunGnc(graph, options, options.robust, setup, mu,
+                          kFinalCostTolerance, problem, &report->summary,
+                          totals, report);
+}
 
 }  // namespace
 
@@ -57,9 +92,24 @@ Status ValidateSolveOptions(const SolveOptions& o) {
       Require(o.max_trust_region_radius >= o.initial_trust_region_radius,
               "max_trust_region_radius", ">= initial_trust_region_radius",
               o.max_trust_region_radius),
+      Require(o.inlier_threshold > 0 && o.inlier_threshold < 1,
+              "inlier_threshold", "in (0, 1)", o.inlier_threshold),
+      Require(std::isfinite(o.gnc_mu_step) && o.gnc_mu_step > 1, "gnc_mu_step",
+              "finite and > 1", o.gnc_mu_step),
+      Require(o.gnc_max_iterations >= 1, "gnc_max_iterations", ">= 1",
+              o.gnc_max_iterations),
   };
   for (const Status& status : checks)
     if (!status.ok()) return status;
+  if (o.robust != Robust::kNone && o.loss != Loss::kNone)
+    return InvalidArgumentError("loss must be none with robust " +
+                                std::string(NameOf(o.robust)) +
+                                " (GNC's surrogate is the robust loss)");
+  if (o.robust != Robust::kNone && o.objective == Objective::kChordal)
+    return InvalidArgumentError(
+        "robust " + std::string(NameOf(o.robust)) +
+        " needs whitened residuals: objective se3log, so3r3log or g2o, not "
+        "chordal");
   return Status::Ok();
 }
 
@@ -70,6 +120,9 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   if (status.ok()) status = internal::CheckGraph(graph, options, &checked);
   if (!status.ok()) return status;
 
+  // SuiteSparse's OpenMP threads, for the whole solve: the chordal
+  // initialisation factors with CHOLMOD too.
+  const internal::OpenMpThreadCap cap(options.openmp_threads);
   SolveReport result;
   result.components = checked.components();
   result.information_clamped = checked.clamped_edges();
@@ -79,7 +132,8 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
 
   const auto init_start = std::chrono::steady_clock::now();
   std::vector<SE3d> poses;
-  status = internal::InitialPoses(graph, anchors, options.init, &poses);
+  internal::RobustStart start;
+  status = internal::InitialPoses(graph, anchors, options, &poses, &start);
   if (!status.ok()) return status;
   result.init_seconds = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - init_start)
@@ -92,11 +146,28 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   std::vector<SE3d> initial_poses = problem.Poses();
   const internal::LinearSolverSetup setup =
       internal::ChooseLinearSolverSetup(graph, anchors, options);
+  // A robust start's outliers begin at weight 0 (RunRobustStages goes on
+  // from there).
+  for (size_t e = 0; e < start.outliers.size(); ++e)
+    if (start.outliers[e]) problem.weights()[e] = 0;
+  result.start_gnc_iterations = start.iterations;
   status =
       internal::RunCeres(options, setup, &problem.problem(), &result.summary);
   if (!status.ok()) return status;
+  internal::SolveTotals totals;
+  totals.Add(result.summary);
+  if (options.robust != Robust::kNone) {
+    status = RunRobustStages(graph, options, setup, start, &problem, &totals,
+                             &result);
+    if (!status.ok()) return status;
+  }
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
+  result.initial_cost = totals.initial_cost;
+  result.iterations = totals.iterations;
+  result.solve_seconds = totals.solve_seconds;
+  result.evaluation_seconds = totals.evaluation_seconds;
+  result.linear_solver_seconds = totals.linear_solver_seconds;
   *report = std::move(result);
   return Status::Ok();
 }

@@ -24,6 +24,7 @@
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/parametrization.h"
+#include "liegraph/solver/robust.h"
 
 namespace liegraph {
 
@@ -87,6 +88,16 @@ struct EnumNames<ceres::SparseLinearAlgebraLibraryType> {
 inline constexpr double kDirectFunctionTolerance = 1e-10;
 inline constexpr double kIterativeFunctionTolerance = 1e-7;
 
+// One step of graduated non-convexity, for progress reports.
+struct GncStep {
+  int iteration = 0;  // 0: the least-squares start
+  double mu = 0;
+  int inliers = 0;  // edges of weight ≥ ½
+  int outliers = 0;
+  int solves = 0;   // Ceres solves so far
+  double cost = 0;  // Σ w ‖r‖² at the step's start
+};
+
 // Each field's name is also the tools' flag for it. The defaults were chosen
 // by measurement: bench/report.md ("levers") has the numbers.
 struct SolveOptions {
@@ -140,8 +151,31 @@ struct SolveOptions {
   double initial_trust_region_radius = 1e8;
   double max_trust_region_radius = 1e16;
 
+  // Outlier-robust solving (robust.h): none, or graduated non-convexity
+  // with truncated least squares or Geman–McClure. It replaces `loss`, which
+  // must then be none: GNC's surrogate is the robust loss, and a Huber or
+  // Cauchy loss under it would move the inlier threshold.
+  Robust robust = Robust::kNone;
+  // The probability of the χ² distribution (of the edge's whitened squared
+  // residual, 6 degrees of freedom) below which an edge counts as an inlier,
+  // in (0, 1): c̄² = ChiSquareQuantile(inlier_threshold, 6).
+  double inlier_threshold = 0.9999;
+  // Edges GNC holds as known inliers: the odometry (consecutive ids), or
+  // none; plus those listed here (edge indices).
+  TrustedEdges trusted_edges = TrustedEdges::kOdometry;
+  std::vector<int> trusted_edge_indices;
+  // GNC's schedule: μ is multiplied (TLS) or divided (GM) by gnc_mu_step
+  // (> 1) after each reweighting, for at most gnc_max_iterations steps.
+  double gnc_mu_step = 1.4;
+  int gnc_max_iterations = 100;
+  // Where GNC starts (robust.h). kChordal needs init chordal; with another
+  // init GNC starts from a least-squares solve from it.
+  GncStart gnc_start = GncStart::kChordal;
+
   // Called after every iteration (e.g. to print progress).
   std::function<void(const ceres::IterationSummary&)> on_iteration;
+  // Called after every GNC step (robust != none).
+  std::function<void(const GncStep&)> on_gnc_step;
 };
 
 // Invalid argument, naming the field and its value, if an option is out of
@@ -175,7 +209,21 @@ struct SolveReport {
   CholeskyEstimate cholesky_estimate;
   std::string linear_solver_reason;
   double function_tolerance = 0;  // the one used
+  // The last Ceres solve's summary (with robust != none, GNC's final solve;
+  // `iterations` and the seconds above add up all of GNC's solves).
   ceres::Solver::Summary summary;
+
+  // Robust solves (robust != none): the inlier threshold c̄², each edge's
+  // final weight (indexed like graph.edges()), the edges judged outliers
+  // (ascending indices), and GNC's steps and Ceres solves.
+  double inlier_threshold_squared = 0;
+  std::vector<double> edge_weights;
+  std::vector<int> outlier_edges;
+  int gnc_iterations = 0;
+  int gnc_solves = 0;
+  // GNC steps on the robust chordal start's rotation and translation
+  // stages (each one linear solve), 0 without it.
+  int start_gnc_iterations = 0;
 };
 
 // Optimises the poses of `graph`. Errors (and no report): invalid argument

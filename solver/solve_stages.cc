@@ -11,7 +11,6 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
-#include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/metrics.h"
 
 namespace liegraph {
@@ -42,6 +41,20 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
   return nullptr;
 }
 
+// ρ(s) = w s, with w read at every evaluation: the weight GNC gives an edge.
+class EdgeWeightLoss final : public ceres::LossFunction {
+ public:
+  explicit EdgeWeightLoss(const double* weight) : weight_(weight) {}
+  void Evaluate(double s, double rho[3]) const override {
+    rho[0] = *weight_ * s;
+    rho[1] = *weight_;
+    rho[2] = 0;
+  }
+
+ private:
+  const double* weight_;
+};
+
 class CallbackAdapter final : public ceres::IterationCallback {
  public:
   explicit CallbackAdapter(
@@ -67,6 +80,13 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
   if (graph.edges().empty())
     return InvalidInputError(graph.source() + ": the graph has no edges");
   checked->components_ = ConnectedComponents(graph.topology());
+  for (const int e : options.trusted_edge_indices) {
+    if (e < 0 || e >= graph.num_edges())
+      return InvalidArgumentError("trusted edge index " + std::to_string(e) +
+                                  " is not an edge index (graph has " +
+                                  std::to_string(graph.num_edges()) +
+                                  " edges)");
+  }
   if (checked->components_ > 1 && !options.fix_each_component) {
     return InvalidInputError(graph.source() + ": the graph has " +
                              std::to_string(checked->components_) +
@@ -103,16 +123,35 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
 }
 
 Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
-                    Initialization init, std::vector<SE3d>* poses) {
+                    const SolveOptions& options, std::vector<SE3d>* poses,
+                    RobustStart* start) {
   *poses = graph.poses();
+  *start = RobustStart();
   Status status;
-  if (init == Initialization::kOdometry) {
+  if (options.init == Initialization::kOdometry) {
     status = InitializeOdometry(graph, anchors, poses);
-  } else if (init == Initialization::kChordal) {
-    status = InitializeChordal(graph, anchors, poses);
+  } else if (options.init == Initialization::kChordal) {
+    ChordalOptions chordal;
+    if (options.robust != Robust::kNone &&
+        options.gnc_start == GncStart::kChordal) {
+      chordal.robust = options.robust;
+      chordal.rotation_threshold =
+          ChordalRotationThreshold(options.inlier_threshold);
+      chordal.translation_threshold =
+          ChordalTranslationThreshold(options.inlier_threshold);
+      chordal.trusted = TrustedEdgeMask(graph, options);
+      chordal.gnc_mu_step = options.gnc_mu_step;
+      chordal.gnc_max_iterations = options.gnc_max_iterations;
+    }
+    ChordalReport report;
+    status = InitializeChordal(graph, anchors, chordal, poses, &report);
+    start->outliers = std::move(report.outliers);
+    start->mu = report.final_mu;
+    start->iterations =
+        report.rotation_gnc_iterations + report.translation_gnc_iterations;
   }
   return status.ok() ? status
-                     : status.WithPrefix(std::string(NameOf(init)) +
+                     : status.WithPrefix(std::string(NameOf(options.init)) +
                                          " initialisation: ");
 }
 
@@ -130,6 +169,11 @@ Status PoseGraphProblem::Build(const PoseGraph& graph,
   problem_ = std::make_unique<ceres::Problem>(problem_options);
   manifold_ = MakePoseManifold(options.parametrization);
   loss_ = MakeLoss(options.loss, options.loss_scale);
+  const bool weighted = options.robust != Robust::kNone;
+  weights_.assign(weighted ? graph.num_edges() : 0, 1.0);
+  weight_losses_.clear();
+  residual_blocks_.clear();
+  residual_blocks_.reserve(graph.num_edges());
   for (auto& block : blocks_)
     problem_->AddParameterBlock(block.data(), 7, manifold_.get());
   for (int e = 0; e < graph.num_edges(); ++e) {
@@ -142,9 +186,14 @@ Status PoseGraphProblem::Build(const PoseGraph& graph,
           EdgeLocation(graph, edge) + "information cannot weight the " +
           std::string(NameOf(options.objective)) + " objective");
     }
-    problem_->AddResidualBlock(cost.release(), loss_.get(),
-                               blocks_[graph.ends(e).from].data(),
-                               blocks_[graph.ends(e).to].data());
+    ceres::LossFunction* loss = loss_.get();
+    if (weighted) {
+      weight_losses_.push_back(std::make_unique<EdgeWeightLoss>(&weights_[e]));
+      loss = weight_losses_.back().get();
+    }
+    residual_blocks_.push_back(problem_->AddResidualBlock(
+        cost.release(), loss, blocks_[graph.ends(e).from].data(),
+        blocks_[graph.ends(e).to].data()));
   }
   for (const int k : anchors)
     problem_->SetParameterBlockConstant(blocks_[k].data());
@@ -157,6 +206,18 @@ std::vector<SE3d> PoseGraphProblem::Poses() const {
   for (const auto& block : blocks_)
     poses.push_back(SE3d::FromArray(block.data()));
   return poses;
+}
+
+std::vector<double> PoseGraphProblem::SquaredResiduals() const {
+  std::vector<double> squared;
+  squared.reserve(residual_blocks_.size());
+  for (const ceres::ResidualBlockId id : residual_blocks_) {
+    double cost = 0;
+    problem_->EvaluateResidualBlock(id, /*apply_loss_function=*/false, &cost,
+                                    nullptr, nullptr);
+    squared.push_back(2 * cost);  // Ceres' cost is ½‖r‖²
+  }
+  return squared;
 }
 
 LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
@@ -226,7 +287,6 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
   std::string invalid;
   if (!ceres_options.IsValid(&invalid))
     return InvalidArgumentError("solver options: " + invalid);
-  const OpenMpThreadCap cap(options.openmp_threads);
   ceres::Solve(ceres_options, problem, summary);
   return Status::Ok();
 }
@@ -243,9 +303,9 @@ void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
   if (report->usable && !std::isfinite(s.final_cost)) {
     report->usable = false;
     report->termination = "FAILURE";
-    report->message =
-        "the cost is not finite (" + std::to_string(s.final_cost) +
-        "): poses or measurements too large for the information";
+    report->message = "the cost is not finite (" +
+                      std::to_string(s.final_cost) +
+                      "): poses or measurements too large for the information";
   }
   report->iterations = std::max(0, static_cast<int>(s.iterations.size()) - 1);
   report->solve_seconds = s.total_time_in_seconds;

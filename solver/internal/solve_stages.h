@@ -13,6 +13,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,12 +49,23 @@ class CheckedGraph {
 Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
                   CheckedGraph* checked);
 
-// Stage 3: the poses the optimiser starts from.
+// Stage 3: the poses the optimiser starts from. With a robust solve that
+// starts from the robust chordal initialisation, *outliers (one entry per
+// edge) marks the edges it judged outliers, and mu is where its schedule
+// ended (RobustStart); otherwise start->outliers is left empty.
+struct RobustStart {
+  std::vector<char> outliers;  // empty: no robust start
+  double mu = 0;
+  int iterations = 0;
+};
 Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
-                    Initialization init, std::vector<SE3d>* poses);
+                    const SolveOptions& options, std::vector<SE3d>* poses,
+                    RobustStart* start);
 
 // Stage 4: the ceres::Problem — one 7-double block per vertex, one cost per
-// edge, the anchors held constant.
+// edge, the anchors held constant. With a robust solve each edge's cost is
+// scaled by a weight of its own (1 to begin with), which GNC changes
+// between solves.
 class PoseGraphProblem {
  public:
   Status Build(const PoseGraph& graph, const CheckedGraph& checked,
@@ -62,11 +74,18 @@ class PoseGraphProblem {
   ceres::Problem& problem() { return *problem_; }
   // The poses the blocks hold now (canonical quaternions).
   std::vector<SE3d> Poses() const;
+  // ‖r_e‖² of every edge at the blocks' poses, without weights or loss.
+  std::vector<double> SquaredResiduals() const;
+  // The edges' weights (robust solves only; all 1 after Build).
+  std::vector<double>& weights() { return weights_; }
 
  private:
   std::vector<std::array<double, 7>> blocks_;
   std::unique_ptr<ceres::Manifold> manifold_;
   std::unique_ptr<ceres::LossFunction> loss_;
+  std::vector<double> weights_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> weight_losses_;
+  std::vector<ceres::ResidualBlockId> residual_blocks_;
   std::unique_ptr<ceres::Problem> problem_;
 };
 
@@ -86,6 +105,33 @@ LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
 // Stage 6: runs Ceres with `options` and `setup` on the problem.
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
                 ceres::Problem* problem, ceres::Solver::Summary* summary);
+
+// Stage 6b (robust != none): graduated non-convexity from the solution
+// RunCeres found, Ceres solves warm-started from each other with the
+// weights updated in between (robust.h); fills the report's robust fields
+// and leaves the last solve's summary in *summary, the totals of all solves
+// in *totals.
+struct SolveTotals {
+  int solves = 0;
+  double initial_cost = 0;  // of the first solve
+  int iterations = 0;
+  double solve_seconds = 0;
+  double evaluation_seconds = 0;
+  double linear_solver_seconds = 0;
+  void Add(const ceres::Solver::Summary& summary);
+};
+// `kind` is the surrogate (TLS or GM) and `initial_mu` where μ starts
+// (unset: the published start from the largest residual); GM stops at
+// μ = 1 once the weighted cost moves by less than `cost_tolerance`.
+Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
+              const LinearSolverSetup& setup, std::optional<double> initial_mu,
+              double cost_tolerance, PoseGraphProblem* problem,
+              ceres::Solver::Summary* summary, SolveTotals* totals,
+              SolveReport* report);
+
+// Which edges GNC holds at weight 1: the trusted ones of the options.
+std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
+                                  const SolveOptions& options);
 
 // Stage 7: the report from Ceres' summary and the poses before and after.
 void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,

@@ -392,3 +392,83 @@ TEST(GenerateErrorTest, RejectsBadOptionsAndLeavesTheOutputAlone) {
 
 }  // namespace
 }  // namespace liegraph
+
+namespace liegraph {
+namespace {
+
+// ------------------------------------------------------ corrupting a graph
+
+TEST(AddOutliersTest, AppendsReproducibleWrongClosures) {
+  GenerateOptions options;
+  options.shape = GeneratorShape::kTorus;
+  options.poses = 300;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(options, &generated).ok());
+  const PoseGraph& graph = generated.graph;
+  PoseGraph a, b, c;
+  std::vector<bool> outlier_a, outlier_b;
+  ASSERT_TRUE(AddOutliers(graph, 40, 9, &a, &outlier_a).ok());
+  ASSERT_TRUE(AddOutliers(graph, 40, 9, &b, &outlier_b).ok());
+  ASSERT_TRUE(AddOutliers(graph, 40, 10, &c, nullptr).ok());
+  EXPECT_EQ(FormatG2o(a), FormatG2o(b));
+  EXPECT_NE(FormatG2o(a), FormatG2o(c));
+  ASSERT_EQ(a.num_edges(), graph.num_edges() + 40);
+  ASSERT_EQ(outlier_a.size(), static_cast<size_t>(a.num_edges()));
+  EXPECT_EQ(std::count(outlier_a.begin(), outlier_a.end(), true), 40);
+  // The original edges come first, unchanged, then the outliers.
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    EXPECT_FALSE(outlier_a[e]);
+    EXPECT_EQ(a.edges()[e].from, graph.edges()[e].from);
+    EXPECT_EQ(a.edges()[e].measurement.Matrix(),
+              graph.edges()[e].measurement.Matrix());
+  }
+  // Each outlier joins two different vertices with a typical information
+  // (every generated edge has the same one) and a far-off measurement.
+  int far = 0;
+  for (int e = graph.num_edges(); e < a.num_edges(); ++e) {
+    const Edge& edge = a.edges()[e];
+    EXPECT_NE(edge.from, edge.to);
+    EXPECT_EQ(edge.information, graph.edges()[0].information);
+    const SE3d truth =
+        generated.ground_truth.vertices()[a.ends(e).from].pose.Inverse() *
+        generated.ground_truth.vertices()[a.ends(e).to].pose;
+    far += (edge.measurement.translation() - truth.translation()).norm() > 1;
+  }
+  EXPECT_GE(far, 35);
+  EXPECT_EQ(testing::FixedIds(a), testing::FixedIds(graph));
+}
+
+TEST(AddOutliersTest, RefusesWhatItCannotDo) {
+  PoseGraph out;
+  const PoseGraph one = testing::BuildGraph({{0, SE3d()}}, {});
+  EXPECT_EQ(AddOutliers(one, 3, 1, &out, nullptr).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(AddOutliers(one, -1, 1, &out, nullptr).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_TRUE(AddOutliers(one, 0, 1, &out, nullptr).ok());
+}
+
+TEST(TrueGraphTest, LeavesTheOutliersOut) {
+  GenerateOptions options;
+  options.shape = GeneratorShape::kGrid;
+  options.poses = 125;
+  options.outlier_ratio = 0.3;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(options, &generated).ok());
+  const PoseGraph truth = TrueGraph(generated);
+  const int outliers =
+      static_cast<int>(std::count(generated.edge_is_outlier.begin(),
+                                  generated.edge_is_outlier.end(), true));
+  ASSERT_GT(outliers, 10);
+  EXPECT_EQ(truth.num_edges(), generated.graph.num_edges() - outliers);
+  EXPECT_EQ(truth.num_vertices(), generated.graph.num_vertices());
+  int k = 0;
+  for (int e = 0; e < generated.graph.num_edges(); ++e) {
+    if (generated.edge_is_outlier[e]) continue;
+    EXPECT_EQ(truth.edges()[k].from, generated.ground_truth.edges()[e].from);
+    ++k;
+  }
+}
+
+}  // namespace
+}  // namespace liegraph

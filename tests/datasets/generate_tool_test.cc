@@ -93,12 +93,15 @@ TEST(GenerateToolTest, WritesReadableReproducibleFiles) {
   EXPECT_EQ(FileContents(dir.File("a.g2o")), FileContents(dir.File("b.g2o")));
   EXPECT_NE(FileContents(dir.File("a.g2o")),
             FileContents(dir.File("a_truth.g2o")));
+  // 59 odometry + 60 closures; the truth file leaves out the 6 outliers
+  // (10% of the closures) that replaced closures in the noisy graph.
   for (const char* name : {"a.g2o", "a_truth.g2o"}) {
     PoseGraph graph;
     G2oReadReport report;
     ASSERT_TRUE(ReadG2o(dir.File(name), &graph, &report).ok());
     EXPECT_EQ(graph.vertices().size(), 60u);
-    EXPECT_EQ(graph.edges().size(), 59u + 50u + 10u);
+    EXPECT_EQ(graph.edges().size(),
+              std::string(name) == "a.g2o" ? 59u + 60u : 59u + 60u - 6u);
     EXPECT_EQ(testing::FixedIds(graph), std::set<int64_t>({0}));
     EXPECT_EQ(report.components, 1);
   }
@@ -106,8 +109,8 @@ TEST(GenerateToolTest, WritesReadableReproducibleFiles) {
 
 TEST(GenerateToolTest, DashWritesTheGraphToStandardOutput) {
   TempDir dir;
-  ASSERT_EQ(RunGenerate(dir, "--shape=grid --poses=30 --output=" +
-                                 dir.File("file.g2o"))
+  ASSERT_EQ(RunGenerate(
+                dir, "--shape=grid --poses=30 --output=" + dir.File("file.g2o"))
                 .exit_code,
             0);
   const std::string command = std::string("'") + LIEGRAPH_GENERATE_BINARY +

@@ -49,11 +49,15 @@ TEST(CheckGraphTest, ClampsOnlyTheEdgesThatNeedItWhenAsked) {
 TEST(InitialPosesTest, FileKeepsTheVerticesAndErrorsNameTheStage) {
   const PoseGraph graph = Generated(GeneratorShape::kTorus, 60);
   std::vector<SE3d> poses;
-  ASSERT_TRUE(InitialPoses(graph, {0}, Initialization::kFile, &poses).ok());
+  RobustStart start;
+  SolveOptions options;
+  options.init = Initialization::kFile;
+  ASSERT_TRUE(InitialPoses(graph, {0}, options, &poses, &start).ok());
   for (int k = 0; k < graph.num_vertices(); ++k)
     EXPECT_EQ(poses[k].Matrix(), graph.vertices()[k].pose.Matrix());
-  const Status status =
-      InitialPoses(graph, {}, Initialization::kOdometry, &poses);
+  EXPECT_TRUE(start.outliers.empty());
+  options.init = Initialization::kOdometry;
+  const Status status = InitialPoses(graph, {}, options, &poses, &start);
   EXPECT_THAT(status.message(), HasSubstr("odometry initialisation: "));
 }
 

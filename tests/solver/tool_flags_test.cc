@@ -227,5 +227,76 @@ TEST_F(SolveFlags, UnreadableInputIsABadInput) {
                                         ": cannot open: Permission denied\n");
 }
 
+// The robust solve as a user runs it on a corrupted graph: the outliers in
+// the JSON and the summary, precision and recall against the ground truth,
+// the graph without them, and bad values of its flags.
+TEST_F(SolveFlags, RobustSolveReportsAndWritesItsOutliers) {
+  ASSERT_EQ(
+      RunGenerate("--shape=sphere --poses=400 --seed=2 "
+                  "--outlier_ratio=0.4 --output=" +
+                  Path("bad.g2o") + " --ground_truth=" + Path("truth.g2o") +
+                  " --output_inliers=" + Path("clean.g2o"))
+          .exit_code,
+      0);
+  PoseGraph corrupted, clean;
+  ASSERT_TRUE(ReadG2o(Path("bad.g2o"), &corrupted).ok());
+  ASSERT_TRUE(ReadG2o(Path("clean.g2o"), &clean).ok());
+  const int planted = corrupted.num_edges() - clean.num_edges();
+  ASSERT_GT(planted, 50);
+  const RunResult run = RunSolve(
+      "--input=" + Path("bad.g2o") + " --ground_truth=" + Path("truth.g2o") +
+      " --robust=gnc_tls --output_inliers=" + Path("inliers.g2o") +
+      " --summary_json=" + Path("s.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("gnc "));  // the GNC steps' progress
+  EXPECT_THAT(run.out,
+              HasSubstr(std::to_string(planted) + " outliers of " +
+                        std::to_string(corrupted.num_edges()) + " edges"));
+  EXPECT_THAT(run.out, HasSubstr("precision 1.0000, recall 1.0000"));
+  const std::string json = Slurp(Path("s.json"));
+  EXPECT_EQ(JsonNumber(json, "outliers"), planted);
+  EXPECT_EQ(JsonNumber(json, "outlier_precision"), 1.0);
+  EXPECT_EQ(JsonNumber(json, "true_outliers"), planted);
+  // One row per outlier: from, to, line, weight.
+  const size_t begin = json.find("\"outlier_edges\": [");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string rows = json.substr(begin, json.find("]]", begin) - begin);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), planted);
+  PoseGraph inliers;
+  ASSERT_TRUE(ReadG2o(Path("inliers.g2o"), &inliers).ok());
+  EXPECT_EQ(inliers.num_edges(), clean.num_edges());
+  for (int e = 0; e < inliers.num_edges(); ++e) {
+    EXPECT_EQ(inliers.edges()[e].from, clean.edges()[e].from);
+    EXPECT_EQ(inliers.edges()[e].to, clean.edges()[e].to);
+  }
+}
+
+TEST_F(SolveFlags, RobustFlagsRefuseBadValues) {
+  ExpectBadValue("--robust=ransac", "unknown value 'ransac' for --robust");
+  ExpectBadValue("--robust=gnc_tls --inlier_threshold=1.5",
+                 "inlier_threshold must be in (0, 1)");
+  ExpectBadValue("--robust=gnc_tls --trusted_edges=loops",
+                 "unknown value 'loops' for --trusted_edges");
+  ExpectBadValue("--robust=gnc_tls --gnc_mu_step=1",
+                 "gnc_mu_step must be finite and > 1");
+  ExpectBadValue("--robust=gnc_tls --loss=cauchy",
+                 "loss must be none with robust gnc_tls");
+  ExpectBadValue("--robust=gnc_gm --objective=chordal",
+                 "needs whitened residuals");
+  ExpectBadValue("--robust=gnc_tls --gnc_start=odometry",
+                 "unknown value 'odometry' for --gnc_start");
+}
+
+TEST_F(SolveFlags, TheInlierOutputIsAtomic) {
+  fs::create_directory(Path("taken"));
+  const RunResult run =
+      RunSolve("--quiet --robust=gnc_tls --input=" + Path("grid.g2o") +
+               " --output_inliers=" + Path("taken"));
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_THAT(run.err, HasSubstr(Path("taken") + ": cannot write: "));
+  for (const auto& entry : fs::directory_iterator(Path("")))
+    EXPECT_THAT(entry.path().filename().string(), Not(HasSubstr(".tmp.")));
+}
+
 }  // namespace
 }  // namespace liegraph

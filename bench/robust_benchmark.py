@@ -1,0 +1,302 @@
+#!/usr/bin/env python3
+"""liegraph's outlier-robustness benchmark: writes bench/robust.md and
+bench/plots/robust-*.png.
+
+Protocol (the robust-SLAM papers'): for each graph and outlier ratio r (the
+fraction of the loop closures that are wrong) and seed,
+  generated sphere/torus/grid   liegraph_generate --outlier_ratio=r: wrong
+                                closures replace right ones; the reference is
+                                the plain solve of the same graph without
+                                them (--output_inliers), ATE against the
+                                ground truth
+  public graphs                 the plain solve S of the file is the truth;
+                                liegraph_generate --input=S --add_outliers=K
+                                appends K = r/(1-r) x closures wrong ones
+                                (Sünderhauf & Protzel); ATE against S
+and every method (--loss none/huber/cauchy, --robust gnc_tls/gnc_gm) solves
+the corrupted graph: ATE after rigid alignment, precision and recall of the
+edges judged outliers (robust methods), wall time of the whole process.
+Ratios are to the reference of the same graph and seed, measured in the same
+run (ATE) and to the plain solve (--loss=none) of the same corrupted graph
+(time). Each cell reports the median over the seeds and the worst seed.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from benchmark import Progress, Tools, fmt_duration, log  # noqa: E402
+
+METHODS = {
+    "none": ["--loss=none"],
+    "huber": ["--loss=huber"],
+    "cauchy": ["--loss=cauchy"],
+    "gnc_tls": ["--robust=gnc_tls"],
+    "gnc_gm": ["--robust=gnc_gm"],
+}
+GENERATED = {  # name: liegraph_generate flags
+    "gen-sphere": ["--shape=sphere", "--rings=30", "--per_ring=34"],
+    "gen-torus": ["--shape=torus", "--rings=50", "--per_ring=20"],
+    "gen-grid": ["--shape=grid", "--poses=1000"],
+}
+PUBLIC = ["sphere2500", "torus3D", "parking-garage"]
+RATIOS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+
+
+def count_loop_closures(path):
+    """Edges between ids that are not consecutive, read off the file."""
+    closures = 0
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if fields and fields[0] == "EDGE_SE3:QUAT" and abs(int(fields[1]) - int(fields[2])) != 1:
+                closures += 1
+    return closures
+
+
+class Case:
+    """One (graph, ratio, seed): the corrupted graph, its truth, and the
+    reference solve's ATE and time."""
+
+    def __init__(self, tools, work, graph, ratio, seed, datasets):
+        self.graph_name, self.ratio, self.seed = graph, ratio, seed
+        tag = f"{graph}-r{int(round(ratio * 100))}-s{seed}"
+        self.path = os.path.join(work, tag + ".g2o")
+        self.truth = os.path.join(work, tag + "_truth.g2o")
+        if graph in GENERATED:
+            inliers = os.path.join(work, tag + "_inliers.g2o")
+            subprocess.run([tools.generate_bin, f"--output={self.path}", f"--ground_truth={self.truth}",
+                            f"--output_inliers={inliers}", f"--seed={seed}", f"--outlier_ratio={ratio}"]
+                           + GENERATED[graph], check=True, stdout=subprocess.DEVNULL)
+            reference = tools.solve(inliers, [f"--ground_truth={self.truth}"])
+        else:
+            solved = os.path.join(work, graph + "_solved.g2o")
+            if not os.path.exists(solved):
+                source = os.path.join(datasets, graph + ".g2o")
+                subprocess.run([tools.solve_bin, f"--input={source}", f"--output={solved}", "--quiet"],
+                               check=True, stdout=subprocess.DEVNULL)
+            closures = count_loop_closures(solved)
+            added = int(round(ratio / (1 - ratio) * closures))
+            subprocess.run([tools.generate_bin, f"--input={solved}", f"--add_outliers={added}",
+                            f"--seed={seed}", f"--output={self.path}", f"--ground_truth={self.truth}"],
+                           check=True, stdout=subprocess.DEVNULL)
+            reference = {"ate_rmse_m": 0.0, "wall": float("nan")}
+        self.reference_ate = reference.get("ate_rmse_m", float("nan"))
+
+
+def run_cell(tools, case, method):
+    r = tools.solve(case.path, METHODS[method] + [f"--ground_truth={case.truth}"])
+    if "error" in r:
+        return {"error": r["error"]}
+    out = {
+        "ate": r.get("ate_rmse_m", float("nan")),
+        "wall": r["wall"],
+        "usable": r.get("usable", False),
+        "outliers": r.get("outliers"),
+        "precision": r.get("outlier_precision"),
+        "recall": r.get("outlier_recall"),
+        "true_outliers": r.get("true_outliers"),
+        "gnc_solves": r.get("gnc_solves"),
+        "start_gnc_iterations": r.get("start_gnc_iterations"),
+    }
+    return out
+
+
+def measure(args, tools):
+    graphs = [g for g in args.graphs if g in GENERATED or os.path.exists(os.path.join(args.datasets, g + ".g2o"))]
+    cells = [(g, r, s) for g in graphs for r in args.ratios for s in range(1, args.seeds + 1)]
+    weights = [(3.0 if g in PUBLIC else 1.0) for g, _, _ in cells]
+    progress = Progress("robust", weights)
+    results = []
+    for graph, ratio, seed in cells:
+        case = Case(tools, args.work, graph, ratio, seed, args.datasets)
+        row = {"graph": graph, "ratio": ratio, "seed": seed, "reference_ate": case.reference_ate, "methods": {}}
+        for method in args.methods:
+            # The non-robust baselines are slow on corrupted graphs and their
+            # answer is no news: fewer seeds for them.
+            if method in ("none", "huber", "cauchy") and seed > args.baseline_seeds and method != "none":
+                continue
+            row["methods"][method] = run_cell(tools, case, method)
+        results.append(row)
+        progress.step(f"{graph} r={ratio:.1f} seed {seed}")
+    return results
+
+
+def median(values):
+    values = [v for v in values if v is not None and v == v]
+    return statistics.median(values) if values else float("nan")
+
+
+def worst(values, high_is_bad=True):
+    values = [v for v in values if v is not None and v == v]
+    if not values:
+        return float("nan")
+    return max(values) if high_is_bad else min(values)
+
+
+def summarise(results, methods):
+    """Per (graph, ratio, method): medians and worst seeds."""
+    table = {}
+    for row in results:
+        for method, r in row["methods"].items():
+            key = (row["graph"], row["ratio"], method)
+            entry = table.setdefault(key, {"ate_ratio": [], "ate": [], "precision": [], "recall": [],
+                                           "time_ratio": [], "wall": [], "errors": 0})
+            if "error" in r:
+                entry["errors"] += 1
+                continue
+            plain = row["methods"].get("none", {})
+            reference = row["reference_ate"]
+            entry["ate"].append(r["ate"])
+            if reference and reference > 0:
+                entry["ate_ratio"].append(r["ate"] / reference)
+            if r["precision"] is not None:
+                entry["precision"].append(r["precision"])
+                entry["recall"].append(r["recall"])
+            entry["wall"].append(r["wall"])
+            if plain.get("wall"):
+                entry["time_ratio"].append(r["wall"] / plain["wall"])
+    return table
+
+
+def render(args, results, elapsed):
+    table = summarise(results, args.methods)
+    graphs = []
+    for row in results:
+        if row["graph"] not in graphs:
+            graphs.append(row["graph"])
+    lines = [
+        "# Outlier robustness",
+        "",
+        f"Generated by `{args.command}` on {datetime.date.today().isoformat()} "
+        f"({platform.machine()}, {os.cpu_count()} cores) in {fmt_duration(elapsed)}; "
+        f"{args.seeds} seeds per cell ({args.baseline_seeds} for huber and cauchy).",
+        "",
+        __doc__.split("\n\n", 1)[1].strip(),
+        "",
+    ]
+    notes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "robust_analysis.md")
+    if os.path.exists(notes):
+        with open(notes) as f:
+            lines += [f.read().strip(), ""]
+    for graph in graphs:
+        public = graph in PUBLIC
+        lines += [f"## {graph}", ""]
+        ate_header = "ATE vs the outlier-free solve, m (median / worst)" if public else \
+            "ATE / outlier-free ATE (median / worst)"
+        lines += [f"| ratio | method | {ate_header} | precision (median / worst) | recall (median / worst) | "
+                  "wall s (median) | time / plain |", "|---:|---|---:|---:|---:|---:|---:|"]
+        for ratio in args.ratios:
+            for method in args.methods:
+                e = table.get((graph, ratio, method))
+                if not e:
+                    continue
+                ate_values = e["ate"] if public else e["ate_ratio"]
+                ate = f"{median(ate_values):.4g} / {worst(ate_values):.4g}" if ate_values else "—"
+                if e["precision"]:
+                    precision = f"{median(e['precision']):.4f} / {worst(e['precision'], False):.4f}"
+                    recall = f"{median(e['recall']):.4f} / {worst(e['recall'], False):.4f}"
+                else:
+                    precision = recall = "—"
+                errors = f" ({e['errors']} failed)" if e["errors"] else ""
+                lines.append(f"| {int(round(ratio * 100))} % | {method}{errors} | {ate} | {precision} | {recall} | "
+                             f"{median(e['wall']):.2f} | {median(e['time_ratio']):.2f} |")
+        lines.append("")
+    return "\n".join(lines) + "\n", table
+
+
+def plot(table, graphs, ratios, methods, out_dir):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("robust: matplotlib missing, no plots")
+        return []
+    styles = {"none": ("tab:gray", "o"), "huber": ("tab:olive", "s"), "cauchy": ("tab:purple", "^"),
+              "gnc_tls": ("tab:blue", "D"), "gnc_gm": ("tab:orange", "v")}
+    made = []
+    for graph in graphs:
+        public = graph in PUBLIC
+        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6), dpi=150)
+        for method in methods:
+            xs, ates, recalls = [], [], []
+            for ratio in ratios:
+                e = table.get((graph, ratio, method))
+                if not e:
+                    continue
+                values = e["ate"] if public else e["ate_ratio"]
+                if not values:
+                    continue
+                xs.append(100 * ratio)
+                ates.append(median(values))
+                recalls.append(median(e["recall"]) if e["recall"] else None)
+            color, marker = styles.get(method, ("black", "x"))
+            axes[0].plot(xs, ates, color=color, marker=marker, label=method)
+            if any(r is not None for r in recalls):
+                axes[1].plot([x for x, r in zip(xs, recalls) if r is not None],
+                             [r for r in recalls if r is not None], color=color, marker=marker, label=method)
+        axes[0].set_yscale("log")
+        axes[0].set_xlabel("outlier loop closures (%)")
+        axes[0].set_ylabel("ATE vs outlier-free solve (m)" if public else "ATE / outlier-free ATE")
+        axes[0].set_title(graph)
+        axes[1].set_xlabel("outlier loop closures (%)")
+        axes[1].set_ylabel("recall of the outliers")
+        axes[1].set_ylim(0, 1.05)
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=8)
+        fig.tight_layout()
+        name = f"robust-{graph}.png"
+        fig.savefig(os.path.join(out_dir, name))
+        plt.close(fig)
+        made.append(name)
+    return made
+
+
+def main():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--build", default=os.path.join(root, "build-bench"))
+    parser.add_argument("--datasets", default=os.path.join(root, "..", "shared", "datasets"))
+    parser.add_argument("--work", default="/tmp/liegraph-bench-robust")
+    parser.add_argument("--out", default=os.path.join(root, "bench", "robust.md"))
+    parser.add_argument("--plots", default=os.path.join(root, "bench", "plots"))
+    parser.add_argument("--graphs", default=",".join(list(GENERATED) + PUBLIC))
+    parser.add_argument("--ratios", default=",".join(str(r) for r in RATIOS))
+    parser.add_argument("--methods", default=",".join(METHODS))
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--baseline_seeds", type=int, default=3)
+    parser.add_argument("--timeout", type=float, default=600)
+    parser.add_argument("--command", default="scripts/benchmark-robust.sh")
+    args = parser.parse_args()
+    args.graphs = args.graphs.split(",")
+    args.ratios = [float(r) for r in args.ratios.split(",")]
+    args.methods = args.methods.split(",")
+    os.makedirs(args.work, exist_ok=True)
+    os.makedirs(args.plots, exist_ok=True)
+    tools = Tools(args.build, args.work, args.timeout)
+    start = time.monotonic()
+    results = measure(args, tools)
+    with open(os.path.join(args.work, "robust_results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    text, table = render(args, results, time.monotonic() - start)
+    graphs = []
+    for row in results:
+        if row["graph"] not in graphs:
+            graphs.append(row["graph"])
+    plots = plot(table, graphs, args.ratios, args.methods, args.plots)
+    text += "\n" + "\n".join(f"![{p}](plots/{p})" for p in plots) + "\n"
+    with open(args.out, "w") as f:
+        f.write(text)
+    log(f"robust: wrote {args.out} ({tools.runs} runs, {tools.polluted_runs} while a compiler ran)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,98 @@
+// Stage 6b of Solve(): graduated non-convexity (robust.h, internal/gnc.h).
+#include <algorithm>
+#include <cmath>
+
+#include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/internal/solve_stages.h"
+
+namespace liegraph {
+namespace internal {
+namespace {
+
+// Σ w ‖r‖².
+double WeightedCost(const std::vector<double>& weights,
+                    const std::vector<double>& squared) {
+  double cost = 0;
+  for (size_t e = 0; e < weights.size(); ++e) cost += weights[e] * squared[e];
+  return cost;
+}
+
+bool IsOutlier(Robust kind, double weight, double squared, double threshold) {
+  return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
+}
+
+}  // namespace
+
+void SolveTotals::Add(const ceres::Solver::Summary& s) {
+  if (solves++ == 0) initial_cost = s.initial_cost;
+  iterations += std::max(0, static_cast<int>(s.iterations.size()) - 1);
+  solve_seconds += s.total_time_in_seconds;
+  evaluation_seconds += s.residual_evaluation_time_in_seconds +
+                        s.jacobian_evaluation_time_in_seconds;
+  linear_solver_seconds += s.linear_solver_time_in_seconds;
+}
+
+std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
+                                  const SolveOptions& options) {
+  std::vector<char> trusted(graph.num_edges(), 0);
+  if (options.trusted_edges == TrustedEdges::kOdometry) {
+    for (int e = 0; e < graph.num_edges(); ++e) {
+      const Edge& edge = graph.edges()[e];
+      trusted[e] = edge.to - edge.from == 1 || edge.from - edge.to == 1;
+    }
+  }
+  for (const int e : options.trusted_edge_indices) trusted[e] = 1;
+  return trusted;
+}
+
+Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
+              const LinearSolverSetup& setup, std::optional<double> initial_mu,
+              double cost_tolerance, PoseGraphProblem* problem,
+              ceres::Solver::Summary* summary, SolveTotals* totals,
+              SolveReport* report) {
+  GncSchedule schedule;
+  schedule.cost_tolerance = cost_tolerance;
+  schedule.kind = kind;
+  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, 6);
+  schedule.mu_step = options.gnc_mu_step;
+  schedule.max_iterations = options.gnc_max_iterations;
+  schedule.initial_mu = initial_mu;
+  const std::vector<char> trusted = TrustedEdgeMask(graph, options);
+  std::vector<double> squared = problem->SquaredResiduals();
+  const auto solve = [&](const std::vector<double>& weights) {
+    problem->weights() = weights;
+    const Status status =
+        RunCeres(options, setup, &problem->problem(), summary);
+    if (status.ok()) totals->Add(*summary);
+    return status;
+  };
+  const auto residuals = [problem] { return problem->SquaredResiduals(); };
+  const auto on_step = [&](int iteration, double mu,
+                           const std::vector<double>& weights, int) {
+    if (!options.on_gnc_step) return;
+    GncStep step;
+    step.iteration = iteration;
+    step.mu = mu;
+    for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
+    step.solves = totals->solves;
+    step.cost = WeightedCost(weights, problem->SquaredResiduals());
+    options.on_gnc_step(step);
+  };
+  GncOutcome outcome;
+  const Status status = RunGncSchedule(schedule, trusted, std::move(squared),
+                                       solve, residuals, on_step, &outcome);
+  if (!status.ok()) return status;
+  report->inlier_threshold_squared = schedule.threshold;
+  report->edge_weights = outcome.weights;
+  report->outlier_edges.clear();
+  for (int e = 0; e < graph.num_edges(); ++e)
+    if (IsOutlier(kind, outcome.weights[e], outcome.squared[e],
+                  schedule.threshold))
+      report->outlier_edges.push_back(e);
+  report->gnc_iterations += outcome.iterations;
+  report->gnc_solves = totals->solves;
+  return Status::Ok();
+}
+
+}  // namespace internal
+}  // namespace liegraph

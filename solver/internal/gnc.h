@@ -1,0 +1,79 @@
+// The closed forms of graduated non-convexity (see robust.h): each edge's
+// weight from its squared whitened residual r² and the control parameter μ,
+// where μ starts and how it moves, and when the weights have converged.
+// With c̄² the inlier threshold:
+//
+//   TLS: w = 1                          for r² ≤ μ/(μ+1) c̄²
+//        w = c̄ √(μ(μ+1)) / |r| − μ      in between
+//        w = 0                          for r² ≥ (μ+1)/μ c̄²
+//        μ₀ = c̄² / (2 r²_max − c̄²), μ ← μ·step (step > 1); the surrogate
+//        tends to the truncated quadratic as μ → ∞.
+//   GM:  w = (μ c̄² / (r² + μ c̄²))²
+//        μ₀ = 2 r²_max / c̄², μ ← μ/step down to 1, where the surrogate is
+//        the Geman–McClure cost itself.
+//
+// r²_max is the largest squared residual of the edges that are not trusted,
+// at the start.
+#ifndef LIEGRAPH_SOLVER_INTERNAL_GNC_H_
+#define LIEGRAPH_SOLVER_INTERNAL_GNC_H_
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "liegraph/core/status.h"
+#include "liegraph/solver/robust.h"
+
+namespace liegraph {
+namespace internal {
+
+double GncWeight(Robust kind, double squared_residual, double mu,
+                 double threshold);
+double GncInitialMu(Robust kind, double max_squared_residual, double threshold);
+// μ after one step; *last is set when this was the last value of the
+// schedule (GM: μ reached 1).
+double GncNextMu(Robust kind, double mu, double step, bool* last);
+
+// TLS: every weight within `tolerance` of 0 or 1.
+bool WeightsAreBinary(const std::vector<double>& weights, double tolerance);
+
+// The schedule itself, for any weighted least-squares problem (the chordal
+// stages' linear ones, the nonlinear one on Ceres):
+//   repeat: w_e ← weight(r²_e, μ) (1 for trusted edges); if w changed,
+//           solve the problem weighted by w and take its residuals r²;
+//           μ ← next(μ)
+//   until TLS: w binary and unchanged; GM: μ = 1 and w unchanged; or
+//   max_iterations steps.
+struct GncSchedule {
+  Robust kind = Robust::kGncTls;
+  double threshold = 0;  // c̄², on the problem's own squared residuals
+  double mu_step = 1.4;
+  int max_iterations = 100;
+  // Where μ starts; unset: GncInitialMu of the largest untrusted r².
+  std::optional<double> initial_mu;
+  // GM at μ = 1 stops when Σ w r² moves by less than this, relatively.
+  double cost_tolerance = 1e-5;
+};
+struct GncOutcome {
+  std::vector<double> weights;
+  std::vector<double> squared;  // r² at the last solve
+  int iterations = 0;
+  int solves = 0;
+  double mu = 0;  // the last μ used
+};
+// `solve(weights)` solves the weighted problem; `residuals()` gives r² at
+// its solution; `on_step(iteration, mu, weights, solves)` may be empty.
+// `squared` is r² at the start.
+Status RunGncSchedule(
+    const GncSchedule& schedule, const std::vector<char>& trusted,
+    std::vector<double> squared,
+    const std::function<Status(const std::vector<double>&)>& solve,
+    const std::function<std::vector<double>()>& residuals,
+    const std::function<void(int, double, const std::vector<double>&, int)>&
+        on_step,
+    GncOutcome* outcome);
+
+}  // namespace internal
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_INTERNAL_GNC_H_

@@ -1,0 +1,55 @@
+// What liegraph_solve reports and writes once a graph is solved: progress
+// lines, the JSON summary, the text summary and the output files. Part of
+// the tool, not of the library.
+#ifndef LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
+#define LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
+
+#include <ceres/iteration_callback.h>
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
+#include "liegraph/solver/metrics.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+
+// A finished run: what was solved, how, and what came out.
+struct SolveToolRun {
+  std::string dataset;  // the input's name
+  const PoseGraph* graph = nullptr;
+  SolveOptions options;
+  std::string heap;  // --heap
+  SolveReport report;
+  std::optional<TrajectoryErrors> errors;  // with a ground truth
+  // With a ground truth and a robust solve.
+  std::optional<OutlierClassification> classification;
+};
+
+struct OutputPaths {
+  std::string output;          // g2o
+  std::string output_tum;      // TUM trajectory
+  std::string output_inliers;  // g2o without the edges judged outliers
+  std::string summary_json;
+};
+
+// Progress on stderr: one line per Ceres iteration, one per GNC step.
+void PrintIterationProgress(const ceres::IterationSummary& iteration);
+void PrintGncProgress(const GncStep& step);
+
+// The JSON summary (every figure of the run, the per-iteration trace, the
+// outlier edges of a robust solve, peak memory).
+std::string SummaryJson(const SolveToolRun& run);
+
+// Each output asked for, atomically (or to standard output for "-").
+Status WriteOutputs(const SolveToolRun& run, const OutputPaths& paths);
+
+// The human-readable summary.
+void PrintSummary(const SolveToolRun& run, std::FILE* out);
+
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_

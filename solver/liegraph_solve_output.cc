@@ -1,0 +1,209 @@
+// liegraph_solve's reports and outputs (liegraph_solve_output.h).
+#include "liegraph/solver/internal/liegraph_solve_output.h"
+
+#include <sys/resource.h>
+
+#include <iostream>
+#include <vector>
+
+#include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/datasets/atomic_file.h"
+#include "liegraph/datasets/g2o.h"
+#include "liegraph/solver/internal/blas.h"
+#include "liegraph/tools/json_object.h"
+
+namespace liegraph {
+namespace {
+
+double PeakResidentMegabytes() {
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux reports kilobytes
+}
+
+void AddRobust(const SolveToolRun& run, JsonObject* json) {
+  const SolveReport& report = run.report;
+  json->Add("inlier_threshold", run.options.inlier_threshold);
+  json->Add("inlier_threshold_squared", report.inlier_threshold_squared);
+  json->Add("trusted_edges", NameOf(run.options.trusted_edges));
+  json->Add("gnc_iterations", report.gnc_iterations);
+  json->Add("gnc_solves", report.gnc_solves);
+  json->Add("start_gnc_iterations", report.start_gnc_iterations);
+  json->Add("outliers", static_cast<int>(report.outlier_edges.size()));
+  // One row per edge judged an outlier: from id, to id, file line (0 for
+  // an edge made in code), final weight.
+  std::vector<std::vector<double>> rows;
+  for (const int e : report.outlier_edges) {
+    const Edge& edge = run.graph->edges()[e];
+    rows.push_back({static_cast<double>(edge.from),
+                    static_cast<double>(edge.to),
+                    static_cast<double>(edge.line), report.edge_weights[e]});
+  }
+  json->AddRows("outlier_edges", rows);
+  if (run.classification) {
+    json->Add("true_outliers", run.classification->true_outliers);
+    json->Add("outlier_precision", run.classification->precision);
+    json->Add("outlier_recall", run.classification->recall);
+  }
+}
+
+}  // namespace
+
+void PrintIterationProgress(const ceres::IterationSummary& it) {
+  char line[160];
+  std::snprintf(line, sizeof(line),
+                "iter %4d  cost %.9e  |grad| %.3e  |step| %.3e  %s  %.3f s\n",
+                it.iteration, it.cost, it.gradient_max_norm, it.step_norm,
+                it.step_is_successful ? "ok " : "rej",
+                it.cumulative_time_in_seconds);
+  std::cerr << line;
+}
+
+void PrintGncProgress(const GncStep& step) {
+  char line[160];
+  std::snprintf(line, sizeof(line),
+                "gnc  %4d  mu %.3e  inliers %d  outliers %d  solves %d  "
+                "cost %.6e\n",
+                step.iteration, step.mu, step.inliers, step.outliers,
+                step.solves, step.cost);
+  std::cerr << line;
+}
+
+std::string SummaryJson(const SolveToolRun& run) {
+  const SolveOptions& options = run.options;
+  const SolveReport& report = run.report;
+  JsonObject json;
+  json.Add("dataset", run.dataset);
+  json.Add("poses", run.graph->num_vertices());
+  json.Add("edges", run.graph->num_edges());
+  json.Add("objective", NameOf(options.objective));
+  json.Add("parametrization", NameOf(options.parametrization));
+  json.Add("jacobians", NameOf(options.jacobians));
+  json.Add("init", NameOf(options.init));
+  json.Add("loss", NameOf(options.loss));
+  json.Add("loss_scale", options.loss_scale);
+  json.Add("robust", NameOf(options.robust));
+  json.Add("trust_region", NameOf(options.trust_region));
+  json.Add("linear_solver", NameOf(report.linear_solver));
+  json.Add("linear_solver_reason", report.linear_solver_reason);
+  json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
+  json.Add("sparse_library", NameOf(report.sparse_library));
+  json.Add("blas", BlasLibraryInUse());
+  json.Add("num_threads", report.summary.num_threads_used);
+  json.Add("openmp_threads", options.openmp_threads);
+  json.Add("function_tolerance", report.function_tolerance);
+  json.Add("initial_trust_region_radius", options.initial_trust_region_radius);
+  json.Add("cg_tolerance", options.cg_tolerance);
+  json.Add("max_cg_iterations", options.max_cg_iterations);
+  json.Add("heap", run.heap);
+  json.Add("iterations", report.iterations);
+  json.Add("init_seconds", report.init_seconds);
+  json.Add("solve_seconds", report.solve_seconds);
+  json.Add("evaluation_seconds", report.evaluation_seconds);
+  json.Add("linear_solver_seconds", report.linear_solver_seconds);
+  json.Add("termination", report.termination);
+  json.Add("usable", report.usable);
+  json.Add("initial_cost", report.initial_cost);
+  json.Add("final_cost", report.final_cost);
+  json.Add("g2o_chi2_initial", report.g2o_chi2_initial);
+  json.Add("g2o_chi2_final", report.g2o_chi2_final);
+  json.Add("chordal_initial", report.chordal_initial);
+  json.Add("chordal_final", report.chordal_final);
+  json.Add("components", report.components);
+  json.Add("fixed_vertices", report.fixed_vertices);
+  json.Add("information_clamped", report.information_clamped);
+  if (options.robust != Robust::kNone) AddRobust(run, &json);
+  json.Add("peak_rss_mb", PeakResidentMegabytes());
+  // One row per Ceres iteration (of the last solve): iteration, cost,
+  // |gradient|_max, |step|, cumulative seconds, step accepted.
+  std::vector<std::vector<double>> trace;
+  for (const ceres::IterationSummary& it : report.summary.iterations) {
+    trace.push_back({static_cast<double>(it.iteration), it.cost,
+                     it.gradient_max_norm, it.step_norm,
+                     it.cumulative_time_in_seconds,
+                     it.step_is_successful ? 1.0 : 0.0});
+  }
+  json.AddRows("trace", trace);
+  if (run.errors) {
+    json.Add("ate_rmse_m", run.errors->ate_rmse_m);
+    json.Add("rotation_rmse_deg", run.errors->rotation_rmse_deg);
+    json.Add("rpe_rmse_m", run.errors->rpe_rmse_m);
+  }
+  return json.str();
+}
+
+Status WriteOutputs(const SolveToolRun& run, const OutputPaths& paths) {
+  const PoseGraph solution = run.graph->WithPoses(run.report.poses);
+  Status status;
+  if (!paths.output.empty()) status = WriteG2o(solution, paths.output);
+  if (status.ok() && !paths.output_tum.empty())
+    status = WriteTum(solution, paths.output_tum);
+  if (status.ok() && !paths.output_inliers.empty()) {
+    std::vector<char> keep(solution.num_edges(), 1);
+    for (const int e : run.report.outlier_edges) keep[e] = 0;
+    status = WriteG2o(KeepEdges(solution, keep), paths.output_inliers);
+  }
+  if (status.ok() && !paths.summary_json.empty())
+    status = WriteFileAtomically(paths.summary_json, SummaryJson(run));
+  return status;
+}
+
+void PrintSummary(const SolveToolRun& run, std::FILE* out) {
+  const SolveOptions& options = run.options;
+  const SolveReport& report = run.report;
+  std::fprintf(out, "dataset          %s\n", run.dataset.c_str());
+  std::fprintf(out, "graph            %d poses, %d edges, %d fixed\n",
+               run.graph->num_vertices(), run.graph->num_edges(),
+               report.fixed_vertices);
+  std::fprintf(out,
+               "configuration    objective=%s parametrization=%s "
+               "jacobians=%s init=%s loss=%s robust=%s\n",
+               NameOf(options.objective).data(),
+               NameOf(options.parametrization).data(),
+               NameOf(options.jacobians).data(), NameOf(options.init).data(),
+               NameOf(options.loss).data(), NameOf(options.robust).data());
+  std::fprintf(out, "linear solver    %s (%s)\n",
+               NameOf(report.linear_solver).data(),
+               report.linear_solver_reason.c_str());
+  if (report.information_clamped > 0)
+    std::fprintf(out,
+                 "information      %d edges clamped to positive definite\n",
+                 report.information_clamped);
+  std::fprintf(out, "termination      %s after %d iterations (%s)\n",
+               report.termination.c_str(), report.iterations,
+               report.message.c_str());
+  if (options.robust != Robust::kNone) {
+    std::fprintf(out,
+                 "robust           %zu outliers of %d edges (threshold %.4g) "
+                 "after %d GNC steps, %d solves\n",
+                 report.outlier_edges.size(), run.graph->num_edges(),
+                 report.inlier_threshold_squared, report.gnc_iterations,
+                 report.gnc_solves);
+    if (run.classification)
+      std::fprintf(out,
+                   "vs ground truth  %d true outliers: precision %.4f, recall "
+                   "%.4f\n",
+                   run.classification->true_outliers,
+                   run.classification->precision, run.classification->recall);
+  }
+  std::fprintf(out,
+               "time             init %.3f s, solve %.3f s (evaluation %.3f s, "
+               "linear solver %.3f s)\n",
+               report.init_seconds, report.solve_seconds,
+               report.evaluation_seconds, report.linear_solver_seconds);
+  std::fprintf(out, "cost (objective) %.9e -> %.9e\n", report.initial_cost,
+               report.final_cost);
+  std::fprintf(out, "g2o chi2         %.9e -> %.9e\n", report.g2o_chi2_initial,
+               report.g2o_chi2_final);
+  std::fprintf(out, "chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
+               report.chordal_final);
+  if (run.errors) {
+    std::fprintf(out,
+                 "vs ground truth  ATE %.6f m, rotation %.6f deg, RPE %.6f m "
+                 "(%d poses)\n",
+                 run.errors->ate_rmse_m, run.errors->rotation_rmse_deg,
+                 run.errors->rpe_rmse_m, run.errors->matched);
+  }
+}
+
+}  // namespace liegraph

@@ -1,0 +1,180 @@
+// The χ² quantile and the closed forms of GNC (robust.h, internal/gnc.h).
+#include "liegraph/solver/robust.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "liegraph/solver/internal/gnc.h"
+
+namespace liegraph {
+namespace {
+
+// The regularised incomplete gamma functions P(a, x) and Q(a, x) = 1 − P:
+// the series of P for x < a + 1, else the continued fraction of Q (Lentz),
+// both to 1e-15. The one computed directly keeps its relative accuracy
+// where the other is close to 1.
+struct IncompleteGamma {
+  double lower;  // P(a, x)
+  double upper;  // Q(a, x)
+};
+IncompleteGamma RegularizedGamma(double a, double x) {
+  if (x <= 0) return {0, 1};
+  const double log_prefactor = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000; ++n) {
+      term *= x / (a + n);
+      sum += term;
+      if (std::abs(term) < 1e-16 * std::abs(sum)) break;
+    }
+    const double lower = sum * std::exp(log_prefactor);
+    return {lower, 1 - lower};
+  }
+  const double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+  for (int n = 1; n < 1000; ++n) {
+    const double an = -n * (n - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1) < 1e-16) break;
+  }
+  const double upper = std::exp(log_prefactor) * h;
+  return {1 - upper, upper};
+}
+
+}  // namespace
+
+double ChiSquareQuantile(double probability, int dof) {
+  if (!(probability > 0 && probability < 1) || dof < 1)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double k = dof;
+  // below(x): x is below the quantile. Near p = 1 the test compares the tail
+  // Q with 1 − p, which keeps the quantile's relative accuracy there.
+  const bool tail = probability > 0.5;
+  const double tail_probability = 1 - probability;
+  auto below = [&](double x) {
+    const IncompleteGamma g = RegularizedGamma(k / 2, x / 2);
+    return tail ? g.upper > tail_probability : g.lower < probability;
+  };
+  // Bracket, then bisect: the CDF is increasing, so this cannot fail.
+  double low = 0, high = std::max(1.0, k);
+  while (below(high)) high *= 2;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    const double middle = 0.5 * (low + high);
+    (below(middle) ? low : high) = middle;
+    if (high - low <= 1e-14 * high) break;
+  }
+  return 0.5 * (low + high);
+}
+
+namespace internal {
+
+double GncWeight(Robust kind, double r2, double mu, double c2) {
+  if (kind == Robust::kGncGm) {
+    const double ratio = mu * c2 / (r2 + mu * c2);
+    return ratio * ratio;
+  }
+  if (kind != Robust::kGncTls) return 1.0;
+  if (r2 * (mu + 1) <= mu * c2) return 1.0;
+  if (r2 * mu >= (mu + 1) * c2) return 0.0;
+  return std::sqrt(c2 * mu * (mu + 1) / r2) - mu;
+}
+
+double GncInitialMu(Robust kind, double max_r2, double c2) {
+  if (kind == Robust::kGncGm) return std::max(1.0, 2 * max_r2 / c2);
+  // TLS: for r²_max ≤ c̄² every residual is an inlier already; start where
+  // the surrogate is convex otherwise.
+  if (2 * max_r2 <= c2) return 1.0;
+  return c2 / (2 * max_r2 - c2);
+}
+
+double GncNextMu(Robust kind, double mu, double step, bool* last) {
+  *last = false;
+  if (kind == Robust::kGncGm) {
+    const double next = std::max(1.0, mu / step);
+    *last = next == 1.0;
+    return next;
+  }
+  return mu * step;
+}
+
+bool WeightsAreBinary(const std::vector<double>& weights, double tolerance) {
+  return std::all_of(weights.begin(), weights.end(), [tolerance](double w) {
+    return w <= tolerance || w >= 1 - tolerance;
+  });
+}
+
+Status RunGncSchedule(
+    const GncSchedule& schedule, const std::vector<char>& trusted,
+    std::vector<double> squared,
+    const std::function<Status(const std::vector<double>&)>& solve,
+    const std::function<std::vector<double>()>& residuals,
+    const std::function<void(int, double, const std::vector<double>&, int)>&
+        on_step,
+    GncOutcome* outcome) {
+  constexpr double kBinaryTolerance = 1e-4;  // GTSAM's default
+  // Weights that moved less than this are the same weights: no new solve.
+  constexpr double kUnchanged = 1e-6;
+  double previous_cost = HUGE_VAL;
+  const size_t m = squared.size();
+  double max_squared = 0;
+  for (size_t e = 0; e < m; ++e)
+    if (!trusted[e] && std::isfinite(squared[e]))
+      max_squared = std::max(max_squared, squared[e]);
+  double mu = schedule.initial_mu.value_or(
+      GncInitialMu(schedule.kind, max_squared, schedule.threshold));
+  std::vector<double> weights(m, -1.0);  // no solve with these yet
+  int solves = 0;
+  int iteration = 0;
+  while (iteration < schedule.max_iterations) {
+    ++iteration;
+    std::vector<double> next(m);
+    for (size_t e = 0; e < m; ++e)
+      next[e] = trusted[e] ? 1.0
+                           : GncWeight(schedule.kind, squared[e], mu,
+                                       schedule.threshold);
+    double moved = 0;
+    for (size_t e = 0; e < m; ++e)
+      moved = std::max(moved, std::abs(next[e] - weights[e]));
+    const bool unchanged = moved <= kUnchanged;
+    if (!unchanged) weights = std::move(next);
+    if (!unchanged) {
+      const Status status = solve(weights);
+      if (!status.ok()) return status;
+      ++solves;
+      squared = residuals();
+    }
+    if (on_step) on_step(iteration, mu, weights, solves);
+    const bool binary = schedule.kind == Robust::kGncTls &&
+                        WeightsAreBinary(weights, kBinaryTolerance);
+    if (binary && unchanged) break;
+    // GM at its last μ: converged when the weighted cost stops moving
+    // (GTSAM's relative cost tolerance).
+    double cost = 0;
+    for (size_t e = 0; e < m; ++e)
+      if (std::isfinite(squared[e])) cost += weights[e] * squared[e];
+    if (schedule.kind == Robust::kGncGm && mu == 1.0 &&
+        (unchanged ||
+         std::abs(cost - previous_cost) <= schedule.cost_tolerance * cost))
+      break;
+    previous_cost = cost;
+    bool last = false;
+    mu = GncNextMu(schedule.kind, mu, schedule.mu_step, &last);
+  }
+  outcome->weights = std::move(weights);
+  outcome->squared = std::move(squared);
+  outcome->iterations = iteration;
+  outcome->solves = solves;
+  outcome->mu = mu;
+  return Status::Ok();
+}
+
+}  // namespace internal
+}  // namespace liegraph

@@ -1,0 +1,70 @@
+// Outlier-robust solving by graduated non-convexity (GNC; Yang, Antonante,
+// Tzoumas, Carlone, "Graduated Non-Convexity for Robust Spatial Perception",
+// RA-L 2020): a sequence of weighted least-squares solves, warm-started from
+// each other, with one weight per edge updated in closed form from its
+// residual between them while the surrogate of the robust cost is tightened
+// (μ). Truncated least squares (TLS) ends with binary weights: an edge is an
+// inlier or an outlier. Geman–McClure (GM) ends with the GM cost itself.
+//
+// The inlier threshold c̄² is the χ² quantile of the squared whitened
+// residual ‖r_e‖² (6 degrees of freedom for a 3-D edge) at the probability
+// SolveOptions::inlier_threshold (0.9999, the default: c̄² = 27.86): an inlier's
+// residual is below it 99 times in 100 when the information matrices are right.
+#ifndef LIEGRAPH_SOLVER_ROBUST_H_
+#define LIEGRAPH_SOLVER_ROBUST_H_
+
+#include <array>
+
+#include "liegraph/core/enum_names.h"
+
+namespace liegraph {
+
+enum class Robust { kNone, kGncTls, kGncGm };
+// Which edges GNC holds as known inliers (weight 1 throughout).
+enum class TrustedEdges {
+  kOdometry,  // between consecutive ids (|from − to| = 1)
+  kNone,
+};
+
+// Where GNC starts (with the chordal initialisation, the default one):
+enum class GncStart {
+  // GNC on the chordal initialisation's two linear stages, whose schedule
+  // classifies the edges; the nonlinear solves go on from its end, from
+  // that robust start and its weights.
+  kChordal,
+  // The published form: a least-squares solve of every edge, then the
+  // whole schedule on the nonlinear problem. Wrong edges pull that start.
+  kLeastSquares,
+};
+
+template <>
+struct EnumNames<GncStart> {
+  static constexpr std::array<EnumName<GncStart>, 2> kTable{{
+      {GncStart::kChordal, "chordal"},
+      {GncStart::kLeastSquares, "least_squares"},
+  }};
+};
+
+template <>
+struct EnumNames<Robust> {
+  static constexpr std::array<EnumName<Robust>, 3> kTable{{
+      {Robust::kNone, "none"},
+      {Robust::kGncTls, "gnc_tls"},
+      {Robust::kGncGm, "gnc_gm"},
+  }};
+};
+template <>
+struct EnumNames<TrustedEdges> {
+  static constexpr std::array<EnumName<TrustedEdges>, 2> kTable{{
+      {TrustedEdges::kOdometry, "odometry"},
+      {TrustedEdges::kNone, "none"},
+  }};
+};
+
+// The x with P(X ≤ x) = probability for X ~ χ² with `dof` degrees of
+// freedom (probability in (0, 1), dof ≥ 1); accurate to 1e-12 relative.
+double ChiSquareQuantile(double probability, int dof);
+
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_ROBUST_H_

@@ -1,0 +1,210 @@
+// Graduated non-convexity (robust.h): the closed-form weights and schedule
+// against hand-computed values, the χ² quantile against published tables,
+// exact classification of planted outliers, the outlier-free identity, and
+// the classification against a ground truth.
+#include "liegraph/solver/robust.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "liegraph/datasets/generate.h"
+#include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/metrics.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+namespace {
+
+using internal::GncInitialMu;
+using internal::GncNextMu;
+using internal::GncWeight;
+using ::testing::ElementsAreArray;
+
+TEST(ChiSquareQuantileTest, MatchesPublishedTables) {
+  // Abramowitz & Stegun, table 26.8 (and R's qchisq).
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 6), 16.8119, 1e-4);
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 3), 7.81473, 1e-5);
+  EXPECT_NEAR(ChiSquareQuantile(0.5, 1), 0.454936, 1e-6);
+  EXPECT_NEAR(ChiSquareQuantile(0.999, 6), 22.4577, 1e-4);
+  EXPECT_NEAR(ChiSquareQuantile(0.9999, 6), 27.8563, 1e-4);
+  // dof 2: the quantile is −2 ln(1 − p) exactly.
+  for (const double p : {0.1, 0.5, 0.9, 0.999999})
+    EXPECT_NEAR(ChiSquareQuantile(p, 2), -2 * std::log(1 - p),
+                1e-12 * (-2 * std::log(1 - p)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(1.0, 6)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(0.5, 0)));
+}
+
+TEST(GncWeightTest, TruncatedLeastSquaresHasThreeRegions) {
+  const double c2 = 4.0, mu = 1.0;  // band (μ/(μ+1)c̄², (μ+1)/μ c̄²) = (2, 8)
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 1.9, mu, c2), 1.0);
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 2.0, mu, c2), 1.0);
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 8.0, mu, c2), 0.0);
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 100.0, mu, c2), 0.0);
+  // In between: c̄ √(μ(μ+1)) / |r| − μ = 2·√2/√4.5 − 1 at r² = 4.5.
+  EXPECT_NEAR(GncWeight(Robust::kGncTls, 4.5, mu, c2),
+              2 * std::sqrt(2.0) / std::sqrt(4.5) - 1, 1e-15);
+  // Continuous at both ends of the band.
+  EXPECT_NEAR(GncWeight(Robust::kGncTls, 2.0 + 1e-9, mu, c2), 1.0, 1e-8);
+  EXPECT_NEAR(GncWeight(Robust::kGncTls, 8.0 - 1e-9, mu, c2), 0.0, 1e-8);
+  // The band closes around c̄² as μ grows: binary weights.
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 3.99, 1e4, c2), 1.0);
+  EXPECT_EQ(GncWeight(Robust::kGncTls, 4.01, 1e4, c2), 0.0);
+}
+
+TEST(GncWeightTest, GemanMcClure) {
+  // (μc̄² / (r² + μc̄²))²: ¼ at r² = μc̄², 1 at 0, → 0.
+  EXPECT_EQ(GncWeight(Robust::kGncGm, 0.0, 2.0, 3.0), 1.0);
+  EXPECT_NEAR(GncWeight(Robust::kGncGm, 6.0, 2.0, 3.0), 0.25, 1e-15);
+  EXPECT_NEAR(GncWeight(Robust::kGncGm, 18.0, 2.0, 3.0), 1.0 / 16, 1e-15);
+  EXPECT_EQ(GncWeight(Robust::kNone, 1e9, 1.0, 1.0), 1.0);
+}
+
+TEST(GncScheduleTest, InitialAndNextMu) {
+  // TLS: μ₀ = c̄²/(2 r²max − c̄²), growing by the step; everything an inlier
+  // already when 2 r²max ≤ c̄².
+  EXPECT_NEAR(GncInitialMu(Robust::kGncTls, 100.0, 4.0), 4.0 / 196.0, 1e-15);
+  EXPECT_EQ(GncInitialMu(Robust::kGncTls, 1.0, 4.0), 1.0);
+  bool last = true;
+  EXPECT_NEAR(GncNextMu(Robust::kGncTls, 2.0, 1.4, &last), 2.8, 1e-15);
+  EXPECT_FALSE(last);
+  // GM: μ₀ = 2 r²max / c̄², shrinking by the step down to 1.
+  EXPECT_EQ(GncInitialMu(Robust::kGncGm, 100.0, 4.0), 50.0);
+  EXPECT_NEAR(GncNextMu(Robust::kGncGm, 2.8, 1.4, &last), 2.0, 1e-15);
+  EXPECT_FALSE(last);
+  EXPECT_EQ(GncNextMu(Robust::kGncGm, 1.2, 1.4, &last), 1.0);
+  EXPECT_TRUE(last);
+}
+
+GeneratedGraph Sphere(double outlier_ratio, uint64_t seed) {
+  GenerateOptions options;
+  options.shape = GeneratorShape::kSphere;
+  options.poses = 400;
+  options.outlier_ratio = outlier_ratio;
+  options.seed = seed;
+  GeneratedGraph generated;
+  EXPECT_TRUE(Generate(options, &generated).ok());
+  return generated;
+}
+
+std::vector<int> PlantedOutliers(const GeneratedGraph& generated) {
+  std::vector<int> planted;
+  for (size_t e = 0; e < generated.edge_is_outlier.size(); ++e)
+    if (generated.edge_is_outlier[e]) planted.push_back(static_cast<int>(e));
+  return planted;
+}
+
+TEST(RobustSolveTest, PlantedOutliersAreFoundExactly) {
+  for (const Robust robust : {Robust::kGncTls, Robust::kGncGm}) {
+    SCOPED_TRACE(std::string(NameOf(robust)));
+    const GeneratedGraph generated = Sphere(0.3, 4);
+    ASSERT_GT(PlantedOutliers(generated).size(), 50u);
+    SolveOptions options;
+    options.robust = robust;
+    SolveReport report;
+    ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
+    EXPECT_TRUE(report.usable);
+    EXPECT_THAT(report.outlier_edges,
+                ElementsAreArray(PlantedOutliers(generated)));
+    EXPECT_GT(report.gnc_solves, 1);
+    EXPECT_NEAR(report.inlier_threshold_squared, 27.8563, 1e-4);
+    // The weights: odometry (trusted) 1, the outliers (nearly) 0.
+    for (int e = 0; e < generated.graph.num_edges(); ++e) {
+      if (generated.edge_is_odometry[e]) {
+        EXPECT_EQ(report.edge_weights[e], 1);
+      }
+      if (generated.edge_is_outlier[e]) {
+        EXPECT_LT(report.edge_weights[e], 1e-3);
+      }
+    }
+    // And against the ground truth file's edges.
+    const OutlierClassification quality = ClassifyOutliers(
+        generated.graph, report.outlier_edges, TrueGraph(generated));
+    EXPECT_EQ(quality.true_outliers,
+              static_cast<int>(PlantedOutliers(generated).size()));
+    EXPECT_EQ(quality.precision, 1.0);
+    EXPECT_EQ(quality.recall, 1.0);
+  }
+}
+
+TEST(RobustSolveTest, WithoutOutliersItIsThePlainSolve) {
+  const GeneratedGraph generated = Sphere(0.0, 5);
+  SolveReport plain, robust;
+  ASSERT_TRUE(Solve(generated.graph, SolveOptions(), &plain).ok());
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  ASSERT_TRUE(Solve(generated.graph, options, &robust).ok());
+  EXPECT_TRUE(robust.outlier_edges.empty());
+  EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
+              1e-6 * plain.g2o_chi2_final);
+}
+
+TEST(RobustSolveTest, PublishedScheduleFromALeastSquaresStartRunsToo) {
+  // The published form (every edge in a least-squares start) on a mildly
+  // corrupted graph: it runs the whole schedule and finds the outliers.
+  const GeneratedGraph generated = Sphere(0.05, 6);
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  options.gnc_start = GncStart::kLeastSquares;
+  SolveReport report;
+  ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
+  EXPECT_GT(report.gnc_iterations, 5);
+  EXPECT_EQ(report.start_gnc_iterations, 0);
+  const OutlierClassification quality = ClassifyOutliers(
+      generated.graph, report.outlier_edges, TrueGraph(generated));
+  EXPECT_GE(quality.recall, 0.9);
+}
+
+TEST(RobustSolveTest, BadOptionsAreInvalidArguments) {
+  const GeneratedGraph generated = Sphere(0.0, 7);
+  SolveReport report;
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  options.loss = Loss::kCauchy;
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.loss = Loss::kNone;
+  options.objective = Objective::kChordal;
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.objective = Objective::kSe3Log;
+  options.inlier_threshold = 1.0;
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.inlier_threshold = 0.99;
+  options.gnc_mu_step = 1.0;
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.gnc_mu_step = 1.4;
+  options.trusted_edge_indices = {generated.graph.num_edges()};
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+}
+
+TEST(ClassifyOutliersTest, CountsAgainstTheTrueEdgesWithMultiplicity) {
+  const GeneratedGraph generated = Sphere(0.2, 8);
+  const std::vector<int> planted = PlantedOutliers(generated);
+  const PoseGraph truth = TrueGraph(generated);
+  EXPECT_EQ(truth.num_edges(),
+            generated.graph.num_edges() - static_cast<int>(planted.size()));
+  // Half the outliers found, plus two inliers taken for outliers.
+  std::vector<int> found(planted.begin(), planted.begin() + planted.size() / 2);
+  found.push_back(0);
+  found.push_back(1);
+  const OutlierClassification q =
+      ClassifyOutliers(generated.graph, found, truth);
+  EXPECT_EQ(q.true_outliers, static_cast<int>(planted.size()));
+  EXPECT_EQ(q.true_positives, static_cast<int>(planted.size() / 2));
+  EXPECT_NEAR(q.precision, q.true_positives / double(found.size()), 1e-15);
+  EXPECT_NEAR(q.recall, q.true_positives / double(planted.size()), 1e-15);
+  const OutlierClassification none =
+      ClassifyOutliers(generated.graph, {}, generated.graph);
+  EXPECT_EQ(none.precision, 1.0);
+  EXPECT_EQ(none.recall, 1.0);
+}
+
+}  // namespace
+}  // namespace liegraph
