@@ -40,6 +40,24 @@ class DisjointSets {
 
 }  // namespace
 
+EdgeMask KeepConnected(const GraphTopology& topology, EdgeMask wanted,
+                       const EdgeMask& usable) {
+  const int m = topology.num_edges();
+  wanted.resize(m, 0);
+  DisjointSets sets(topology.num_vertices());
+  for (int e = 0; e < m; ++e)
+    if (wanted[e]) sets.Unite(topology.ends(e).from, topology.ends(e).to);
+  for (int e = 0; e < m; ++e) {
+    const EdgeEnds& ends = topology.ends(e);
+    if (wanted[e] || !Usable(usable, e) ||
+        sets.Find(ends.from) == sets.Find(ends.to))
+      continue;
+    sets.Unite(ends.from, ends.to);
+    wanted[e] = 1;
+  }
+  return wanted;
+}
+
 int ConnectedComponents(const GraphTopology& topology,
                         std::vector<int>* component) {
   const int n = topology.num_vertices();

@@ -21,6 +21,14 @@ using EdgeMask = std::vector<char>;
 int ConnectedComponents(const GraphTopology& topology,
                         std::vector<int>* component = nullptr);
 
+// `wanted` (one entry per edge) and as few other usable edges as give it the
+// connected components of the usable edges: wanted edges first, then, in
+// edge order, each usable edge that joins two of their components
+// (Kruskal's rule). A solver that leaves edges out keeps every vertex tied
+// to an anchor this way.
+EdgeMask KeepConnected(const GraphTopology& topology, EdgeMask wanted,
+                       const EdgeMask& usable = {});
+
 // A breadth-first spanning forest grown from all `roots` at once over the
 // usable edges.
 struct SpanningForest {

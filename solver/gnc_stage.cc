@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/solve_stages.h"
 
@@ -45,11 +46,19 @@ std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
   return trusted;
 }
 
+EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
+                     const std::vector<char>& trusted) {
+  EdgeMask wanted(graph.num_edges(), 1);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    wanted[e] = trusted[e] || weights[e] > kInactiveWeight;
+  return KeepConnected(graph.topology(), std::move(wanted));
+}
+
 Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
-              const LinearSolverSetup& setup, std::optional<double> initial_mu,
+              const std::vector<int>& anchors, std::optional<double> initial_mu,
               double cost_tolerance, PoseGraphProblem* problem,
-              ceres::Solver::Summary* summary, SolveTotals* totals,
-              SolveReport* report) {
+              LinearSolverSetup* setup, ceres::Solver::Summary* summary,
+              SolveTotals* totals, SolveReport* report) {
   GncSchedule schedule;
   schedule.cost_tolerance = cost_tolerance;
   schedule.kind = kind;
@@ -61,8 +70,11 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {
     problem->weights() = weights;
+    if (problem->SetActiveEdges(ActiveEdges(graph, weights, trusted)))
+      *setup = ChooseLinearSolverSetup(graph, anchors, options,
+                                       problem->active_edges());
     const Status status =
-        RunCeres(options, setup, &problem->problem(), summary);
+        RunCeres(options, *setup, &problem->problem(), summary);
     if (status.ok()) totals->Add(*summary);
     return status;
   };

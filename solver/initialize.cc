@@ -254,41 +254,57 @@ ChordalEdges UsableChordalEdges(const PoseGraph& graph) {
   return edges;
 }
 
-// How the two stages solve their systems: conjugate gradients for both, or
-// each a sparse Cholesky, simplicial or supernodal by its factor's flops
-// (the translation system's factor has a ninth of the blocks' size: 1/27 of
-// the rotation system's flops).
-struct ChordalSolvers {
+// How one stage solves its system: over which edges, by conjugate gradients
+// or by a sparse Cholesky (simplicial or supernodal by its factor's flops),
+// and what it took. The robust stages leave out the edges GNC has given
+// (nearly) no weight, so the edges change between solves; the choice and the
+// factor's analysis are made again when they do.
+struct StageSolver {
+  EdgeMask edges;  // usable edges the system holds; empty: not chosen yet
   bool cg = false;
-  FactorCache rotation;
-  FactorCache translation;
+  FactorCache factor;
+  double flops = 0;  // the rotation system's Cholesky over `edges`
+  bool used_cg = false;
+  int cg_iterations = 0;  // the most any right-hand side took
 };
 
-void ChooseChordalSolvers(const PoseGraph& graph, const ChordalEdges& edges,
-                          const FreeVertices& free,
-                          const ChordalOptions& options,
-                          ChordalSolvers* solvers) {
+// dof: 3 for the rotation system, 1 for the translation system (whose
+// factor has a ninth of the rotation factor's entries, 1/27 of its flops).
+// CG or Cholesky is decided on the rotation system's flops for both stages;
+// `like`, when it holds the same edges, has estimated them already.
+void HoldEdges(const PoseGraph& graph, const FreeVertices& free,
+               const ChordalOptions& options, int dof, EdgeMask edges,
+               StageSolver* solver, const StageSolver* like = nullptr) {
+  if (!solver->edges.empty() && edges == solver->edges) return;
+  int count = 0;
+  for (const char held : edges) count += held != 0;
   const double flops =
-      EstimateCholesky(free.count(),
-                       FreeCouplings(graph.topology(), free, edges.usable), 3)
-          .flops;
+      like != nullptr && like->edges == edges
+          ? like->flops
+          : EstimateCholesky(free.count(),
+                             FreeCouplings(graph.topology(), free, edges), 3)
+                .flops;
+  solver->flops = flops;
   switch (options.linear_solver) {
     case ChordalOptions::LinearSolver::kAutomatic: {
       const bool dense =
-          2.0 * edges.count >= kMinCgAverageDegree * graph.num_vertices();
-      solvers->cg = flops > kCgAboveCholeskyFlops ||
-                    (dense && flops > kCgAboveCholeskyFlopsIfDense);
+          2.0 * count >= kMinCgAverageDegree * graph.num_vertices();
+      solver->cg = flops > kCgAboveCholeskyFlops ||
+                   (dense && flops > kCgAboveCholeskyFlopsIfDense);
       break;
     }
     case ChordalOptions::LinearSolver::kSparseCholesky:
-      solvers->cg = false;
+      solver->cg = false;
       break;
     case ChordalOptions::LinearSolver::kConjugateGradient:
-      solvers->cg = true;
+      solver->cg = true;
       break;
   }
-  solvers->rotation.supernodal = flops > kMaxSimplicialFlops;
-  solvers->translation.supernodal = flops / 27 > kMaxSimplicialFlops;
+  const double stage_flops = dof == 3 ? flops : flops / 27;
+  solver->factor.analysed = false;
+  solver->factor.supernodal = stage_flops > kMaxSimplicialFlops;
+  solver->edges = std::move(edges);
+  solver->used_cg = solver->used_cg || (solver->cg && free.count() > 0);
 }
 
 // The factor of edge e's weight in a robust stage (1 when `scale` is empty),
@@ -298,16 +314,17 @@ double Scale(const std::vector<double>& scale, int e) {
   return scale.empty() ? 1.0 : std::max(scale[e], 1e-9);
 }
 
+// Step 1 over the edges solver->edges holds.
 Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
                         const SpanningForest& forest, const FreeVertices& free,
-                        bool use_cg, const ChordalOptions& options,
+                        const ChordalOptions& options,
                         const std::vector<double>& scale, bool warm_start,
                         std::vector<Eigen::Matrix3d>* rotation,
-                        int* cg_iterations, FactorCache* cache) {
+                        StageSolver* solver) {
   NormalEquations<3> equations(free, edges.count);
   auto fixed = [rotation](int v) { return (*rotation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
-    if (!edges.usable[e]) continue;
+    if (!solver->edges[e]) continue;
     equations.Add(graph.ends(e).from, graph.ends(e).to,
                   Scale(scale, e) * edges.weights[e].kappa,
                   graph.edges()[e].measurement.RotationMatrix(),
@@ -325,9 +342,9 @@ Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
   Unknowns x(3 * free.count(), 3);
   for (int a = 0; a < free.count(); ++a)
     x.middleRows<3>(3 * a) = (*rotation)[free.vertices[a]].transpose();
-  const Status status =
-      SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg, options,
-                           &x, cg_iterations, cache);
+  const Status status = SolveNormalEquations(
+      equations.Matrix(), equations.rhs(), solver->cg, options, &x,
+      &solver->cg_iterations, &solver->factor);
   if (!status.ok()) return status.WithPrefix("chordal rotations: ");
   for (int a = 0; a < free.count(); ++a) {
     const Eigen::Matrix3d relaxed = x.middleRows<3>(3 * a).transpose();
@@ -343,16 +360,16 @@ Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
 // `translation` holds the anchors' translations on entry.
 Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
                            const SpanningForest& forest,
-                           const FreeVertices& free, bool use_cg,
+                           const FreeVertices& free,
                            const ChordalOptions& options,
                            const std::vector<Eigen::Matrix3d>& rotation,
                            const std::vector<double>& scale, bool warm_start,
                            std::vector<Eigen::Vector3d>* translation,
-                           int* cg_iterations, FactorCache* cache) {
+                           StageSolver* solver) {
   NormalEquations<1> equations(free, edges.count);
   auto fixed = [translation](int v) { return (*translation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
-    if (!edges.usable[e]) continue;
+    if (!solver->edges[e]) continue;
     const int i = graph.ends(e).from;
     equations.Add(
         i, graph.ends(e).to, Scale(scale, e) * edges.weights[e].tau,
@@ -373,9 +390,9 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
   Unknowns y(free.count(), 3);
   for (int a = 0; a < free.count(); ++a)
     y.row(a) = (*translation)[free.vertices[a]].transpose();
-  const Status status =
-      SolveNormalEquations(equations.Matrix(), equations.rhs(), use_cg, options,
-                           &y, cg_iterations, cache);
+  const Status status = SolveNormalEquations(
+      equations.Matrix(), equations.rhs(), solver->cg, options, &y,
+      &solver->cg_iterations, &solver->factor);
   if (!status.ok()) return status.WithPrefix("chordal translations: ");
   for (int a = 0; a < free.count(); ++a)
     (*translation)[free.vertices[a]] = y.row(a).transpose();
@@ -422,10 +439,23 @@ bool ChordalOutlier(Robust kind, double weight, double squared,
   return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
 }
 
+// The edges a stage's weighted solve holds: the usable ones that are
+// trusted or weighted above kInactiveWeight, and as few others as keep every
+// vertex tied to an anchor (as the nonlinear stage does, solve_stages.h).
+EdgeMask HeldEdges(const PoseGraph& graph, const ChordalEdges& edges,
+                   const std::vector<char>& trusted,
+                   const std::vector<double>& weights) {
+  EdgeMask wanted(graph.num_edges(), 0);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    wanted[e] = edges.usable[e] &&
+                (trusted[e] || weights[e] > internal::kInactiveWeight);
+  return KeepConnected(graph.topology(), std::move(wanted), edges.usable);
+}
+
 // The two stages with graduated non-convexity on each (ChordalOptions).
 Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
                            const SpanningForest& forest,
-                           const FreeVertices& free, ChordalSolvers* solvers,
+                           const FreeVertices& free,
                            const ChordalOptions& options,
                            std::vector<Eigen::Matrix3d>* rotation,
                            std::vector<Eigen::Vector3d>* translation,
@@ -440,27 +470,29 @@ Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
 
-  // Rotations: the least-squares start, then the schedule.
-  const bool use_cg = solvers->cg;
-  FactorCache& rotation_factor = solvers->rotation;
-  FactorCache& translation_factor = solvers->translation;
-  Status status = ChordalRotations(
-      graph, edges, forest, free, use_cg, options, {}, true, rotation,
-      &report->rotation_cg_iterations, &rotation_factor);
+  // Rotations: the least-squares start over every usable edge, then the
+  // schedule.
+  StageSolver rotations_solver;
+  HoldEdges(graph, free, options, 3, edges.usable, &rotations_solver);
+  Status status = ChordalRotations(graph, edges, forest, free, options, {},
+                                   true, rotation, &rotations_solver);
   if (!status.ok()) return status;
   schedule.threshold = options.rotation_threshold;
   GncOutcome rotations;
   status = RunGncSchedule(
       schedule, trusted, RotationResiduals(graph, edges, *rotation),
       [&](const std::vector<double>& weights) {
-        return ChordalRotations(
-            graph, edges, forest, free, use_cg, options, weights, false,
-            rotation, &report->rotation_cg_iterations, &rotation_factor);
+        HoldEdges(graph, free, options, 3,
+                  HeldEdges(graph, edges, trusted, weights), &rotations_solver);
+        return ChordalRotations(graph, edges, forest, free, options, weights,
+                                false, rotation, &rotations_solver);
       },
       [&] { return RotationResiduals(graph, edges, *rotation); }, {},
       &rotations);
   if (!status.ok()) return status;
   report->rotation_gnc_iterations = rotations.iterations;
+  report->rotation_used_cg = rotations_solver.used_cg;
+  report->rotation_cg_iterations = rotations_solver.cg_iterations;
   report->outliers.assign(m, 0);
   for (int e = 0; e < m; ++e)
     report->outliers[e] =
@@ -472,9 +504,11 @@ Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
   std::vector<double> scale(m, 1.0);
   for (int e = 0; e < m; ++e)
     if (report->outliers[e]) scale[e] = 0;
-  status = ChordalTranslations(
-      graph, edges, forest, free, use_cg, options, *rotation, scale, true,
-      translation, &report->translation_cg_iterations, &translation_factor);
+  StageSolver translations_solver;
+  HoldEdges(graph, free, options, 1, HeldEdges(graph, edges, trusted, scale),
+            &translations_solver);
+  status = ChordalTranslations(graph, edges, forest, free, options, *rotation,
+                               scale, true, translation, &translations_solver);
   if (!status.ok()) return status;
   const auto residuals = [&] {
     std::vector<double> squared =
@@ -488,14 +522,18 @@ Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
   status = RunGncSchedule(
       schedule, trusted, residuals(),
       [&](const std::vector<double>& weights) {
-        return ChordalTranslations(graph, edges, forest, free, use_cg, options,
+        HoldEdges(graph, free, options, 1,
+                  HeldEdges(graph, edges, trusted, weights),
+                  &translations_solver);
+        return ChordalTranslations(graph, edges, forest, free, options,
                                    *rotation, weights, false, translation,
-                                   &report->translation_cg_iterations,
-                                   &translation_factor);
+                                   &translations_solver);
       },
       residuals, {}, &translations);
   if (!status.ok()) return status;
   report->translation_gnc_iterations = translations.iterations;
+  report->translation_used_cg = translations_solver.used_cg;
+  report->translation_cg_iterations = translations_solver.cg_iterations;
   for (int e = 0; e < m; ++e)
     report->outliers[e] =
         report->outliers[e] ||
@@ -602,12 +640,6 @@ Status InitializeChordal(const PoseGraph& graph,
                           " through edges with positive-definite information");
   }
   const FreeVertices free = NumberFreeVertices(n, sorted_anchors);
-  ChordalSolvers solvers;
-  ChooseChordalSolvers(graph, edges, free, options, &solvers);
-  const bool use_cg = solvers.cg;
-  report->rotation_used_cg = report->translation_used_cg =
-      use_cg && free.count() > 0;
-
   std::vector<Eigen::Matrix3d> rotation(n);
   std::vector<Eigen::Vector3d> translation(n);
   for (int v = 0; v < n; ++v) {
@@ -615,17 +647,23 @@ Status InitializeChordal(const PoseGraph& graph,
     translation[v] = graph.vertices()[v].pose.translation();
   }
   if (options.robust != Robust::kNone) {
-    status = RobustChordalStages(graph, edges, forest, free, &solvers, options,
-                                 &rotation, &translation, report);
+    status = RobustChordalStages(graph, edges, forest, free, options, &rotation,
+                                 &translation, report);
   } else {
-    status = ChordalRotations(graph, edges, forest, free, use_cg, options, {},
-                              true, &rotation, &report->rotation_cg_iterations,
-                              &solvers.rotation);
+    StageSolver rotations_solver, translations_solver;
+    HoldEdges(graph, free, options, 3, edges.usable, &rotations_solver);
+    HoldEdges(graph, free, options, 1, edges.usable, &translations_solver,
+              &rotations_solver);
+    status = ChordalRotations(graph, edges, forest, free, options, {}, true,
+                              &rotation, &rotations_solver);
     if (status.ok())
-      status = ChordalTranslations(graph, edges, forest, free, use_cg, options,
-                                   rotation, {}, true, &translation,
-                                   &report->translation_cg_iterations,
-                                   &solvers.translation);
+      status =
+          ChordalTranslations(graph, edges, forest, free, options, rotation, {},
+                              true, &translation, &translations_solver);
+    report->rotation_used_cg = rotations_solver.used_cg;
+    report->rotation_cg_iterations = rotations_solver.cg_iterations;
+    report->translation_used_cg = translations_solver.used_cg;
+    report->translation_cg_iterations = translations_solver.cg_iterations;
   }
   if (!status.ok()) return status;
 

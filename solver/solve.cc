@@ -40,26 +40,27 @@ bool NonNegativeFinite(double x) { return std::isfinite(x) && x >= 0; }
 // solve back to 1×; bench/robust.md); GM goes on at μ = 1. From a
 // least-squares start: the published schedule.
 Status RunRobustStages(const PoseGraph& graph, const SolveOptions& options,
-                       const internal::LinearSolverSetup& setup,
+                       const std::vector<int>& anchors,
                        const internal::RobustStart& start,
                        internal::PoseGraphProblem* problem,
+                       internal::LinearSolverSetup* setup,
                        internal::SolveTotals* totals, SolveReport* report) {
   constexpr double kWarmUpCostTolerance = 1e-3;
   constexpr double kFinalCostTolerance = 1e-5;
   if (start.outliers.empty())
-    return internal::RunGnc(graph, options, options.robust, setup, {},
-                            kFinalCostTolerance, problem, &report->summary,
-                            totals, report);
+    return internal::RunGnc(graph, options, options.robust, anchors, {},
+                            kFinalCostTolerance, problem, setup,
+                            &report->summary, totals, report);
   if (options.robust == Robust::kGncTls) {
     const Status status = internal::RunGnc(
-        graph, options, Robust::kGncGm, setup, 1.0, kWarmUpCostTolerance,
-        problem, &report->summary, totals, report);
+        graph, options, Robust::kGncGm, anchors, 1.0, kWarmUpCostTolerance,
+        problem, setup, &report->summary, totals, report);
     if (!status.ok()) return status;
   }
   const double mu =
       options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
-  return internal::RunGnc(graph, options, options.robust, setup, mu,
-                          kFinalCostTolerance, problem, &report->summary,
+  return internal::RunGnc(graph, options, options.robust, anchors, mu,
+                          kFinalCostTolerance, problem, setup, &report->summary,
                           totals, report);
 }
 
@@ -144,21 +145,24 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   if (!status.ok()) return status;
   // Read back from the blocks: exactly where the optimiser starts.
   std::vector<SE3d> initial_poses = problem.Poses();
-  const internal::LinearSolverSetup setup =
-      internal::ChooseLinearSolverSetup(graph, anchors, options);
-  // A robust start's outliers begin at weight 0 (RunRobustStages goes on
-  // from there).
+  // A robust start's outliers begin at weight 0, out of the problem
+  // (RunRobustStages goes on from there).
   for (size_t e = 0; e < start.outliers.size(); ++e)
     if (start.outliers[e]) problem.weights()[e] = 0;
+  if (!start.outliers.empty())
+    problem.SetActiveEdges(internal::ActiveEdges(
+        graph, problem.weights(), internal::TrustedEdgeMask(graph, options)));
   result.start_gnc_iterations = start.iterations;
+  internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
+      graph, anchors, options, problem.active_edges());
   status =
       internal::RunCeres(options, setup, &problem.problem(), &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);
   if (options.robust != Robust::kNone) {
-    status = RunRobustStages(graph, options, setup, start, &problem, &totals,
-                             &result);
+    status = RunRobustStages(graph, options, anchors, start, &problem, &setup,
+                             &totals, &result);
     if (!status.ok()) return status;
   }
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),

@@ -162,42 +162,59 @@ Status PoseGraphProblem::Build(const PoseGraph& graph,
                                const SolveOptions& options) {
   blocks_.resize(poses.size());
   for (size_t k = 0; k < poses.size(); ++k) poses[k].ToArray(blocks_[k].data());
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.enable_fast_removal = false;
-  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  ends_ = graph.topology().all_ends();
+  anchors_ = anchors;
   manifold_ = MakePoseManifold(options.parametrization);
   loss_ = MakeLoss(options.loss, options.loss_scale);
   const bool weighted = options.robust != Robust::kNone;
   weights_.assign(weighted ? graph.num_edges() : 0, 1.0);
   weight_losses_.clear();
-  residual_blocks_.clear();
-  residual_blocks_.reserve(graph.num_edges());
-  for (auto& block : blocks_)
-    problem_->AddParameterBlock(block.data(), 7, manifold_.get());
+  costs_.clear();
+  costs_.reserve(graph.num_edges());
   for (int e = 0; e < graph.num_edges(); ++e) {
     const Edge& edge = graph.edges()[e];
-    std::unique_ptr<ceres::CostFunction> cost =
-        MakeEdgeCost(options.objective, options.jacobians, edge.measurement,
-                     checked.information(graph, e));
-    if (cost == nullptr) {
+    costs_.push_back(MakeEdgeCost(options.objective, options.jacobians,
+                                  edge.measurement,
+                                  checked.information(graph, e)));
+    if (costs_.back() == nullptr) {
       return InvalidInputError(
           EdgeLocation(graph, edge) + "information cannot weight the " +
           std::string(NameOf(options.objective)) + " objective");
     }
-    ceres::LossFunction* loss = loss_.get();
-    if (weighted) {
+    if (weighted)
       weight_losses_.push_back(std::make_unique<EdgeWeightLoss>(&weights_[e]));
-      loss = weight_losses_.back().get();
-    }
-    residual_blocks_.push_back(problem_->AddResidualBlock(
-        cost.release(), loss, blocks_[graph.ends(e).from].data(),
-        blocks_[graph.ends(e).to].data()));
   }
-  for (const int k : anchors)
-    problem_->SetParameterBlockConstant(blocks_[k].data());
+  active_.assign(graph.num_edges(), 1);
+  BuildProblem();
   return Status::Ok();
+}
+
+void PoseGraphProblem::BuildProblem() {
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  for (auto& block : blocks_)
+    problem_->AddParameterBlock(block.data(), 7, manifold_.get());
+  for (size_t e = 0; e < costs_.size(); ++e) {
+    if (!active_[e]) continue;
+    ceres::LossFunction* loss =
+        weight_losses_.empty() ? loss_.get() : weight_losses_[e].get();
+    problem_->AddResidualBlock(costs_[e].get(), loss,
+                               blocks_[ends_[e].from].data(),
+                               blocks_[ends_[e].to].data());
+  }
+  for (const int k : anchors_)
+    problem_->SetParameterBlockConstant(blocks_[k].data());
+}
+
+bool PoseGraphProblem::SetActiveEdges(const std::vector<char>& active) {
+  if (active == active_) return false;
+  active_ = active;
+  BuildProblem();
+  return true;
 }
 
 std::vector<SE3d> PoseGraphProblem::Poses() const {
@@ -209,20 +226,25 @@ std::vector<SE3d> PoseGraphProblem::Poses() const {
 }
 
 std::vector<double> PoseGraphProblem::SquaredResiduals() const {
-  std::vector<double> squared;
-  squared.reserve(residual_blocks_.size());
-  for (const ceres::ResidualBlockId id : residual_blocks_) {
-    double cost = 0;
-    problem_->EvaluateResidualBlock(id, /*apply_loss_function=*/false, &cost,
-                                    nullptr, nullptr);
-    squared.push_back(2 * cost);  // Ceres' cost is ½‖r‖²
+  std::vector<double> squared(costs_.size(), 0.0);
+  std::vector<double> residual;
+  for (size_t e = 0; e < costs_.size(); ++e) {
+    residual.resize(costs_[e]->num_residuals());
+    const double* parameters[] = {blocks_[ends_[e].from].data(),
+                                  blocks_[ends_[e].to].data()};
+    squared[e] = costs_[e]->Evaluate(parameters, residual.data(), nullptr)
+                     ? Eigen::Map<const Eigen::VectorXd>(residual.data(),
+                                                         residual.size())
+                           .squaredNorm()
+                     : HUGE_VAL;
   }
   return squared;
 }
 
 LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
                                           const std::vector<int>& anchors,
-                                          const SolveOptions& options) {
+                                          const SolveOptions& options,
+                                          const EdgeMask& active) {
   LinearSolverSetup setup;
   // The estimate is needed to choose the linear solver, or the library of a
   // sparse Cholesky (given or to be chosen).
@@ -232,8 +254,8 @@ LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
        *options.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY);
   if (needs_estimate) {
     const FreeVertices free = NumberFreeVertices(graph.num_vertices(), anchors);
-    setup.estimate =
-        EstimateCholesky(free.count(), FreeCouplings(graph.topology(), free));
+    setup.estimate = EstimateCholesky(
+        free.count(), FreeCouplings(graph.topology(), free, active));
   }
   if (options.linear_solver.has_value()) {
     setup.type = *options.linear_solver;
@@ -247,6 +269,12 @@ LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
     std::string why;
     setup.library = ChooseSparseLibrary(setup.estimate, &why);
     if (setup.type == ceres::SPARSE_NORMAL_CHOLESKY) setup.reason += "; " + why;
+  }
+  int held = 0;
+  for (const char a : active) held += a != 0;
+  if (needs_estimate && !active.empty() && held < graph.num_edges()) {
+    setup.reason += " (the " + std::to_string(held) + " of " +
+                    std::to_string(graph.num_edges()) + " edges GNC keeps)";
   }
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
     setup.library = ceres::EIGEN_SPARSE;

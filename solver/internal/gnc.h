@@ -44,6 +44,14 @@ bool WeightsAreBinary(const std::vector<double>& weights, double tolerance);
 //           μ ← next(μ)
 //   until TLS: w binary and unchanged; GM: μ = 1 and w unchanged; or
 //   max_iterations steps.
+// A weighted solve leaves out an edge weighted below this (unless it is
+// trusted or needed to keep the graph connected): its weight is 0 (TLS), or
+// it belongs to a residual beyond about 10 c̄ √μ (GM), whose loss is within
+// 1 % of its ceiling μ c̄² and whose slope is below 1 % of an inlier's. With
+// outliers all held, their random pairs fill in the factorization: 1225
+// added to sphere2500 took each GM iteration from 0.03 s to 0.65 s.
+constexpr double kInactiveWeight = 1e-4;
+
 struct GncSchedule {
   Robust kind = Robust::kGncTls;
   double threshold = 0;  // c̄², on the problem's own squared residuals

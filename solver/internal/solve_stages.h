@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/solver/solve.h"
@@ -65,7 +66,10 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
 // Stage 4: the ceres::Problem — one 7-double block per vertex, one cost per
 // edge, the anchors held constant. With a robust solve each edge's cost is
 // scaled by a weight of its own (1 to begin with), which GNC changes
-// between solves.
+// between solves, and the problem may hold only some of the edges (the
+// active ones): an edge GNC has given weight 0 adds nothing to the cost but
+// would keep its fill in every factorisation (a wrong loop closure between
+// far-apart poses can make the factor of a sparse graph nearly dense).
 class PoseGraphProblem {
  public:
   Status Build(const PoseGraph& graph, const CheckedGraph& checked,
@@ -74,18 +78,28 @@ class PoseGraphProblem {
   ceres::Problem& problem() { return *problem_; }
   // The poses the blocks hold now (canonical quaternions).
   std::vector<SE3d> Poses() const;
-  // ‖r_e‖² of every edge at the blocks' poses, without weights or loss.
+  // ‖r_e‖² of every edge, active or not, at the blocks' poses, without
+  // weights or loss.
   std::vector<double> SquaredResiduals() const;
   // The edges' weights (robust solves only; all 1 after Build).
   std::vector<double>& weights() { return weights_; }
+  // Rebuilds the ceres::Problem from the edges `active` marks unless those
+  // are the edges it holds; true if it did. After Build all are active.
+  bool SetActiveEdges(const std::vector<char>& active);
+  const std::vector<char>& active_edges() const { return active_; }
 
  private:
+  void BuildProblem();
+
   std::vector<std::array<double, 7>> blocks_;
+  std::vector<EdgeEnds> ends_;
+  std::vector<int> anchors_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   std::unique_ptr<ceres::Manifold> manifold_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::vector<double> weights_;
   std::vector<std::unique_ptr<ceres::LossFunction>> weight_losses_;
-  std::vector<ceres::ResidualBlockId> residual_blocks_;
+  std::vector<char> active_;
   std::unique_ptr<ceres::Problem> problem_;
 };
 
@@ -98,9 +112,11 @@ struct LinearSolverSetup {
   std::string reason;
   double function_tolerance = kDirectFunctionTolerance;
 };
+// `active` (empty: all) marks the edges the problem holds.
 LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
                                           const std::vector<int>& anchors,
-                                          const SolveOptions& options);
+                                          const SolveOptions& options,
+                                          const EdgeMask& active = {});
 
 // Stage 6: runs Ceres with `options` and `setup` on the problem.
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
@@ -122,16 +138,24 @@ struct SolveTotals {
 };
 // `kind` is the surrogate (TLS or GM) and `initial_mu` where μ starts
 // (unset: the published start from the largest residual); GM stops at
-// μ = 1 once the weighted cost moves by less than `cost_tolerance`.
+// μ = 1 once the weighted cost moves by less than `cost_tolerance`. Each
+// solve holds only the ActiveEdges of its weights; *setup is re-chosen for
+// them whenever they change.
 Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
-              const LinearSolverSetup& setup, std::optional<double> initial_mu,
+              const std::vector<int>& anchors, std::optional<double> initial_mu,
               double cost_tolerance, PoseGraphProblem* problem,
-              ceres::Solver::Summary* summary, SolveTotals* totals,
-              SolveReport* report);
+              LinearSolverSetup* setup, ceres::Solver::Summary* summary,
+              SolveTotals* totals, SolveReport* report);
 
 // Which edges GNC holds at weight 1: the trusted ones of the options.
 std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
                                   const SolveOptions& options);
+
+// The edges a weighted solve needs: the trusted ones, those weighted above
+// kInactiveWeight (internal/gnc.h), and as few others as keep every vertex
+// tied to an anchor (KeepConnected).
+EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
+                     const std::vector<char>& trusted);
 
 // Stage 7: the report from Ceres' summary and the poses before and after.
 void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,

@@ -216,6 +216,31 @@ TEST(BreadthFirstForestTest, ReachesEveryVertexParentsFirst) {
   EXPECT_THAT(masked.order, ElementsAre(1, 2));
 }
 
+TEST(KeepConnectedTest, AddsTheFewestEdgesThatRestoreTheComponents) {
+  // Two components: 0-1-2-3 with a cycle 1-2-3, and 4-5.
+  const PoseGraph graph =
+      GraphWithEdges(6, {{0, 1}, {1, 2}, {2, 3}, {3, 1}, {4, 5}, {0, 2}});
+  // Nothing wanted: a spanning forest in edge order.
+  EXPECT_THAT(KeepConnected(graph.topology(), {}),
+              ElementsAre(1, 1, 1, 0, 1, 0));
+  // Wanted edges stay, whether or not they close cycles; 0-1 and 1-2 are
+  // not needed once 2-3, 3-1 and 0-2 are wanted, 4-5 is.
+  EXPECT_THAT(KeepConnected(graph.topology(), EdgeMask{0, 0, 1, 1, 0, 1}),
+              ElementsAre(0, 0, 1, 1, 1, 1));
+  // Only usable edges are added (0-1 is not): 0 comes in through 0-2.
+  EXPECT_THAT(KeepConnected(graph.topology(), {}, EdgeMask{0, 1, 1, 1, 1, 1}),
+              ElementsAre(0, 1, 1, 0, 1, 1));
+  // Everything wanted: everything kept.
+  EXPECT_THAT(KeepConnected(graph.topology(), EdgeMask(6, 1)),
+              ElementsAre(1, 1, 1, 1, 1, 1));
+  // The components of the result are the graph's.
+  const EdgeMask kept = KeepConnected(graph.topology(), EdgeMask{0, 0, 0, 1});
+  std::vector<std::pair<int, int>> edges;
+  for (int e = 0; e < graph.num_edges(); ++e)
+    if (kept[e]) edges.emplace_back(graph.ends(e).from, graph.ends(e).to);
+  EXPECT_EQ(ConnectedComponents(GraphWithEdges(6, edges).topology()), 2);
+}
+
 TEST(FreeVerticesTest, NumbersTheVerticesNotHeldAndTheirCouplings) {
   const PoseGraph graph = GraphWithEdges(4, {{0, 1}, {1, 2}, {2, 3}, {3, 1}});
   const FreeVertices free = NumberFreeVertices(4, {0, 2});
