@@ -4,6 +4,7 @@
 #ifndef LIEGRAPH_CORE_STATUS_H_
 #define LIEGRAPH_CORE_STATUS_H_
 
+#include <atomic>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -78,6 +79,13 @@ inline Status NumericalFailureError(std::string message) {
 }
 inline Status CancelledError(std::string message) {
   return Status(StatusCode::kCancelled, std::move(message));
+}
+
+// A caller's request to stop (SolveOptions::cancel, G2oReadOptions::cancel):
+// a flag that a signal handler or another thread may set; null never stops.
+using CancelFlag = std::atomic<bool>;
+inline bool IsCancelled(const CancelFlag* cancel) {
+  return cancel != nullptr && cancel->load(std::memory_order_relaxed);
 }
 
 inline std::string_view StatusCodeName(StatusCode code) {

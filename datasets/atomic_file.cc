@@ -6,12 +6,26 @@
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
 namespace liegraph {
 namespace {
+
+// The temporary file being written, for RemovePendingTemporaryFile (a
+// signal handler): the name is complete before `pending_set` says so.
+char pending_name[4096];
+volatile sig_atomic_t pending_set = 0;
+
+void SetPending(const std::string& name) {
+  pending_set = 0;
+  if (name.size() >= sizeof(pending_name)) return;
+  std::memcpy(pending_name, name.c_str(), name.size() + 1);
+  pending_set = 1;
+}
 
 std::string ErrnoText(int error) {
   return std::error_code(error, std::generic_category()).message();
@@ -55,23 +69,9 @@ bool WriteAll(int fd, const std::string& contents) {
   return true;
 }
 
-}  // namespace
-
-Status WriteFileAtomically(const std::string& path,
-                           const std::string& contents) {
-  if (path == kStandardStream) {
-    std::fflush(stdout);
-    if (!WriteAll(STDOUT_FILENO, contents))
-      return CannotWrite("<stdout>", ErrnoText(errno));
-    return Status::Ok();
-  }
-  if (path.empty()) return CannotWrite(path, "empty file name");
-  if (!std::filesystem::path(path).has_filename())
-    return CannotWrite(path, ErrnoText(EISDIR));
-  std::string temporary;
-  const int fd = CreateTemporaryNextTo(path, &temporary);
-  if (fd < 0) return CannotWrite(path, ErrnoText(errno));
-
+// Writes, closes and renames the temporary file (removed on failure).
+Status FinishTemporary(int fd, const std::string& temporary,
+                       const std::string& path, const std::string& contents) {
   if (!WriteAll(fd, contents)) {
     const int error = errno;
     ::close(fd);
@@ -89,6 +89,32 @@ Status WriteFileAtomically(const std::string& path,
     return CannotWrite(path, ErrnoText(error));
   }
   return Status::Ok();
+}
+
+}  // namespace
+
+Status WriteFileAtomically(const std::string& path,
+                           const std::string& contents) {
+  if (path == kStandardStream) {
+    std::fflush(stdout);
+    if (!WriteAll(STDOUT_FILENO, contents))
+      return CannotWrite("<stdout>", ErrnoText(errno));
+    return Status::Ok();
+  }
+  if (path.empty()) return CannotWrite(path, "empty file name");
+  if (!std::filesystem::path(path).has_filename())
+    return CannotWrite(path, ErrnoText(EISDIR));
+  std::string temporary;
+  const int fd = CreateTemporaryNextTo(path, &temporary);
+  if (fd < 0) return CannotWrite(path, ErrnoText(errno));
+  SetPending(temporary);
+  const Status status = FinishTemporary(fd, temporary, path, contents);
+  pending_set = 0;
+  return status;
+}
+
+void RemovePendingTemporaryFile() noexcept {
+  if (pending_set) ::unlink(pending_name);
 }
 
 }  // namespace liegraph

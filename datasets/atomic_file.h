@@ -24,6 +24,11 @@ inline constexpr const char* kStandardStream = "-";
 Status WriteFileAtomically(const std::string& path,
                            const std::string& contents);
 
+// Removes the temporary file a WriteFileAtomically in progress has created,
+// if any. Async-signal-safe (for a signal handler that ends the process);
+// the target is left as it was.
+void RemovePendingTemporaryFile() noexcept;
+
 }  // namespace liegraph
 
 #endif  // LIEGRAPH_DATASETS_ATOMIC_FILE_H_

@@ -39,6 +39,8 @@
 #ifndef LIEGRAPH_DATASETS_G2O_H_
 #define LIEGRAPH_DATASETS_G2O_H_
 
+#include <cstdint>
+#include <functional>
 #include <istream>
 #include <string>
 #include <vector>
@@ -57,16 +59,29 @@ struct G2oReadReport {
   int components = 0;                         // connected components
 };
 
+// For long reads: progress, and a way to stop.
+struct G2oReadOptions {
+  // Called after each block of input (1 MiB) with the bytes read so far and
+  // the input's size (0 when unknown, as for standard input).
+  std::function<void(uint64_t bytes_read, uint64_t total_bytes)> on_progress;
+  // Checked after each block: once it reads true, reading stops with the
+  // cancelled error "name: interrupted while reading".
+  const CancelFlag* cancel = nullptr;
+};
+
 // Reads the file at `path` (named `path` in messages), or standard input
 // for "-" (named "<stdin>"). On error *graph is unchanged; *report
 // (optional) is always overwritten with what was found up to the error.
 Status ReadG2o(const std::string& path, PoseGraph* graph,
-               G2oReadReport* report = nullptr);
+               G2oReadReport* report = nullptr,
+               const G2oReadOptions& options = {});
 
 // Reads g2o text from `in`; `name` stands for the file in messages and
-// becomes graph->source().
+// becomes graph->source(). `total_bytes` (0: unknown) is only passed on to
+// options.on_progress.
 Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
-                G2oReadReport* report = nullptr);
+                G2oReadReport* report = nullptr,
+                const G2oReadOptions& options = {}, uint64_t total_bytes = 0);
 
 // The g2o text of `graph`: every VERTEX_SE3:QUAT in vertex order, one
 // "FIX id" line per fixed vertex (ids ascending), then every EDGE_SE3:QUAT in

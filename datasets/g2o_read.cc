@@ -263,13 +263,22 @@ class G2oParser {
 }  // namespace
 
 Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
-                G2oReadReport* report) {
+                G2oReadReport* report, const G2oReadOptions& options,
+                uint64_t total_bytes) {
   G2oParser parser(name);
   LineReader lines(in, name);
   Status status;
   std::string_view text;
-  while (status.ok() && lines.Next(&text))
-    status = parser.ParseLine(text, lines.line_number());
+  uint64_t reported = 0;
+  while (status.ok() && lines.Next(&text)) {
+    if (lines.bytes_read() != reported) {  // a new block
+      reported = lines.bytes_read();
+      if (options.on_progress) options.on_progress(reported, total_bytes);
+      if (IsCancelled(options.cancel))
+        status = CancelledError(name + ": interrupted while reading");
+    }
+    if (status.ok()) status = parser.ParseLine(text, lines.line_number());
+  }
   if (status.ok()) status = lines.status();
   PoseGraph parsed;
   G2oReadReport found;
@@ -280,10 +289,10 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
   return status;
 }
 
-Status ReadG2o(const std::string& path, PoseGraph* graph,
-               G2oReadReport* report) {
+Status ReadG2o(const std::string& path, PoseGraph* graph, G2oReadReport* report,
+               const G2oReadOptions& options) {
   if (path == kStandardStream)
-    return ParseG2o(std::cin, "<stdin>", graph, report);
+    return ParseG2o(std::cin, "<stdin>", graph, report, options);
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored))
     return InvalidInputError(
@@ -297,7 +306,10 @@ Status ReadG2o(const std::string& path, PoseGraph* graph,
         path + ": cannot open: " +
         std::error_code(error, std::generic_category()).message());
   }
-  return ParseG2o(in, path, graph, report);
+  std::error_code no_size;
+  const uintmax_t size = std::filesystem::file_size(path, no_size);
+  return ParseG2o(in, path, graph, report, options,
+                  no_size ? 0 : static_cast<uint64_t>(size));
 }
 
 }  // namespace liegraph

@@ -71,6 +71,7 @@ bool LineReader::Fill() {
   in_.read(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
   begin_ = 0;
   end_ = static_cast<size_t>(in_.gcount());
+  bytes_read_ += end_;
   if (in_.bad())
     return Fail(InvalidInputError(name_ + ": cannot read: input error"));
   if (first_block_ && end_ > 0) {

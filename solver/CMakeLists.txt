@@ -12,6 +12,8 @@
 #   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
 #   liegraph_solve_output.cc       its progress lines, summaries and outputs
 #                                  (internal/liegraph_solve_output.h)
+#   progress_printer.cc            its progress on stderr, phase by phase
+#                                  (internal/progress_printer.h)
 #
 # It links the serial OpenBLAS ahead of Ceres' BLAS (see the top-level
 # CMakeLists.txt).
@@ -26,7 +28,8 @@ liegraph_library(solver
 target_link_libraries(liegraph_solver PRIVATE SuiteSparse::CHOLMOD)
 
 if(LIEGRAPH_BUILD_TOOLS)
-  add_executable(liegraph_solve liegraph_solve.cc liegraph_solve_output.cc)
+  add_executable(liegraph_solve liegraph_solve.cc liegraph_solve_output.cc
+                 progress_printer.cc)
   target_link_libraries(liegraph_solve PRIVATE liegraph::solver liegraph::datasets
                         liegraph_command_line gflags glog::glog)
   liegraph_warnings(liegraph_solve)

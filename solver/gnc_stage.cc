@@ -75,8 +75,11 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
                                        problem->active_edges());
     const Status status =
         RunCeres(options, *setup, &problem->problem(), summary);
-    if (status.ok()) totals->Add(*summary);
-    return status;
+    if (!status.ok()) return status;
+    totals->Add(*summary);
+    if (IsCancelled(options.cancel))
+      return CancelledError("interrupted during graduated non-convexity");
+    return Status::Ok();
   };
   const auto residuals = [problem] { return problem->SquaredResiduals(); };
   const auto on_step = [&](int iteration, double mu,
@@ -93,7 +96,11 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   GncOutcome outcome;
   const Status status = RunGncSchedule(schedule, trusted, std::move(squared),
                                        solve, residuals, on_step, &outcome);
-  if (!status.ok()) return status;
+  if (status.code() == StatusCode::kCancelled) {
+    report->interrupted = true;
+  } else if (!status.ok()) {
+    return status;
+  }
   report->inlier_threshold_squared = schedule.threshold;
   report->edge_weights = outcome.weights;
   report->outlier_edges.clear();

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -266,7 +267,30 @@ struct StageSolver {
   double flops = 0;  // the rotation system's Cholesky over `edges`
   bool used_cg = false;
   int cg_iterations = 0;  // the most any right-hand side took
+  int solves = 0;
 };
+
+// After a stage's linear solve: the progress report, then the caller's
+// request to stop.
+Status StageSolved(const ChordalOptions& options, const char* stage,
+                   std::chrono::steady_clock::time_point start,
+                   StageSolver* solver) {
+  if (options.on_stage) {
+    ChordalStageProgress progress;
+    progress.stage = stage;
+    progress.solve = solver->solves;
+    progress.used_cg = solver->cg;
+    progress.cg_iterations = solver->cg ? solver->cg_iterations : 0;
+    progress.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    options.on_stage(progress);
+  }
+  ++solver->solves;
+  if (IsCancelled(options.cancel))
+    return CancelledError("interrupted during the chordal initialisation");
+  return Status::Ok();
+}
 
 // dof: 3 for the rotation system, 1 for the translation system (whose
 // factor has a ninth of the rotation factor's entries, 1/27 of its flops).
@@ -321,6 +345,7 @@ Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
                         const std::vector<double>& scale, bool warm_start,
                         std::vector<Eigen::Matrix3d>* rotation,
                         StageSolver* solver) {
+  const auto start = std::chrono::steady_clock::now();
   NormalEquations<3> equations(free, edges.count);
   auto fixed = [rotation](int v) { return (*rotation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
@@ -352,7 +377,7 @@ Status ChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
       return NumericalFailureError("chordal rotations: non-finite solution");
     (*rotation)[free.vertices[a]] = so3::NearestRotation(relaxed);
   }
-  return Status::Ok();
+  return StageSolved(options, "rotations", start, solver);
 }
 
 // Step 2: τ‖t_j − t_i − R_i t̃_ij‖², a weighted graph Laplacian (the unknown
@@ -366,6 +391,7 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
                            const std::vector<double>& scale, bool warm_start,
                            std::vector<Eigen::Vector3d>* translation,
                            StageSolver* solver) {
+  const auto start = std::chrono::steady_clock::now();
   NormalEquations<1> equations(free, edges.count);
   auto fixed = [translation](int v) { return (*translation)[v].transpose(); };
   for (int e = 0; e < graph.num_edges(); ++e) {
@@ -396,7 +422,7 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
   if (!status.ok()) return status.WithPrefix("chordal translations: ");
   for (int a = 0; a < free.count(); ++a)
     (*translation)[free.vertices[a]] = y.row(a).transpose();
-  return Status::Ok();
+  return StageSolved(options, "translations", start, solver);
 }
 
 // κ‖R_j − R_i R̃‖²_F and τ‖t_j − t_i − R_i t̃‖² of every edge (0 for unusable

@@ -5,6 +5,7 @@
 #ifndef LIEGRAPH_SOLVER_INITIALIZE_H_
 #define LIEGRAPH_SOLVER_INITIALIZE_H_
 
+#include <functional>
 #include <vector>
 
 #include "liegraph/core/pose_graph.h"
@@ -32,6 +33,15 @@ Status InitializeOdometry(const PoseGraph& graph,
                           std::vector<SE3d>* poses);
 
 // How InitializeChordal solves its two linear systems.
+// One linear solve of the chordal initialisation done, for progress reports.
+struct ChordalStageProgress {
+  const char* stage = "";  // "rotations" or "translations"
+  int solve = 0;           // 0: the least-squares solve, then GNC's
+  bool used_cg = false;
+  int cg_iterations = 0;  // the most a right-hand side took, with CG
+  double seconds = 0;     // of this solve (assembly included)
+};
+
 struct ChordalOptions {
   enum class LinearSolver {
     // Conjugate gradients when the sparse Cholesky would be expensive (its
@@ -67,6 +77,12 @@ struct ChordalOptions {
   std::vector<char> trusted;
   double gnc_mu_step = 1.4;
   int gnc_max_iterations = 100;
+
+  // Called after each linear solve; may be empty.
+  std::function<void(const ChordalStageProgress&)> on_stage;
+  // Checked after each linear solve: once it reads true, the
+  // initialisation stops with a cancelled error.
+  const CancelFlag* cancel = nullptr;
 };
 
 // The chordal stages' thresholds for an inlier probability: for isotropic

@@ -3,7 +3,9 @@
 //
 // Exit status (tools/command_line.h): 0 solved; 1 the solver failed (the
 // result is still reported and written); 2 bad input or flags (one line on
-// stderr, no file written); 3 an output could not be written.
+// stderr, no file written); 3 an output could not be written; 130
+// interrupted (SIGINT or SIGTERM: during the solve, the current iterate is
+// reported and written; before it, or at a second signal, nothing is).
 #include <ceres/types.h>
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -12,10 +14,12 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,9 +27,11 @@
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/internal/liegraph_solve_output.h"
+#include "liegraph/solver/internal/progress_printer.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
+#include "liegraph/tools/interrupts.h"
 
 namespace liegraph {
 namespace {
@@ -150,7 +156,9 @@ DEFINE_double(max_trust_region_radius,
               "upper bound of the trust-region radius");
 DEFINE_bool(ceres_report, false,
             "print Ceres' full solver report (time per phase) to stderr");
-DEFINE_bool(quiet, false, "no progress line per iteration on stderr");
+DEFINE_bool(quiet, false,
+            "no progress on stderr (reading, check, initialisation, each "
+            "iteration)");
 DEFINE_string(heap, "huge_pages",
               lg::ChoicesHelp<lg::HeapMode>(
                   "huge_pages keeps freed memory and asks for transparent "
@@ -251,7 +259,7 @@ struct Inputs {
   std::string dataset;
 };
 
-Status ReadInputs(Inputs* inputs) {
+Status ReadInputs(const G2oReadOptions& read_options, Inputs* inputs) {
   if (FLAGS_input.empty()) {
     GeneratedGraph generated;
     const Status status = Generate(GenerateOptions(), &generated);
@@ -267,7 +275,8 @@ Status ReadInputs(Inputs* inputs) {
               << " edges, seed 1) and comparing it with its ground truth\n";
   } else {
     G2oReadReport read_report;
-    const Status status = ReadG2o(FLAGS_input, &inputs->graph, &read_report);
+    const Status status =
+        ReadG2o(FLAGS_input, &inputs->graph, &read_report, read_options);
     if (!status.ok()) return status;
     for (const std::string& warning : read_report.warnings)
       std::cerr << "warning: " << warning << "\n";
@@ -275,25 +284,64 @@ Status ReadInputs(Inputs* inputs) {
   }
   if (FLAGS_ground_truth.empty()) return Status::Ok();
   inputs->have_truth = true;
-  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr);
+  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr, read_options);
+}
+
+// Progress on stderr for every phase (unless --quiet).
+void ShowProgress(ProgressPrinter* printer, G2oReadOptions* read_options,
+                  SolveOptions* options) {
+  if (FLAGS_quiet) return;
+  read_options->on_progress = [printer](uint64_t done, uint64_t total) {
+    printer->Reading(FLAGS_input, done, total);
+  };
+  options->on_phase = [printer](const PhaseProgress& phase) {
+    printer->Phase(phase);
+  };
+  options->on_init_stage = [printer](const ChordalStageProgress& stage) {
+    printer->InitStage(stage);
+  };
+  const int max_iterations = options->max_iterations;
+  const std::optional<double> tolerance = options->function_tolerance;
+  options->on_iteration = [printer, max_iterations,
+                           tolerance](const ceres::IterationSummary& it) {
+    // Without a tolerance given: the default of the linear solver that runs
+    // (an iterative one takes more than one linear iteration per step).
+    printer->Iteration(it,
+                       tolerance.value_or(it.linear_solver_iterations > 1
+                                              ? kIterativeFunctionTolerance
+                                              : kDirectFunctionTolerance),
+                       max_iterations);
+  };
+  options->on_gnc_step = [printer](const GncStep& step) { printer->Gnc(step); };
 }
 
 int Run() {
   SolveToolRun run;
   Inputs inputs;
+  const CancelFlag* cancel =
+      InstallInterruptHandlers("liegraph_solve", RemovePendingTemporaryFile);
+  ProgressPrinter printer(stderr, isatty(STDERR_FILENO) != 0);
+  G2oReadOptions read_options;
+  read_options.cancel = cancel;
   Status status = SolveOptionsFromFlags(&run.options);
   if (status.ok()) status = CheckPaths();
-  if (status.ok()) status = ReadInputs(&inputs);
+  ShowProgress(&printer, &read_options, &run.options);
+  run.options.cancel = cancel;
+  const auto read_start = std::chrono::steady_clock::now();
+  if (status.ok()) status = ReadInputs(read_options, &inputs);
+  if (status.ok() && IsCancelled(cancel))
+    status = CancelledError("interrupted while reading");
+  printer.Finish();
   if (!status.ok()) return ReportFailure(status);
-  if (!FLAGS_quiet) {
-    run.options.on_iteration = PrintIterationProgress;
-    run.options.on_gnc_step = PrintGncProgress;
-  }
+  run.read_seconds = std::chrono::duration<double>(
+                         std::chrono::steady_clock::now() - read_start)
+                         .count();
   run.dataset = inputs.dataset;
   run.graph = &inputs.graph;
   run.heap = FLAGS_heap;
 
   status = Solve(inputs.graph, run.options, &run.report);
+  printer.Finish();
   if (!status.ok()) return ReportFailure(status);
   if (inputs.have_truth) {
     TrajectoryErrors errors;
@@ -310,6 +358,7 @@ int Run() {
   if (FLAGS_ceres_report)
     std::fprintf(stderr, "%s\n", run.report.summary.FullReport().c_str());
   PrintSummary(run, WritesToStandardOutput() ? stderr : stdout);
+  if (run.report.interrupted) return kExitInterrupted;
   return run.report.usable ? kExitSuccess : kExitSolverFailed;
 }
 

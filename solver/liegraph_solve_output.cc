@@ -49,26 +49,6 @@ void AddRobust(const SolveToolRun& run, JsonObject* json) {
 
 }  // namespace
 
-void PrintIterationProgress(const ceres::IterationSummary& it) {
-  char line[160];
-  std::snprintf(line, sizeof(line),
-                "iter %4d  cost %.9e  |grad| %.3e  |step| %.3e  %s  %.3f s\n",
-                it.iteration, it.cost, it.gradient_max_norm, it.step_norm,
-                it.step_is_successful ? "ok " : "rej",
-                it.cumulative_time_in_seconds);
-  std::cerr << line;
-}
-
-void PrintGncProgress(const GncStep& step) {
-  char line[160];
-  std::snprintf(line, sizeof(line),
-                "gnc  %4d  mu %.3e  inliers %d  outliers %d  solves %d  "
-                "cost %.6e\n",
-                step.iteration, step.mu, step.inliers, step.outliers,
-                step.solves, step.cost);
-  std::cerr << line;
-}
-
 std::string SummaryJson(const SolveToolRun& run) {
   const SolveOptions& options = run.options;
   const SolveReport& report = run.report;
@@ -97,12 +77,16 @@ std::string SummaryJson(const SolveToolRun& run) {
   json.Add("max_cg_iterations", options.max_cg_iterations);
   json.Add("heap", run.heap);
   json.Add("iterations", report.iterations);
+  json.Add("read_seconds", run.read_seconds);
+  json.Add("check_seconds", report.check_seconds);
   json.Add("init_seconds", report.init_seconds);
+  json.Add("build_seconds", report.build_seconds);
   json.Add("solve_seconds", report.solve_seconds);
   json.Add("evaluation_seconds", report.evaluation_seconds);
   json.Add("linear_solver_seconds", report.linear_solver_seconds);
   json.Add("termination", report.termination);
   json.Add("usable", report.usable);
+  json.Add("interrupted", report.interrupted);
   json.Add("initial_cost", report.initial_cost);
   json.Add("final_cost", report.final_cost);
   json.Add("g2o_chi2_initial", report.g2o_chi2_initial);
@@ -187,9 +171,11 @@ void PrintSummary(const SolveToolRun& run, std::FILE* out) {
                    run.classification->precision, run.classification->recall);
   }
   std::fprintf(out,
-               "time             init %.3f s, solve %.3f s (evaluation %.3f s, "
-               "linear solver %.3f s)\n",
-               report.init_seconds, report.solve_seconds,
+               "time             read %.3f s, check %.3f s, init %.3f s, build "
+               "%.3f s, solve %.3f s (evaluation %.3f s, linear solver %.3f "
+               "s)\n",
+               run.read_seconds, report.check_seconds, report.init_seconds,
+               report.build_seconds, report.solve_seconds,
                report.evaluation_seconds, report.linear_solver_seconds);
   std::fprintf(out, "cost (objective) %.9e -> %.9e\n", report.initial_cost,
                report.final_cost);

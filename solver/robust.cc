@@ -147,6 +147,15 @@ Status RunGncSchedule(
     if (!unchanged) weights = std::move(next);
     if (!unchanged) {
       const Status status = solve(weights);
+      if (status.code() == StatusCode::kCancelled) {
+        // Stopped by the caller: the outcome is where the solve stopped.
+        outcome->weights = std::move(weights);
+        outcome->squared = residuals();
+        outcome->iterations = iteration;
+        outcome->solves = solves + 1;
+        outcome->mu = mu;
+        return status;
+      }
       if (!status.ok()) return status;
       ++solves;
       squared = residuals();

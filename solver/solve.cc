@@ -55,7 +55,7 @@ Status RunRobustStages(const PoseGraph& graph, const SolveOptions& options,
     const Status status = internal::RunGnc(
         graph, options, Robust::kGncGm, anchors, 1.0, kWarmUpCostTolerance,
         problem, setup, &report->summary, totals, report);
-    if (!status.ok()) return status;
+    if (!status.ok() || report->interrupted) return status;
   }
   const double mu =
       options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
@@ -114,32 +114,68 @@ Status ValidateSolveOptions(const SolveOptions& o) {
   return Status::Ok();
 }
 
+namespace {
+
+// Reports the phases of Solve() as they begin and end (PhaseProgress).
+class PhaseClock {
+ public:
+  explicit PhaseClock(const SolveOptions& options) : options_(options) {}
+  void Begin(const char* phase) {
+    phase_ = phase;
+    start_ = std::chrono::steady_clock::now();
+    if (options_.on_phase) options_.on_phase({phase_, false, 0});
+  }
+  // The phase's seconds.
+  double End() {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
+            .count();
+    if (options_.on_phase) options_.on_phase({phase_, true, seconds});
+    return seconds;
+  }
+
+ private:
+  const SolveOptions& options_;
+  const char* phase_ = "";
+  std::chrono::steady_clock::time_point start_;
+};
+
+Status Cancelled(const char* phase) {
+  return CancelledError(std::string("interrupted during the ") + phase);
+}
+
+}  // namespace
+
 Status Solve(const PoseGraph& graph, const SolveOptions& options,
              SolveReport* report) {
   Status status = ValidateSolveOptions(options);
-  internal::CheckedGraph checked;
-  if (status.ok()) status = internal::CheckGraph(graph, options, &checked);
   if (!status.ok()) return status;
+  PhaseClock clock(options);
+  SolveReport result;
+  clock.Begin("check");
+  internal::CheckedGraph checked;
+  status = internal::CheckGraph(graph, options, &checked);
+  if (!status.ok()) return status;
+  result.check_seconds = clock.End();
+  if (IsCancelled(options.cancel)) return Cancelled("check");
 
   // SuiteSparse's OpenMP threads, for the whole solve: the chordal
   // initialisation factors with CHOLMOD too.
   const internal::OpenMpThreadCap cap(options.openmp_threads);
-  SolveReport result;
   result.components = checked.components();
   result.information_clamped = checked.clamped_edges();
   const std::vector<int> anchors =
       GaugeVertices(graph, options.fix_each_component);
   result.fixed_vertices = static_cast<int>(anchors.size());
 
-  const auto init_start = std::chrono::steady_clock::now();
+  clock.Begin("init");
   std::vector<SE3d> poses;
   internal::RobustStart start;
   status = internal::InitialPoses(graph, anchors, options, &poses, &start);
   if (!status.ok()) return status;
-  result.init_seconds = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now() - init_start)
-                            .count();
+  result.init_seconds = clock.End();
 
+  clock.Begin("build");
   internal::PoseGraphProblem problem;
   status = problem.Build(graph, checked, poses, anchors, options);
   if (!status.ok()) return status;
@@ -155,16 +191,22 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   result.start_gnc_iterations = start.iterations;
   internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
       graph, anchors, options, problem.active_edges());
+  result.build_seconds = clock.End();
+  if (IsCancelled(options.cancel)) return Cancelled("build");
+
+  clock.Begin("solve");
   status =
       internal::RunCeres(options, setup, &problem.problem(), &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);
-  if (options.robust != Robust::kNone) {
+  result.interrupted = IsCancelled(options.cancel);
+  if (options.robust != Robust::kNone && !result.interrupted) {
     status = RunRobustStages(graph, options, anchors, start, &problem, &setup,
                              &totals, &result);
     if (!status.ok()) return status;
   }
+  clock.End();
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
   result.initial_cost = totals.initial_cost;

@@ -21,6 +21,7 @@
 #include "liegraph/core/enum_names.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
+#include "liegraph/solver/initialize.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/parametrization.h"
@@ -96,6 +97,16 @@ struct GncStep {
   int outliers = 0;
   int solves = 0;   // Ceres solves so far
   double cost = 0;  // Σ w ‖r‖² at the step's start
+};
+
+// A phase of Solve() begins (finished false) or ends (finished true, with
+// its seconds), for progress reports. Phases, in order: "check" (the
+// graph's rules and information), "init" (the initial poses), "build" (the
+// Ceres problem), "solve" (the optimiser, GNC's solves included).
+struct PhaseProgress {
+  std::string phase;
+  bool finished = false;
+  double seconds = 0;
 };
 
 // Each field's name is also the tools' flag for it. The defaults were chosen
@@ -176,6 +187,18 @@ struct SolveOptions {
   std::function<void(const ceres::IterationSummary&)> on_iteration;
   // Called after every GNC step (robust != none).
   std::function<void(const GncStep&)> on_gnc_step;
+  // Called as each phase begins and ends.
+  std::function<void(const PhaseProgress&)> on_phase;
+  // Called after each linear solve of the chordal initialisation
+  // (ChordalOptions::on_stage).
+  std::function<void(const ChordalStageProgress&)> on_init_stage;
+  // Stops the solve once it reads true (a signal handler or another thread
+  // sets it): checked after every iteration of the optimiser and every
+  // linear solve of the initialisation. Set during the optimiser, Solve()
+  // returns the current iterate, with report->interrupted and termination
+  // "INTERRUPTED"; set before it, Solve() returns a cancelled error and no
+  // report. The flag must outlive the call.
+  const CancelFlag* cancel = nullptr;
 };
 
 // Invalid argument, naming the field and its value, if an option is out of
@@ -186,7 +209,9 @@ struct SolveReport {
   std::vector<SE3d> poses;          // indexed like graph.vertices()
   std::vector<SE3d> initial_poses;  // where the optimiser started
   bool usable = false;              // Ceres' IsSolutionUsable()
-  std::string termination;          // CONVERGENCE, NO_CONVERGENCE, FAILURE, …
+  std::string termination;  // CONVERGENCE, NO_CONVERGENCE, FAILURE, …,
+                            // INTERRUPTED (SolveOptions::cancel)
+  bool interrupted = false;
   std::string message;              // Ceres' message
   int iterations = 0;
   double init_seconds = 0;
@@ -199,6 +224,8 @@ struct SolveReport {
   double g2o_chi2_final = 0;
   double chordal_initial = 0;  // the SE-Sync objective (no ½)
   double chordal_final = 0;
+  double check_seconds = 0;  // phase "check"
+  double build_seconds = 0;  // phase "build"
   int components = 1;
   int fixed_vertices = 0;
   int information_clamped = 0;  // edges changed by InformationFix::kClamp

@@ -55,19 +55,20 @@ class EdgeWeightLoss final : public ceres::LossFunction {
   const double* weight_;
 };
 
+// SolveOptions::on_iteration after every iteration, and a stop, at the
+// current iterate, once SolveOptions::cancel is set.
 class CallbackAdapter final : public ceres::IterationCallback {
  public:
-  explicit CallbackAdapter(
-      const std::function<void(const ceres::IterationSummary&)>& f)
-      : f_(f) {}
+  explicit CallbackAdapter(const SolveOptions& options) : options_(options) {}
   ceres::CallbackReturnType operator()(
       const ceres::IterationSummary& summary) override {
-    f_(summary);
-    return ceres::SOLVER_CONTINUE;
+    if (options_.on_iteration) options_.on_iteration(summary);
+    return IsCancelled(options_.cancel) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                        : ceres::SOLVER_CONTINUE;
   }
 
  private:
-  const std::function<void(const ceres::IterationSummary&)>& f_;
+  const SolveOptions& options_;
 };
 
 }  // namespace
@@ -143,6 +144,8 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
       chordal.gnc_mu_step = options.gnc_mu_step;
       chordal.gnc_max_iterations = options.gnc_max_iterations;
     }
+    chordal.on_stage = options.on_init_stage;
+    chordal.cancel = options.cancel;
     ChordalReport report;
     status = InitializeChordal(graph, anchors, chordal, poses, &report);
     start->outliers = std::move(report.outliers);
@@ -150,9 +153,12 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
     start->iterations =
         report.rotation_gnc_iterations + report.translation_gnc_iterations;
   }
-  return status.ok() ? status
-                     : status.WithPrefix(std::string(NameOf(options.init)) +
-                                         " initialisation: ");
+  if (status.ok() && IsCancelled(options.cancel))
+    status = CancelledError("interrupted during the initialisation");
+  return status.ok() || status.code() == StatusCode::kCancelled
+             ? status
+             : status.WithPrefix(std::string(NameOf(options.init)) +
+                                 " initialisation: ");
 }
 
 Status PoseGraphProblem::Build(const PoseGraph& graph,
@@ -308,8 +314,8 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
   ceres_options.logging_type = ceres::SILENT;
   ceres_options.minimizer_progress_to_stdout = false;
   std::unique_ptr<CallbackAdapter> callback;
-  if (options.on_iteration) {
-    callback = std::make_unique<CallbackAdapter>(options.on_iteration);
+  if (options.on_iteration || options.cancel != nullptr) {
+    callback = std::make_unique<CallbackAdapter>(options);
     ceres_options.callbacks.push_back(callback.get());
   }
   std::string invalid;
@@ -334,6 +340,11 @@ void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
     report->message = "the cost is not finite (" +
                       std::to_string(s.final_cost) +
                       "): poses or measurements too large for the information";
+  }
+  if (report->usable && report->interrupted) {
+    report->termination = "INTERRUPTED";
+    report->message =
+        "stopped at the current iterate on request (SolveOptions::cancel)";
   }
   report->iterations = std::max(0, static_cast<int>(s.iterations.size()) - 1);
   report->solve_seconds = s.total_time_in_seconds;

@@ -5,6 +5,7 @@
 #define LIEGRAPH_DATASETS_INTERNAL_LINE_READER_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -37,6 +38,9 @@ class LineReader {
   // line longer than N bytes", "name: cannot read: input error", "name:
   // too many lines".
   const Status& status() const { return status_; }
+  // Bytes taken from the input so far (whole blocks: ahead of the lines
+  // returned by up to one block).
+  uint64_t bytes_read() const { return bytes_read_; }
 
  private:
   // Reads the next block into buffer_; false at the end or on an error.
@@ -54,6 +58,7 @@ class LineReader {
   bool first_block_ = true;
   bool done_ = false;
   int line_number_ = 0;
+  uint64_t bytes_read_ = 0;
   Status status_;
 };
 

@@ -71,7 +71,9 @@ struct GncOutcome {
 };
 // `solve(weights)` solves the weighted problem; `residuals()` gives r² at
 // its solution; `on_step(iteration, mu, weights, solves)` may be empty.
-// `squared` is r² at the start.
+// `squared` is r² at the start. A cancelled error from `solve` (the caller
+// asked to stop) ends the schedule with that error and *outcome filled in
+// at the weights of that solve.
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,

@@ -1,5 +1,5 @@
-// What liegraph_solve reports and writes once a graph is solved: progress
-// lines, the JSON summary, the text summary and the output files. Part of
+// What liegraph_solve reports and writes once a graph is solved: the JSON
+// summary, the text summary and the output files. Part of
 // the tool, not of the library.
 #ifndef LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
 #define LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
@@ -22,7 +22,8 @@ struct SolveToolRun {
   std::string dataset;  // the input's name
   const PoseGraph* graph = nullptr;
   SolveOptions options;
-  std::string heap;  // --heap
+  std::string heap;         // --heap
+  double read_seconds = 0;  // the input and the ground truth
   SolveReport report;
   std::optional<TrajectoryErrors> errors;  // with a ground truth
   // With a ground truth and a robust solve.
@@ -35,10 +36,6 @@ struct OutputPaths {
   std::string output_inliers;  // g2o without the edges judged outliers
   std::string summary_json;
 };
-
-// Progress on stderr: one line per Ceres iteration, one per GNC step.
-void PrintIterationProgress(const ceres::IterationSummary& iteration);
-void PrintGncProgress(const GncStep& step);
 
 // The JSON summary (every figure of the run, the per-iteration trace, the
 // outlier edges of a robust solve, peak memory).

@@ -3,7 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <vector>
 
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/tests/support/graph_test_support.h"
@@ -412,7 +415,8 @@ TEST(G2oRejectTest, LongOrBinaryFieldsAreQuotedShortAndPrintable) {
   EXPECT_LT(status.message().size(), 120u);
   const Status short_junk =
       Parse(comments + VertexLine(0, "z\x01\x7f\xc3\xa9 0 0 0 0 0 1"), &graph);
-  EXPECT_THAT(short_junk.message(), HasSubstr("('z" + std::string(4, '?') + "')"));
+  EXPECT_THAT(short_junk.message(),
+              HasSubstr("('z" + std::string(4, '?') + "')"));
 }
 
 TEST(G2oRejectTest, ReportIsOverwrittenOnError) {
@@ -448,6 +452,53 @@ TEST(G2oRejectTest, ReadG2oNamesTheFileInLineErrors) {
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.message(),
             path + ":2: duplicate vertex id 0 (first at line 1)");
+}
+
+// ---------------------------------------------------------------- progress
+
+// A text of about `bytes` bytes: a chain of vertices and odometry edges.
+std::string ChainText(size_t bytes) {
+  std::string text;
+  for (int v = 0; text.size() < bytes; ++v) {
+    text += VertexLine(v);
+    if (v > 0) text += EdgeLine(v - 1, v, kIdentityInformation);
+  }
+  return text;
+}
+
+TEST(G2oReadProgressTest, ReportsEachBlockUpToTheWholeInput) {
+  const std::string text = ChainText(3u << 20);  // three and a bit blocks
+  std::istringstream in(text);
+  std::vector<uint64_t> done;
+  G2oReadOptions options;
+  options.on_progress = [&](uint64_t bytes, uint64_t total) {
+    EXPECT_EQ(total, 12345u);  // passed through as given
+    done.push_back(bytes);
+  };
+  PoseGraph graph;
+  ASSERT_TRUE(ParseG2o(in, "chain", &graph, nullptr, options, 12345).ok());
+  ASSERT_EQ(done.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  EXPECT_EQ(done.front(), 1u << 20);
+  EXPECT_EQ(done.back(), text.size());
+}
+
+TEST(G2oReadProgressTest, ACancelFlagStopsTheReadAndLeavesTheGraph) {
+  const std::string text = ChainText(3u << 20);
+  std::istringstream in(text);
+  CancelFlag cancel{false};
+  G2oReadOptions options;
+  options.cancel = &cancel;
+  int calls = 0;
+  options.on_progress = [&](uint64_t, uint64_t) {
+    if (++calls == 2) cancel = true;
+  };
+  PoseGraph graph;
+  const Status status = ParseG2o(in, "chain", &graph, nullptr, options);
+  EXPECT_EQ(status.code(), StatusCode::kCancelled);
+  EXPECT_EQ(status.message(), "chain: interrupted while reading");
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(graph.num_vertices(), 0);
 }
 
 }  // namespace

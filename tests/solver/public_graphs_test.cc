@@ -11,7 +11,6 @@
 //   back and evaluated by an independent implementation
 //   (tests/support/independent_metrics.h).
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>

@@ -14,8 +14,8 @@
 #include <random>
 
 #include "liegraph/datasets/generate.h"
-#include "liegraph/solver/metrics.h"
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/metrics.h"
 #include "liegraph/tests/support/graph_test_support.h"
 #include "liegraph/tests/support/independent_metrics.h"
 
@@ -118,10 +118,10 @@ TEST(Solve, ReportedMetricsAreConsistentWithTheObjective) {
   EXPECT_NEAR(report.chordal_final, 2 * report.final_cost,
               1e-9 * report.chordal_final);
   // And each is the objective of the reported poses, computed another way.
-  EXPECT_NEAR(report.chordal_initial,
-              testing::IndependentChordalObjective(g.graph,
-                                                   report.initial_poses),
-              1e-9 * report.chordal_initial);
+  EXPECT_NEAR(
+      report.chordal_initial,
+      testing::IndependentChordalObjective(g.graph, report.initial_poses),
+      1e-9 * report.chordal_initial);
   EXPECT_NEAR(report.chordal_final,
               testing::IndependentChordalObjective(g.graph, report.poses),
               1e-9 * report.chordal_final);
@@ -196,7 +196,6 @@ TEST(Solve, MaxIterationsZeroEvaluatesTheStart) {
   EXPECT_NEAR(report.g2o_chi2_initial,
               testing::IndependentG2oChi2(g.graph, odometry),
               1e-9 * report.g2o_chi2_initial);
-
 }
 
 TEST(Solve, HoldsTheGaugeConstant) {
