@@ -478,6 +478,99 @@ EdgeMask HeldEdges(const PoseGraph& graph, const ChordalEdges& edges,
   return KeepConnected(graph.topology(), std::move(wanted), edges.usable);
 }
 
+// Rotations with graduated non-convexity: the least-squares start over
+// every usable edge, then the schedule; the edges it judges outliers go
+// into report->outliers.
+Status RobustChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
+                              const SpanningForest& forest,
+                              const FreeVertices& free,
+                              const ChordalOptions& options,
+                              const std::vector<char>& trusted,
+                              GncSchedule schedule,
+                              std::vector<Eigen::Matrix3d>* rotation,
+                              ChordalReport* report) {
+  StageSolver solver;
+  HoldEdges(graph, free, options, 3, edges.usable, &solver);
+  Status status = ChordalRotations(graph, edges, forest, free, options, {},
+                                   true, rotation, &solver);
+  if (!status.ok()) return status;
+  schedule.threshold = options.rotation_threshold;
+  GncOutcome rotations;
+  status = RunGncSchedule(
+      schedule, trusted, RotationResiduals(graph, edges, *rotation),
+      [&](const std::vector<double>& weights) {
+        HoldEdges(graph, free, options, 3,
+                  HeldEdges(graph, edges, trusted, weights), &solver);
+        return ChordalRotations(graph, edges, forest, free, options, weights,
+                                false, rotation, &solver);
+      },
+      [&] { return RotationResiduals(graph, edges, *rotation); }, {},
+      &rotations);
+  if (!status.ok()) return status;
+  report->rotation_gnc_iterations = rotations.iterations;
+  report->rotation_used_cg = solver.used_cg;
+  report->rotation_cg_iterations = solver.cg_iterations;
+  report->final_mu = rotations.mu;
+  const int m = graph.num_edges();
+  report->outliers.assign(m, 0);
+  for (int e = 0; e < m; ++e)
+    report->outliers[e] =
+        ChordalOutlier(options.robust, rotations.weights[e],
+                       rotations.squared[e], options.rotation_threshold);
+  return Status::Ok();
+}
+
+// Translations with graduated non-convexity, the rotation outliers left out
+// (their residual counts as infinite, so their weight is 0); adds the
+// edges it judges outliers to report->outliers.
+Status RobustChordalTranslations(
+    const PoseGraph& graph, const ChordalEdges& edges,
+    const SpanningForest& forest, const FreeVertices& free,
+    const ChordalOptions& options, const std::vector<char>& trusted,
+    GncSchedule schedule, const std::vector<Eigen::Matrix3d>& rotation,
+    std::vector<Eigen::Vector3d>* translation, ChordalReport* report) {
+  const int m = graph.num_edges();
+  std::vector<double> scale(m, 1.0);
+  for (int e = 0; e < m; ++e)
+    if (report->outliers[e]) scale[e] = 0;
+  StageSolver solver;
+  HoldEdges(graph, free, options, 1, HeldEdges(graph, edges, trusted, scale),
+            &solver);
+  Status status =
+      ChordalTranslations(graph, edges, forest, free, options, rotation, scale,
+                          true, translation, &solver);
+  if (!status.ok()) return status;
+  const auto residuals = [&] {
+    std::vector<double> squared =
+        TranslationResiduals(graph, edges, rotation, *translation);
+    for (int e = 0; e < m; ++e)
+      if (report->outliers[e]) squared[e] = HUGE_VAL;
+    return squared;
+  };
+  schedule.threshold = options.translation_threshold;
+  GncOutcome translations;
+  status = RunGncSchedule(
+      schedule, trusted, residuals(),
+      [&](const std::vector<double>& weights) {
+        HoldEdges(graph, free, options, 1,
+                  HeldEdges(graph, edges, trusted, weights), &solver);
+        return ChordalTranslations(graph, edges, forest, free, options,
+                                   rotation, weights, false, translation,
+                                   &solver);
+      },
+      residuals, {}, &translations);
+  if (!status.ok()) return status;
+  report->translation_gnc_iterations = translations.iterations;
+  report->translation_used_cg = solver.used_cg;
+  report->translation_cg_iterations = solver.cg_iterations;
+  for (int e = 0; e < m; ++e)
+    report->outliers[e] =
+        report->outliers[e] ||
+        ChordalOutlier(options.robust, translations.weights[e],
+                       translations.squared[e], options.translation_threshold);
+  return Status::Ok();
+}
+
 // The two stages with graduated non-convexity on each (ChordalOptions).
 Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
                            const SpanningForest& forest,
@@ -495,78 +588,11 @@ Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
   schedule.kind = options.robust;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
-
-  // Rotations: the least-squares start over every usable edge, then the
-  // schedule.
-  StageSolver rotations_solver;
-  HoldEdges(graph, free, options, 3, edges.usable, &rotations_solver);
-  Status status = ChordalRotations(graph, edges, forest, free, options, {},
-                                   true, rotation, &rotations_solver);
+  const Status status = RobustChordalRotations(
+      graph, edges, forest, free, options, trusted, schedule, rotation, report);
   if (!status.ok()) return status;
-  schedule.threshold = options.rotation_threshold;
-  GncOutcome rotations;
-  status = RunGncSchedule(
-      schedule, trusted, RotationResiduals(graph, edges, *rotation),
-      [&](const std::vector<double>& weights) {
-        HoldEdges(graph, free, options, 3,
-                  HeldEdges(graph, edges, trusted, weights), &rotations_solver);
-        return ChordalRotations(graph, edges, forest, free, options, weights,
-                                false, rotation, &rotations_solver);
-      },
-      [&] { return RotationResiduals(graph, edges, *rotation); }, {},
-      &rotations);
-  if (!status.ok()) return status;
-  report->rotation_gnc_iterations = rotations.iterations;
-  report->rotation_used_cg = rotations_solver.used_cg;
-  report->rotation_cg_iterations = rotations_solver.cg_iterations;
-  report->outliers.assign(m, 0);
-  for (int e = 0; e < m; ++e)
-    report->outliers[e] =
-        ChordalOutlier(options.robust, rotations.weights[e],
-                       rotations.squared[e], options.rotation_threshold);
-
-  // Translations, the rotation outliers left out (their residual counts as
-  // infinite, so their weight is 0).
-  std::vector<double> scale(m, 1.0);
-  for (int e = 0; e < m; ++e)
-    if (report->outliers[e]) scale[e] = 0;
-  StageSolver translations_solver;
-  HoldEdges(graph, free, options, 1, HeldEdges(graph, edges, trusted, scale),
-            &translations_solver);
-  status = ChordalTranslations(graph, edges, forest, free, options, *rotation,
-                               scale, true, translation, &translations_solver);
-  if (!status.ok()) return status;
-  const auto residuals = [&] {
-    std::vector<double> squared =
-        TranslationResiduals(graph, edges, *rotation, *translation);
-    for (int e = 0; e < m; ++e)
-      if (report->outliers[e]) squared[e] = HUGE_VAL;
-    return squared;
-  };
-  schedule.threshold = options.translation_threshold;
-  GncOutcome translations;
-  status = RunGncSchedule(
-      schedule, trusted, residuals(),
-      [&](const std::vector<double>& weights) {
-        HoldEdges(graph, free, options, 1,
-                  HeldEdges(graph, edges, trusted, weights),
-                  &translations_solver);
-        return ChordalTranslations(graph, edges, forest, free, options,
-                                   *rotation, weights, false, translation,
-                                   &translations_solver);
-      },
-      residuals, {}, &translations);
-  if (!status.ok()) return status;
-  report->translation_gnc_iterations = translations.iterations;
-  report->translation_used_cg = translations_solver.used_cg;
-  report->translation_cg_iterations = translations_solver.cg_iterations;
-  for (int e = 0; e < m; ++e)
-    report->outliers[e] =
-        report->outliers[e] ||
-        ChordalOutlier(options.robust, translations.weights[e],
-                       translations.squared[e], options.translation_threshold);
-  report->final_mu = rotations.mu;
-  return Status::Ok();
+  return RobustChordalTranslations(graph, edges, forest, free, options, trusted,
+                                   schedule, *rotation, translation, report);
 }
 
 }  // namespace

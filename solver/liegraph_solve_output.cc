@@ -47,6 +47,19 @@ void AddRobust(const SolveToolRun& run, JsonObject* json) {
   }
 }
 
+// Each phase's time: reading, check, initialisation, building the problem,
+// the optimiser (and its split).
+void AddPhaseSeconds(const SolveToolRun& run, JsonObject* json) {
+  const SolveReport& report = run.report;
+  json->Add("read_seconds", run.read_seconds);
+  json->Add("check_seconds", report.check_seconds);
+  json->Add("init_seconds", report.init_seconds);
+  json->Add("build_seconds", report.build_seconds);
+  json->Add("solve_seconds", report.solve_seconds);
+  json->Add("evaluation_seconds", report.evaluation_seconds);
+  json->Add("linear_solver_seconds", report.linear_solver_seconds);
+}
+
 }  // namespace
 
 std::string SummaryJson(const SolveToolRun& run) {
@@ -77,13 +90,7 @@ std::string SummaryJson(const SolveToolRun& run) {
   json.Add("max_cg_iterations", options.max_cg_iterations);
   json.Add("heap", run.heap);
   json.Add("iterations", report.iterations);
-  json.Add("read_seconds", run.read_seconds);
-  json.Add("check_seconds", report.check_seconds);
-  json.Add("init_seconds", report.init_seconds);
-  json.Add("build_seconds", report.build_seconds);
-  json.Add("solve_seconds", report.solve_seconds);
-  json.Add("evaluation_seconds", report.evaluation_seconds);
-  json.Add("linear_solver_seconds", report.linear_solver_seconds);
+  AddPhaseSeconds(run, &json);
   json.Add("termination", report.termination);
   json.Add("usable", report.usable);
   json.Add("interrupted", report.interrupted);

@@ -111,6 +111,40 @@ bool WeightsAreBinary(const std::vector<double>& weights, double tolerance) {
   });
 }
 
+namespace {
+
+// The weights of the next step at μ (1 for trusted edges).
+std::vector<double> StepWeights(const GncSchedule& schedule,
+                                const std::vector<char>& trusted,
+                                const std::vector<double>& squared, double mu) {
+  std::vector<double> next(squared.size());
+  for (size_t e = 0; e < squared.size(); ++e)
+    next[e] = trusted[e] ? 1.0
+                         : GncWeight(schedule.kind, squared[e], mu,
+                                     schedule.threshold);
+  return next;
+}
+
+// Σ w r² over the finite residuals.
+double FiniteWeightedCost(const std::vector<double>& weights,
+                          const std::vector<double>& squared) {
+  double cost = 0;
+  for (size_t e = 0; e < squared.size(); ++e)
+    if (std::isfinite(squared[e])) cost += weights[e] * squared[e];
+  return cost;
+}
+
+void SetOutcome(std::vector<double> weights, std::vector<double> squared,
+                int iterations, int solves, double mu, GncOutcome* outcome) {
+  outcome->weights = std::move(weights);
+  outcome->squared = std::move(squared);
+  outcome->iterations = iterations;
+  outcome->solves = solves;
+  outcome->mu = mu;
+}
+
+}  // namespace
+
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,
@@ -135,25 +169,18 @@ Status RunGncSchedule(
   int iteration = 0;
   while (iteration < schedule.max_iterations) {
     ++iteration;
-    std::vector<double> next(m);
-    for (size_t e = 0; e < m; ++e)
-      next[e] = trusted[e] ? 1.0
-                           : GncWeight(schedule.kind, squared[e], mu,
-                                       schedule.threshold);
+    std::vector<double> next = StepWeights(schedule, trusted, squared, mu);
     double moved = 0;
     for (size_t e = 0; e < m; ++e)
       moved = std::max(moved, std::abs(next[e] - weights[e]));
     const bool unchanged = moved <= kUnchanged;
-    if (!unchanged) weights = std::move(next);
     if (!unchanged) {
+      weights = std::move(next);
       const Status status = solve(weights);
       if (status.code() == StatusCode::kCancelled) {
         // Stopped by the caller: the outcome is where the solve stopped.
-        outcome->weights = std::move(weights);
-        outcome->squared = residuals();
-        outcome->iterations = iteration;
-        outcome->solves = solves + 1;
-        outcome->mu = mu;
+        SetOutcome(std::move(weights), residuals(), iteration, solves + 1, mu,
+                   outcome);
         return status;
       }
       if (!status.ok()) return status;
@@ -166,9 +193,7 @@ Status RunGncSchedule(
     if (binary && unchanged) break;
     // GM at its last μ: converged when the weighted cost stops moving
     // (GTSAM's relative cost tolerance).
-    double cost = 0;
-    for (size_t e = 0; e < m; ++e)
-      if (std::isfinite(squared[e])) cost += weights[e] * squared[e];
+    const double cost = FiniteWeightedCost(weights, squared);
     if (schedule.kind == Robust::kGncGm && mu == 1.0 &&
         (unchanged ||
          std::abs(cost - previous_cost) <= schedule.cost_tolerance * cost))
@@ -177,11 +202,8 @@ Status RunGncSchedule(
     bool last = false;
     mu = GncNextMu(schedule.kind, mu, schedule.mu_step, &last);
   }
-  outcome->weights = std::move(weights);
-  outcome->squared = std::move(squared);
-  outcome->iterations = iteration;
-  outcome->solves = solves;
-  outcome->mu = mu;
+  SetOutcome(std::move(weights), std::move(squared), iteration, solves, mu,
+             outcome);
   return Status::Ok();
 }
 

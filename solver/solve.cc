@@ -140,6 +140,27 @@ class PhaseClock {
   std::chrono::steady_clock::time_point start_;
 };
 
+// A robust start's outliers begin at weight 0, out of the problem
+// (RunRobustStages goes on from there).
+void LeaveOutStartOutliers(const PoseGraph& graph, const SolveOptions& options,
+                           const internal::RobustStart& start,
+                           internal::PoseGraphProblem* problem) {
+  if (start.outliers.empty()) return;
+  for (size_t e = 0; e < start.outliers.size(); ++e)
+    if (start.outliers[e]) problem->weights()[e] = 0;
+  problem->SetActiveEdges(internal::ActiveEdges(
+      graph, problem->weights(), internal::TrustedEdgeMask(graph, options)));
+}
+
+// What all of the optimiser's solves took together.
+void CopyTotals(const internal::SolveTotals& totals, SolveReport* report) {
+  report->initial_cost = totals.initial_cost;
+  report->iterations = totals.iterations;
+  report->solve_seconds = totals.solve_seconds;
+  report->evaluation_seconds = totals.evaluation_seconds;
+  report->linear_solver_seconds = totals.linear_solver_seconds;
+}
+
 Status Cancelled(const char* phase) {
   return CancelledError(std::string("interrupted during the ") + phase);
 }
@@ -181,13 +202,7 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   if (!status.ok()) return status;
   // Read back from the blocks: exactly where the optimiser starts.
   std::vector<SE3d> initial_poses = problem.Poses();
-  // A robust start's outliers begin at weight 0, out of the problem
-  // (RunRobustStages goes on from there).
-  for (size_t e = 0; e < start.outliers.size(); ++e)
-    if (start.outliers[e]) problem.weights()[e] = 0;
-  if (!start.outliers.empty())
-    problem.SetActiveEdges(internal::ActiveEdges(
-        graph, problem.weights(), internal::TrustedEdgeMask(graph, options)));
+  LeaveOutStartOutliers(graph, options, start, &problem);
   result.start_gnc_iterations = start.iterations;
   internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
       graph, anchors, options, problem.active_edges());
@@ -209,11 +224,7 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   clock.End();
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
-  result.initial_cost = totals.initial_cost;
-  result.iterations = totals.iterations;
-  result.solve_seconds = totals.solve_seconds;
-  result.evaluation_seconds = totals.evaluation_seconds;
-  result.linear_solver_seconds = totals.linear_solver_seconds;
+  CopyTotals(totals, &result);
   *report = std::move(result);
   return Status::Ok();
 }
