@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <iostream>
 #include <string>
+#include <utility>
 
 #include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/g2o.h"
@@ -61,9 +62,17 @@ Status OptionsFromFlags(GenerateOptions* options) {
       FLAGS_output_inliers.empty())
     return InvalidArgumentError(
         "nothing to write: give --output and/or --ground_truth");
-  if (FLAGS_output == FLAGS_ground_truth)
-    return InvalidArgumentError(
-        "--output and --ground_truth must be different files");
+  const std::pair<const char*, const std::string*> outputs[] = {
+      {"output", &FLAGS_output},
+      {"ground_truth", &FLAGS_ground_truth},
+      {"output_inliers", &FLAGS_output_inliers}};
+  for (size_t a = 0; a < 3; ++a)
+    for (size_t b = a + 1; b < 3; ++b)
+      if (!outputs[a].second->empty() &&
+          *outputs[a].second == *outputs[b].second)
+        return InvalidArgumentError("--" + std::string(outputs[a].first) +
+                                    " and --" + outputs[b].first +
+                                    " must be different files");
   if (options == nullptr) return Status::Ok();
   ParseName(FLAGS_shape, &options->shape);  // checked by its validator
   options->poses = FLAGS_poses;
@@ -93,7 +102,8 @@ Status CheckInputMode() {
       return InvalidArgumentError("--" + std::string(flag) +
                                   " does not apply with --input");
   }
-  if (FLAGS_output == FLAGS_input || FLAGS_ground_truth == FLAGS_input)
+  if (FLAGS_output == FLAGS_input || FLAGS_ground_truth == FLAGS_input ||
+      FLAGS_output_inliers == FLAGS_input)
     return InvalidArgumentError(
         "refusing to overwrite the input file with an output: " + FLAGS_input);
   return Status::Ok();

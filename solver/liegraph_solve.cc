@@ -11,7 +11,6 @@
 #include <glog/logging.h>
 #include <malloc.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,7 +20,6 @@
 #include <iostream>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
@@ -259,7 +257,10 @@ struct Inputs {
   std::string dataset;
 };
 
-Status ReadInputs(const G2oReadOptions& read_options, Inputs* inputs) {
+// `read_options` for the input; the ground truth's progress is named after
+// its own file.
+Status ReadInputs(const G2oReadOptions& read_options, ProgressPrinter* printer,
+                  Inputs* inputs) {
   if (FLAGS_input.empty()) {
     GeneratedGraph generated;
     const Status status = Generate(GenerateOptions(), &generated);
@@ -284,7 +285,12 @@ Status ReadInputs(const G2oReadOptions& read_options, Inputs* inputs) {
   }
   if (FLAGS_ground_truth.empty()) return Status::Ok();
   inputs->have_truth = true;
-  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr, read_options);
+  G2oReadOptions truth_options = read_options;
+  if (truth_options.on_progress)
+    truth_options.on_progress = [printer](uint64_t done, uint64_t total) {
+      printer->Reading(FLAGS_ground_truth, done, total);
+    };
+  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr, truth_options);
 }
 
 // Progress on stderr for every phase (unless --quiet).
@@ -328,7 +334,7 @@ int Run() {
   ShowProgress(&printer, &read_options, &run.options);
   run.options.cancel = cancel;
   const auto read_start = std::chrono::steady_clock::now();
-  if (status.ok()) status = ReadInputs(read_options, &inputs);
+  if (status.ok()) status = ReadInputs(read_options, &printer, &inputs);
   if (status.ok() && IsCancelled(cancel))
     status = CancelledError("interrupted while reading");
   printer.Finish();

@@ -71,6 +71,23 @@ TEST(GenerateToolTest, BadFlagsExitWithTwoAndTouchNothing) {
   ExpectBadFlags("--poses", "specified for int32 flag 'poses'");
 }
 
+TEST(GenerateToolTest, EachOutputAloneAndNoTwoOnOneFile) {
+  TempDir dir;
+  // --output_inliers alone is enough (it used to be refused as the same
+  // file as an empty --output and --ground_truth).
+  ToolRun run = RunGenerate(dir, "--shape=grid --poses=50 --output_inliers=" +
+                                     dir.File("inliers.g2o"));
+  EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_TRUE(std::filesystem::exists(dir.File("inliers.g2o")));
+  run = RunGenerate(dir,
+                    "--shape=grid --poses=50 --output=" + dir.File("same.g2o") +
+                        " --output_inliers=" + dir.File("same.g2o"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.stderr_text,
+              HasSubstr("--output and --output_inliers must be different"));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("same.g2o")));
+}
+
 TEST(GenerateToolTest, NothingToWriteIsABadFlag) {
   TempDir dir;
   const ToolRun run = RunGenerate(dir, "--shape=grid");
