@@ -18,10 +18,6 @@ double WeightedCost(const std::vector<double>& weights,
   return cost;
 }
 
-bool IsOutlier(Robust kind, double weight, double squared, double threshold) {
-  return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
-}
-
 }  // namespace
 
 void SolveTotals::Add(const ceres::Solver::Summary& s) {
@@ -83,14 +79,15 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   };
   const auto residuals = [problem] { return problem->SquaredResiduals(); };
   const auto on_step = [&](int iteration, double mu,
-                           const std::vector<double>& weights, int) {
+                           const std::vector<double>& weights,
+                           const std::vector<double>& step_squared) {
     if (!options.on_gnc_step) return;
     GncStep step;
     step.iteration = iteration;
     step.mu = mu;
     for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
     step.solves = totals->solves;
-    step.cost = WeightedCost(weights, problem->SquaredResiduals());
+    step.cost = WeightedCost(weights, step_squared);
     options.on_gnc_step(step);
   };
   GncOutcome outcome;
@@ -105,8 +102,8 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   report->edge_weights = outcome.weights;
   report->outlier_edges.clear();
   for (int e = 0; e < graph.num_edges(); ++e)
-    if (IsOutlier(kind, outcome.weights[e], outcome.squared[e],
-                  schedule.threshold))
+    if (IsGncOutlier(kind, outcome.weights[e], outcome.squared[e],
+                     schedule.threshold))
       report->outlier_edges.push_back(e);
   report->gnc_iterations += outcome.iterations;
   report->gnc_solves = totals->solves;

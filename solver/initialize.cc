@@ -403,7 +403,8 @@ Status ChordalTranslations(const PoseGraph& graph, const ChordalEdges& edges,
         (rotation[i] * graph.edges()[e].measurement.translation()).transpose(),
         fixed);
   }
-  for (const int v : warm_start ? forest.order : std::vector<int>()) {
+  const std::vector<int> no_warm_start;  // both lvalues: no copy
+  for (const int v : warm_start ? forest.order : no_warm_start) {
     const int e = forest.parent_edge[v];
     const EdgeEnds& ends = graph.ends(e);
     const Eigen::Vector3d& z = graph.edges()[e].measurement.translation();
@@ -460,11 +461,6 @@ std::vector<double> TranslationResiduals(
   return squared;
 }
 
-bool ChordalOutlier(Robust kind, double weight, double squared,
-                    double threshold) {
-  return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
-}
-
 // The edges a stage's weighted solve holds: the usable ones that are
 // trusted or weighted above kInactiveWeight, and as few others as keep every
 // vertex tied to an anchor (as the nonlinear stage does, solve_stages.h).
@@ -514,9 +510,9 @@ Status RobustChordalRotations(const PoseGraph& graph, const ChordalEdges& edges,
   const int m = graph.num_edges();
   report->outliers.assign(m, 0);
   for (int e = 0; e < m; ++e)
-    report->outliers[e] =
-        ChordalOutlier(options.robust, rotations.weights[e],
-                       rotations.squared[e], options.rotation_threshold);
+    report->outliers[e] = internal::IsGncOutlier(
+        options.robust, rotations.weights[e], rotations.squared[e],
+        options.rotation_threshold);
   return Status::Ok();
 }
 
@@ -566,8 +562,9 @@ Status RobustChordalTranslations(
   for (int e = 0; e < m; ++e)
     report->outliers[e] =
         report->outliers[e] ||
-        ChordalOutlier(options.robust, translations.weights[e],
-                       translations.squared[e], options.translation_threshold);
+        internal::IsGncOutlier(options.robust, translations.weights[e],
+                               translations.squared[e],
+                               options.translation_threshold);
   return Status::Ok();
 }
 

@@ -3,7 +3,6 @@
 
 #include <sys/resource.h>
 
-#include <iostream>
 #include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"

@@ -135,11 +135,10 @@ double FiniteWeightedCost(const std::vector<double>& weights,
 }
 
 void SetOutcome(std::vector<double> weights, std::vector<double> squared,
-                int iterations, int solves, double mu, GncOutcome* outcome) {
+                int iterations, double mu, GncOutcome* outcome) {
   outcome->weights = std::move(weights);
   outcome->squared = std::move(squared);
   outcome->iterations = iterations;
-  outcome->solves = solves;
   outcome->mu = mu;
 }
 
@@ -150,8 +149,8 @@ Status RunGncSchedule(
     std::vector<double> squared,
     const std::function<Status(const std::vector<double>&)>& solve,
     const std::function<std::vector<double>()>& residuals,
-    const std::function<void(int, double, const std::vector<double>&, int)>&
-        on_step,
+    const std::function<void(int, double, const std::vector<double>&,
+                             const std::vector<double>&)>& on_step,
     GncOutcome* outcome) {
   constexpr double kBinaryTolerance = 1e-4;  // GTSAM's default
   // Weights that moved less than this are the same weights: no new solve.
@@ -165,7 +164,6 @@ Status RunGncSchedule(
   double mu = schedule.initial_mu.value_or(
       GncInitialMu(schedule.kind, max_squared, schedule.threshold));
   std::vector<double> weights(m, -1.0);  // no solve with these yet
-  int solves = 0;
   int iteration = 0;
   while (iteration < schedule.max_iterations) {
     ++iteration;
@@ -179,15 +177,13 @@ Status RunGncSchedule(
       const Status status = solve(weights);
       if (status.code() == StatusCode::kCancelled) {
         // Stopped by the caller: the outcome is where the solve stopped.
-        SetOutcome(std::move(weights), residuals(), iteration, solves + 1, mu,
-                   outcome);
+        SetOutcome(std::move(weights), residuals(), iteration, mu, outcome);
         return status;
       }
       if (!status.ok()) return status;
-      ++solves;
       squared = residuals();
     }
-    if (on_step) on_step(iteration, mu, weights, solves);
+    if (on_step) on_step(iteration, mu, weights, squared);
     const bool binary = schedule.kind == Robust::kGncTls &&
                         WeightsAreBinary(weights, kBinaryTolerance);
     if (binary && unchanged) break;
@@ -202,8 +198,7 @@ Status RunGncSchedule(
     bool last = false;
     mu = GncNextMu(schedule.kind, mu, schedule.mu_step, &last);
   }
-  SetOutcome(std::move(weights), std::move(squared), iteration, solves, mu,
-             outcome);
+  SetOutcome(std::move(weights), std::move(squared), iteration, mu, outcome);
   return Status::Ok();
 }
 

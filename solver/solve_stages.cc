@@ -346,12 +346,8 @@ void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
     report->message =
         "stopped at the current iterate on request (SolveOptions::cancel)";
   }
-  report->iterations = std::max(0, static_cast<int>(s.iterations.size()) - 1);
-  report->solve_seconds = s.total_time_in_seconds;
-  report->evaluation_seconds = s.residual_evaluation_time_in_seconds +
-                               s.jacobian_evaluation_time_in_seconds;
-  report->linear_solver_seconds = s.linear_solver_time_in_seconds;
-  report->initial_cost = s.initial_cost;
+  // iterations, the seconds and initial_cost add up every solve: Solve()
+  // sets them from its SolveTotals.
   report->final_cost = s.final_cost;
   report->linear_solver = s.linear_solver_type_used;
   report->sparse_library = s.sparse_linear_algebra_library_type;

@@ -66,11 +66,18 @@ struct GncOutcome {
   std::vector<double> weights;
   std::vector<double> squared;  // r² at the last solve
   int iterations = 0;
-  int solves = 0;
   double mu = 0;  // the last μ used
 };
+
+// Whether an edge counts as an outlier at the schedule's end: a TLS weight
+// below ½; a GM residual above the threshold (its weight never reaches 0).
+inline bool IsGncOutlier(Robust kind, double weight, double squared,
+                         double threshold) {
+  return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
+}
 // `solve(weights)` solves the weighted problem; `residuals()` gives r² at
-// its solution; `on_step(iteration, mu, weights, solves)` may be empty.
+// its solution; `on_step(iteration, mu, weights, squared)`, with r²
+// at the step's solution, may be empty.
 // `squared` is r² at the start. A cancelled error from `solve` (the caller
 // asked to stop) ends the schedule with that error and *outcome filled in
 // at the weights of that solve.
@@ -79,8 +86,8 @@ Status RunGncSchedule(
     std::vector<double> squared,
     const std::function<Status(const std::vector<double>&)>& solve,
     const std::function<std::vector<double>()>& residuals,
-    const std::function<void(int, double, const std::vector<double>&, int)>&
-        on_step,
+    const std::function<void(int, double, const std::vector<double>&,
+                             const std::vector<double>&)>& on_step,
     GncOutcome* outcome);
 
 }  // namespace internal

@@ -4,8 +4,6 @@
 #ifndef LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
 #define LIEGRAPH_SOLVER_INTERNAL_LIEGRAPH_SOLVE_OUTPUT_H_
 
-#include <ceres/iteration_callback.h>
-
 #include <cstdio>
 #include <optional>
 #include <string>
