@@ -677,8 +677,11 @@ def scale_section(results):
 
 def plots_section(results, plots_dir):
     lines = ["## Convergence", "",
-             "Objective se3log, analytic Jacobians (and the Ceres-example cell), cost against iteration "
-             "and against Ceres' cumulative time; solid: init file, dashed: chordal.", ""]
+             "Objective se3log, analytic Jacobians (and the Ceres-example cell): the relative suboptimality "
+             "(f − f_best)/f_best against the iteration and against Ceres' cumulative time, f_best the lowest "
+             "cost any configuration reached on that graph (log scale, so the rate of convergence is the "
+             "slope). Colour: parametrization (black: the Ceres-example configuration); solid: init file, "
+             "dashed: chordal (scripts/plot_style.py).", ""]
     for d in results.get("convergence_datasets", []):
         png = f"convergence-{d}.png"
         if os.path.exists(os.path.join(plots_dir, png)):

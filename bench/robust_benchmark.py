@@ -213,18 +213,16 @@ def render(args, results, elapsed):
 
 def plot(table, graphs, ratios, methods, out_dir):
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+        import plot_style
     except ImportError:
         log("robust: matplotlib missing, no plots")
         return []
-    styles = {"none": ("tab:gray", "o"), "huber": ("tab:olive", "s"), "cauchy": ("tab:purple", "^"),
-              "gnc_tls": ("tab:blue", "D"), "gnc_gm": ("tab:orange", "v")}
+    plot_style.apply()
     made = []
     for graph in graphs:
         public = graph in PUBLIC
-        fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6), dpi=150)
+        fig, axes = plot_style.figure(1, 2, height_per_row=3.2)
         for method in methods:
             xs, ates, recalls = [], [], []
             for ratio in ratios:
@@ -237,27 +235,32 @@ def plot(table, graphs, ratios, methods, out_dir):
                 xs.append(100 * ratio)
                 ates.append(median(values))
                 recalls.append(median(e["recall"]) if e["recall"] else None)
-            color, marker = styles.get(method, ("black", "x"))
-            axes[0].plot(xs, ates, color=color, marker=marker, label=method)
+            color, marker = plot_style.METHOD_STYLES.get(method, ("black", "x"))
+            axes[0].plot(xs, ates, color=color, marker=marker, ms=4, label=method)
             if any(r is not None for r in recalls):
                 axes[1].plot([x for x, r in zip(xs, recalls) if r is not None],
-                             [r for r in recalls if r is not None], color=color, marker=marker, label=method)
+                             [r for r in recalls if r is not None], color=color, marker=marker, ms=4)
         axes[0].set_yscale("log")
-        axes[0].set_xlabel("outlier loop closures (%)")
+        axes[0].set_xlabel("wrong loop closures (% of all closures)")
         axes[0].set_ylabel("ATE vs outlier-free solve (m)" if public else "ATE / outlier-free ATE")
-        axes[0].set_title(graph)
-        axes[1].set_xlabel("outlier loop closures (%)")
-        axes[1].set_ylabel("recall of the outliers")
+        axes[1].set_xlabel("wrong loop closures (% of all closures)")
+        axes[1].set_ylabel("recall of the wrong closures")
         axes[1].set_ylim(0, 1.05)
-        for ax in axes:
-            ax.grid(True, alpha=0.3)
-        axes[0].legend(fontsize=8)
-        fig.tight_layout()
+        fig.suptitle(f"{graph}: median over the seeds")
+        handles, labels = axes[0].get_legend_handles_labels()
+        plot_style.legend_below(fig, handles, labels, columns=len(labels))
         name = f"robust-{graph}.png"
-        fig.savefig(os.path.join(out_dir, name))
-        plt.close(fig)
+        plot_style.save(fig, os.path.join(out_dir, name), tight=False)
         made.append(name)
     return made
+
+
+def graphs_of(results):
+    graphs = []
+    for row in results:
+        if row["graph"] not in graphs:
+            graphs.append(row["graph"])
+    return graphs
 
 
 def main():
@@ -275,23 +278,28 @@ def main():
     parser.add_argument("--baseline_seeds", type=int, default=3)
     parser.add_argument("--timeout", type=float, default=600)
     parser.add_argument("--command", default="scripts/benchmark-robust.sh")
+    parser.add_argument("--plots_only", action="store_true",
+                        help="redraw the plots from --work/robust_results.json (the report is left alone)")
     args = parser.parse_args()
     args.graphs = args.graphs.split(",")
     args.ratios = [float(r) for r in args.ratios.split(",")]
     args.methods = args.methods.split(",")
     os.makedirs(args.work, exist_ok=True)
     os.makedirs(args.plots, exist_ok=True)
+    results_path = os.path.join(args.work, "robust_results.json")
+    if args.plots_only:
+        with open(results_path) as f:
+            results = json.load(f)
+        _, table = render(args, results, 0)
+        plot(table, graphs_of(results), args.ratios, args.methods, args.plots)
+        return
     tools = Tools(args.build, args.work, args.timeout)
     start = time.monotonic()
     results = measure(args, tools)
-    with open(os.path.join(args.work, "robust_results.json"), "w") as f:
+    with open(results_path, "w") as f:
         json.dump(results, f, indent=1)
     text, table = render(args, results, time.monotonic() - start)
-    graphs = []
-    for row in results:
-        if row["graph"] not in graphs:
-            graphs.append(row["graph"])
-    plots = plot(table, graphs, args.ratios, args.methods, args.plots)
+    plots = plot(table, graphs_of(results), args.ratios, args.methods, args.plots)
     text += "\n" + "\n".join(f"![{p}](plots/{p})" for p in plots) + "\n"
     with open(args.out, "w") as f:
         f.write(text)

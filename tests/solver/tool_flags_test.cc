@@ -11,7 +11,7 @@
 #include <string>
 
 #include "liegraph/datasets/g2o.h"
-#include "tool_test_support.h"
+#include "liegraph/tests/support/tool_test_support.h"
 
 namespace liegraph {
 namespace {

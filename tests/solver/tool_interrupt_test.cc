@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "liegraph/datasets/g2o.h"
-#include "tool_test_support.h"
+#include "liegraph/tests/support/tool_test_support.h"
 
 namespace liegraph {
 namespace testing {

@@ -1,8 +1,8 @@
 // The fixture of the tool tests: a fresh folder per test and a way to run
-// liegraph_solve and liegraph_generate as a user does, capturing the exit
-// status and both output streams.
-#ifndef LIEGRAPH_TESTS_SOLVER_TOOL_TEST_SUPPORT_H_
-#define LIEGRAPH_TESTS_SOLVER_TOOL_TEST_SUPPORT_H_
+// liegraph_solve, liegraph_generate (or a script) as a user does, capturing
+// the exit status and both output streams.
+#ifndef LIEGRAPH_TESTS_SUPPORT_TOOL_TEST_SUPPORT_H_
+#define LIEGRAPH_TESTS_SUPPORT_TOOL_TEST_SUPPORT_H_
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -55,8 +55,9 @@ class ToolTest : public ::testing::Test {
   void Write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name) << text;
   }
+  const fs::path& dir() const { return dir_; }
 
- private:
+  // Any program (a script, say), run as the two tools are.
   RunResult Exec(const std::string& binary,
                  const std::string& arguments) const {
     const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
@@ -69,6 +70,8 @@ class ToolTest : public ::testing::Test {
     run.err = Slurp(err);
     return run;
   }
+
+ private:
   fs::path dir_;
 };
 
@@ -94,4 +97,4 @@ inline int Lines(const std::string& text) {
 }  // namespace testing
 }  // namespace liegraph
 
-#endif  // LIEGRAPH_TESTS_SOLVER_TOOL_TEST_SUPPORT_H_
+#endif  // LIEGRAPH_TESTS_SUPPORT_TOOL_TEST_SUPPORT_H_
