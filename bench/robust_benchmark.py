@@ -37,8 +37,12 @@ METHODS = {
     "none": ["--loss=none"],
     "huber": ["--loss=huber"],
     "cauchy": ["--loss=cauchy"],
-    "gnc_tls": ["--robust=gnc_tls"],
-    "gnc_gm": ["--robust=gnc_gm"],
+    "gnc_tls": ["--robust=gnc_tls", "--gnc_start=chordal"],
+    "gnc_gm": ["--robust=gnc_gm", "--gnc_start=chordal"],
+    "gnc_tls_joint": ["--robust=gnc_tls", "--gnc_start=joint_chordal"],
+    "gnc_gm_joint": ["--robust=gnc_gm", "--gnc_start=joint_chordal"],
+    "gnc_tls_tree": ["--robust=gnc_tls", "--gnc_start=trusted_tree"],
+    "gnc_gm_tree": ["--robust=gnc_gm", "--gnc_start=trusted_tree"],
 }
 GENERATED = {  # name: liegraph_generate flags
     "gen-sphere": ["--shape=sphere", "--rings=30", "--per_ring=34"],

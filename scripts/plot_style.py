@@ -30,6 +30,10 @@ METHOD_STYLES = {  # colour, marker
     "cauchy": ("tab:purple", "^"),
     "gnc_tls": ("tab:blue", "D"),
     "gnc_gm": ("tab:orange", "v"),
+    "gnc_tls_joint": ("tab:cyan", "P"),
+    "gnc_gm_joint": ("tab:brown", "X"),
+    "gnc_tls_tree": ("tab:green", "*"),
+    "gnc_gm_tree": ("tab:red", "h"),
 }
 EDGE_COLORS = {
     "trajectory": "tab:blue",

@@ -46,8 +46,8 @@ using Unknowns = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 // The normal equations H X = B of min Σ_e w_e ‖X_j − C_eᵀ X_i − D_e‖²_F over
 // the free vertices: X_v is the kDof×3 unknown of vertex v (kDof scalar
 // unknowns, one column per right-hand side), C_e an orthogonal kDof×kDof block
-// (so the diagonal blocks of H are multiples of I), D_e kDof×3. Anchors' X are
-// given.
+// (so the diagonal blocks of H are multiples of I), D_e kDof×3; or, by
+// AddWeighted, any C_e and a diagonal weight matrix. Anchors' X are given.
 template <int kDof>
 class NormalEquations {
  public:
@@ -86,6 +86,28 @@ class NormalEquations {
     }
   }
 
+  // Adds ‖W^½ (X_j − Cᵀ X_i − D)‖²_F for a diagonal W = diag(w) and any C
+  // (the joint [R | t] system, whose C is a homogeneous transform).
+  template <typename Fixed>
+  void AddWeighted(int i, int j, const Eigen::Matrix<double, kDof, 1>& w,
+                   const Coupling& C, const Offset& D, const Fixed& fixed) {
+    const int a = free_index_[i];
+    const int b = free_index_[j];
+    const Coupling CW = C * w.asDiagonal();
+    if (a >= 0) AddBlock(a, a, CW * C.transpose());
+    if (b >= 0) AddBlock(b, b, Coupling(w.asDiagonal()));
+    if (a >= 0 && b >= 0) {
+      AddBlock(a, b, -CW);
+      AddBlock(b, a, -CW.transpose());
+      Rows(b) += w.asDiagonal() * D;
+      Rows(a) -= CW * D;
+    } else if (b >= 0) {
+      Rows(b) += w.asDiagonal() * (C.transpose() * fixed(i) + D);
+    } else if (a >= 0) {
+      Rows(a) += CW * (fixed(j) - D);
+    }
+  }
+
   // H (full, both triangles). Call once.
   SparseMatrix Matrix() {
     for (int a = 0; a < static_cast<int>(diagonal_.size()); ++a) {
@@ -102,6 +124,11 @@ class NormalEquations {
  private:
   Eigen::Block<Unknowns, kDof, 3> Rows(int a) {
     return rhs_.template middleRows<kDof>(kDof * a);
+  }
+  void AddBlock(int a, int b, const Coupling& block) {
+    for (int r = 0; r < kDof; ++r)
+      for (int c = 0; c < kDof; ++c)
+        triplets_.emplace_back(kDof * a + r, kDof * b + c, block(r, c));
   }
 
   const std::vector<int>& free_index_;
@@ -293,7 +320,8 @@ Status StageSolved(const ChordalOptions& options, const char* stage,
 }
 
 // dof: 3 for the rotation system, 1 for the translation system (whose
-// factor has a ninth of the rotation factor's entries, 1/27 of its flops).
+// factor has a ninth of the rotation factor's entries, 1/27 of its flops),
+// 4 for the joint [R | t] system ((4/3)³ of the rotation factor's flops).
 // CG or Cholesky is decided on the rotation system's flops for both stages;
 // `like`, when it holds the same edges, has estimated them already.
 void HoldEdges(const PoseGraph& graph, const FreeVertices& free,
@@ -324,7 +352,7 @@ void HoldEdges(const PoseGraph& graph, const FreeVertices& free,
       solver->cg = true;
       break;
   }
-  const double stage_flops = dof == 3 ? flops : flops / 27;
+  const double stage_flops = flops * std::pow(dof / 3.0, 3);
   solver->factor.analysed = false;
   solver->factor.supernodal = stage_flops > kMaxSimplicialFlops;
   solver->edges = std::move(edges);
@@ -568,6 +596,152 @@ Status RobustChordalTranslations(
   return Status::Ok();
 }
 
+// The joint relaxation (ChordalOptions::joint): the unknown of vertex v is
+// X_v = [R_v | t_v]ᵀ, a free 4×3 matrix, and an edge's term is
+// ‖W^½ (X_j − T̃ᵀ X_i)‖²_F with T̃ the measurement as a 4×4 homogeneous
+// matrix (P_j = P_i T̃ for P = [R | t] is linear in P) and
+// W = diag(κ/4, κ/4, κ/4, τ): for isotropic information an inlier's term is
+// then ≈ ‖δθ‖²/σ_R² + ‖δt‖²/σ_t², a χ²₆ variable (ChordalJointThreshold).
+using JointUnknown = Eigen::Matrix<double, 4, 3>;
+
+JointUnknown JointOf(const Eigen::Matrix3d& rotation,
+                     const Eigen::Vector3d& translation) {
+  JointUnknown x;
+  x.topRows<3>() = rotation.transpose();
+  x.row(3) = translation.transpose();
+  return x;
+}
+
+Eigen::Vector4d JointWeights(const ChordalWeights& w) {
+  return {w.kappa / 4, w.kappa / 4, w.kappa / 4, w.tau};
+}
+
+Eigen::Matrix4d Homogeneous(const SE3d& pose) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = pose.RotationMatrix();
+  T.topRightCorner<3, 1>() = pose.translation();
+  return T;
+}
+
+// One weighted solve of the joint system over the edges solver->edges
+// holds; warm start (for CG): the poses composed along the forest.
+Status ChordalJoint(const PoseGraph& graph, const ChordalEdges& edges,
+                    const SpanningForest& forest, const FreeVertices& free,
+                    const ChordalOptions& options,
+                    const std::vector<double>& scale, bool warm_start,
+                    std::vector<JointUnknown>* joint, StageSolver* solver) {
+  const auto start = std::chrono::steady_clock::now();
+  NormalEquations<4> equations(free, edges.count);
+  auto fixed = [joint](int v) { return (*joint)[v]; };
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!solver->edges[e]) continue;
+    equations.AddWeighted(graph.ends(e).from, graph.ends(e).to,
+                          Scale(scale, e) * JointWeights(edges.weights[e]),
+                          Homogeneous(graph.edges()[e].measurement),
+                          JointUnknown::Zero(), fixed);
+  }
+  if (warm_start) {
+    std::vector<SE3d> composed = graph.poses();  // the anchors' are kept
+    ComposeAlongForest(
+        graph, forest,
+        [](const SE3d& other, const Edge& edge, bool forwards) {
+          return forwards ? other * edge.measurement
+                          : other * edge.measurement.Inverse();
+        },
+        &composed);
+    for (const int v : free.vertices)
+      (*joint)[v] =
+          JointOf(composed[v].RotationMatrix(), composed[v].translation());
+  }
+  Unknowns x(4 * free.count(), 3);
+  for (int a = 0; a < free.count(); ++a)
+    x.middleRows<4>(4 * a) = (*joint)[free.vertices[a]];
+  const Status status = SolveNormalEquations(
+      equations.Matrix(), equations.rhs(), solver->cg, options, &x,
+      &solver->cg_iterations, &solver->factor);
+  if (!status.ok()) return status.WithPrefix("chordal [R | t]: ");
+  for (int a = 0; a < free.count(); ++a) {
+    if (!x.middleRows<4>(4 * a).allFinite())
+      return NumericalFailureError("chordal [R | t]: non-finite solution");
+    (*joint)[free.vertices[a]] = x.middleRows<4>(4 * a);
+  }
+  return StageSolved(options, "rotations and translations", start, solver);
+}
+
+std::vector<double> JointResiduals(const PoseGraph& graph,
+                                   const ChordalEdges& edges,
+                                   const std::vector<JointUnknown>& joint) {
+  std::vector<double> squared(graph.num_edges(), 0.0);
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (!edges.usable[e]) continue;
+    const EdgeEnds& ends = graph.ends(e);
+    const JointUnknown difference =
+        joint[ends.to] - Homogeneous(graph.edges()[e].measurement).transpose() *
+                             joint[ends.from];
+    squared[e] =
+        (JointWeights(edges.weights[e]).cwiseSqrt().asDiagonal() * difference)
+            .squaredNorm();
+  }
+  return squared;
+}
+
+// GNC on the joint system classifies the edges; then the rotations are
+// projected to SO(3) and the translations solved again for them over the
+// edges kept (the two-stage chordal initialisation's second step).
+Status RobustChordalJoint(
+    const PoseGraph& graph, const ChordalEdges& edges,
+    const SpanningForest& forest, const FreeVertices& free,
+    const ChordalOptions& options, const std::vector<char>& trusted,
+    GncSchedule schedule, std::vector<Eigen::Matrix3d>* rotation,
+    std::vector<Eigen::Vector3d>* translation, ChordalReport* report) {
+  const int n = graph.num_vertices(), m = graph.num_edges();
+  std::vector<JointUnknown> joint(n);
+  for (int v = 0; v < n; ++v)
+    joint[v] = JointOf((*rotation)[v], (*translation)[v]);
+  StageSolver solver;
+  HoldEdges(graph, free, options, 4, edges.usable, &solver);
+  Status status = ChordalJoint(graph, edges, forest, free, options, {}, true,
+                               &joint, &solver);
+  if (!status.ok()) return status;
+  schedule.threshold = options.joint_threshold;
+  GncOutcome outcome;
+  status = RunGncSchedule(
+      schedule, trusted, JointResiduals(graph, edges, joint),
+      [&](const std::vector<double>& weights) {
+        HoldEdges(graph, free, options, 4,
+                  HeldEdges(graph, edges, trusted, weights), &solver);
+        return ChordalJoint(graph, edges, forest, free, options, weights, false,
+                            &joint, &solver);
+      },
+      [&] { return JointResiduals(graph, edges, joint); }, {}, &outcome);
+  if (!status.ok()) return status;
+  report->joint_gnc_iterations = outcome.iterations;
+  report->rotation_used_cg = solver.used_cg;
+  report->rotation_cg_iterations = solver.cg_iterations;
+  report->final_mu = outcome.mu;
+  report->outliers.assign(m, 0);
+  std::vector<double> kept(m, 1.0);
+  for (int e = 0; e < m; ++e) {
+    report->outliers[e] =
+        internal::IsGncOutlier(options.robust, outcome.weights[e],
+                               outcome.squared[e], options.joint_threshold);
+    if (report->outliers[e]) kept[e] = 0;
+  }
+  for (const int v : free.vertices) {
+    (*rotation)[v] =
+        so3::NearestRotation(joint[v].topRows<3>().transpose().eval());
+    (*translation)[v] = joint[v].row(3).transpose();  // CG's warm start
+  }
+  StageSolver translations;
+  HoldEdges(graph, free, options, 1, HeldEdges(graph, edges, trusted, kept),
+            &translations);
+  status = ChordalTranslations(graph, edges, forest, free, options, *rotation,
+                               kept, false, translation, &translations);
+  report->translation_used_cg = translations.used_cg;
+  report->translation_cg_iterations = translations.cg_iterations;
+  return status;
+}
+
 // The two stages with graduated non-convexity on each (ChordalOptions).
 Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
                            const SpanningForest& forest,
@@ -585,6 +759,10 @@ Status RobustChordalStages(const PoseGraph& graph, const ChordalEdges& edges,
   schedule.kind = options.robust;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
+  if (options.joint) {
+    return RobustChordalJoint(graph, edges, forest, free, options, trusted,
+                              schedule, rotation, translation, report);
+  }
   const Status status = RobustChordalRotations(
       graph, edges, forest, free, options, trusted, schedule, rotation, report);
   if (!status.ok()) return status;
@@ -600,6 +778,10 @@ double ChordalRotationThreshold(double inlier_probability) {
 
 double ChordalTranslationThreshold(double inlier_probability) {
   return ChiSquareQuantile(inlier_probability, 3);
+}
+
+double ChordalJointThreshold(double inlier_probability) {
+  return ChiSquareQuantile(inlier_probability, 6);
 }
 
 std::vector<int> GaugeVertices(const PoseGraph& graph,
@@ -637,13 +819,27 @@ std::vector<int> GaugeVertices(const PoseGraph& graph,
 Status InitializeOdometry(const PoseGraph& graph,
                           const std::vector<int>& anchors,
                           std::vector<SE3d>* poses) {
+  return InitializeOdometry(graph, anchors, EdgeMask(), poses);
+}
+
+Status InitializeOdometry(const PoseGraph& graph,
+                          const std::vector<int>& anchors,
+                          const EdgeMask& through, std::vector<SE3d>* poses) {
   if (poses == nullptr) return InvalidArgumentError("poses must not be null");
+  if (!through.empty() && static_cast<int>(through.size()) != graph.num_edges())
+    return InvalidArgumentError("the edge mask has " +
+                                std::to_string(through.size()) +
+                                " entries, not one per edge");
   std::vector<int> sorted_anchors;
   const Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
   if (!status.ok()) return status;
   const SpanningForest forest =
-      BreadthFirstForest(graph.topology(), sorted_anchors);
-  if (forest.unreached > 0) return UnreachedError(graph, forest, "");
+      through.empty()
+          ? BreadthFirstForest(graph.topology(), sorted_anchors)
+          : BreadthFirstForest(graph.topology(), sorted_anchors, through);
+  if (forest.unreached > 0)
+    return UnreachedError(graph, forest,
+                          through.empty() ? "" : " through the trusted edges");
 
   std::vector<SE3d> result(graph.num_vertices());
   for (const int a : sorted_anchors) result[a] = graph.vertices()[a].pose;

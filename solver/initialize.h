@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/manifold/se3.h"
@@ -31,6 +32,10 @@ std::vector<int> GaugeVertices(const PoseGraph& graph, bool fix_each_component);
 Status InitializeOdometry(const PoseGraph& graph,
                           const std::vector<int>& anchors,
                           std::vector<SE3d>* poses);
+// The same along the edges `through` marks only (one entry per edge).
+Status InitializeOdometry(const PoseGraph& graph,
+                          const std::vector<int>& anchors,
+                          const EdgeMask& through, std::vector<SE3d>* poses);
 
 // How InitializeChordal solves its two linear systems.
 // One linear solve of the chordal initialisation done, for progress reports.
@@ -71,9 +76,18 @@ struct ChordalOptions {
   // the rotations rejected) by τ‖t_j − t_i − R_i t̃‖² against
   // translation_threshold. `trusted` (one entry per edge, or empty) holds
   // edges at weight 1.
+  //
+  // With `joint`, GNC runs instead on one linear system for rotations and
+  // translations together, the relaxation of [R_v | t_v] to free 3×4
+  // matrices (P_j = P_i T̃_ij is linear in P), reweighting by the edge's
+  // joint residual (≈ χ²₆ for an inlier) against joint_threshold; the
+  // rotations it ends with are projected to SO(3) and the translations
+  // solved again for them over the edges it kept.
   Robust robust = Robust::kNone;
   double rotation_threshold = 0;
   double translation_threshold = 0;
+  bool joint = false;
+  double joint_threshold = 0;
   std::vector<char> trusted;
   double gnc_mu_step = 1.4;
   int gnc_max_iterations = 100;
@@ -90,6 +104,8 @@ struct ChordalOptions {
 // 2θ², κ = 2/σ²) and its translation residual τ‖Δt‖² ≈ χ²₃.
 double ChordalRotationThreshold(double inlier_probability);
 double ChordalTranslationThreshold(double inlier_probability);
+// The joint system's: its residual ≈ ‖δθ‖²/σ_R² + ‖δt‖²/σ_t² ≈ χ²₆.
+double ChordalJointThreshold(double inlier_probability);
 
 // What InitializeChordal did (for logs and tests).
 struct ChordalReport {
@@ -103,6 +119,7 @@ struct ChordalReport {
   std::vector<char> outliers;
   int rotation_gnc_iterations = 0;
   int translation_gnc_iterations = 0;
+  int joint_gnc_iterations = 0;
   double final_mu = 0;
 };
 

@@ -101,8 +101,11 @@ DEFINE_validator(trusted_edges, &lg::IsNameOf<lg::TrustedEdges>);
 DEFINE_string(gnc_start, "chordal",
               lg::ChoicesHelp<lg::GncStart>(
                   "robust: where GNC starts (chordal: its schedule on the "
-                  "chordal initialisation; least_squares: a least-squares "
-                  "solve of every edge)"));
+                  "chordal initialisation's rotation, then translation "
+                  "stage; joint_chordal: on one chordal system of rotations "
+                  "and translations; trusted_tree: the trusted edges' "
+                  "spanning tree, replacing --init; least_squares: a "
+                  "least-squares solve of every edge)"));
 DEFINE_validator(gnc_start, &lg::IsNameOf<lg::GncStart>);
 DEFINE_double(gnc_mu_step, lg::SolveOptions().gnc_mu_step,
               "robust: factor by which GNC moves mu after each reweighting");

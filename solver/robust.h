@@ -35,13 +35,24 @@ enum class GncStart {
   // The published form: a least-squares solve of every edge, then the
   // whole schedule on the nonlinear problem. Wrong edges pull that start.
   kLeastSquares,
+  // GNC on one linear system for rotations and translations together (the
+  // chordal relaxation of [R | t], ChordalOptions::joint), so that an edge
+  // is judged on both parts of its measurement at once.
+  kJointChordal,
+  // Poses composed along a spanning tree of the trusted edges only (the
+  // odometry chain), in place of --init; every other edge whose residual
+  // there is above the threshold starts as an outlier, and GNC goes on
+  // from a solve without them. Needs trusted edges that reach every vertex.
+  kTrustedTree,
 };
 
 template <>
 struct EnumNames<GncStart> {
-  static constexpr std::array<EnumName<GncStart>, 2> kTable{{
+  static constexpr std::array<EnumName<GncStart>, 4> kTable{{
       {GncStart::kChordal, "chordal"},
       {GncStart::kLeastSquares, "least_squares"},
+      {GncStart::kJointChordal, "joint_chordal"},
+      {GncStart::kTrustedTree, "trusted_tree"},
   }};
 };
 

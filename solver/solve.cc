@@ -111,6 +111,11 @@ Status ValidateSolveOptions(const SolveOptions& o) {
         "robust " + std::string(NameOf(o.robust)) +
         " needs whitened residuals: objective se3log, so3r3log or g2o, not "
         "chordal");
+  if (o.robust != Robust::kNone && o.gnc_start == GncStart::kTrustedTree &&
+      o.init == Initialization::kFile)
+    return InvalidArgumentError(
+        "gnc_start trusted_tree makes its own start from the trusted edges: "
+        "init must not be file");
   return Status::Ok();
 }
 
@@ -139,6 +144,25 @@ class PhaseClock {
   const char* phase_ = "";
   std::chrono::steady_clock::time_point start_;
 };
+
+// The trusted-tree start's classification: an untrusted edge whose
+// whitened residual at the start is above the threshold is an outlier; GNC
+// goes on from μ = 1 (RunRobustStages).
+void ClassifyAtTrustedTreeStart(const PoseGraph& graph,
+                                const SolveOptions& options,
+                                const internal::PoseGraphProblem& problem,
+                                internal::RobustStart* start) {
+  if (options.robust == Robust::kNone ||
+      options.gnc_start != GncStart::kTrustedTree)
+    return;
+  const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
+  const std::vector<double> squared = problem.SquaredResiduals();
+  const double threshold = ChiSquareQuantile(options.inlier_threshold, 6);
+  start->outliers.assign(graph.num_edges(), 0);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    start->outliers[e] = !trusted[e] && !(squared[e] <= threshold);
+  start->mu = 1;
+}
 
 // A robust start's outliers begin at weight 0, out of the problem
 // (RunRobustStages goes on from there).
@@ -202,6 +226,7 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   if (!status.ok()) return status;
   // Read back from the blocks: exactly where the optimiser starts.
   std::vector<SE3d> initial_poses = problem.Poses();
+  ClassifyAtTrustedTreeStart(graph, options, problem, &start);
   LeaveOutStartOutliers(graph, options, start, &problem);
   result.start_gnc_iterations = start.iterations;
   internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(

@@ -212,7 +212,7 @@ struct SolveReport {
   std::string termination;  // CONVERGENCE, NO_CONVERGENCE, FAILURE, …,
                             // INTERRUPTED (SolveOptions::cancel)
   bool interrupted = false;
-  std::string message;              // Ceres' message
+  std::string message;  // Ceres' message
   int iterations = 0;
   double init_seconds = 0;
   double solve_seconds = 0;       // Ceres' total time

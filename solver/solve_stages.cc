@@ -129,12 +129,19 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
   *poses = graph.poses();
   *start = RobustStart();
   Status status;
-  if (options.init == Initialization::kOdometry) {
+  if (options.robust != Robust::kNone &&
+      options.gnc_start == GncStart::kTrustedTree) {
+    const std::vector<char> trusted = TrustedEdgeMask(graph, options);
+    status = InitializeOdometry(graph, anchors, trusted, poses);
+    if (!status.ok()) return status.WithPrefix("trusted-tree start: ");
+  } else if (options.init == Initialization::kOdometry) {
     status = InitializeOdometry(graph, anchors, poses);
   } else if (options.init == Initialization::kChordal) {
     ChordalOptions chordal;
     if (options.robust != Robust::kNone &&
-        options.gnc_start == GncStart::kChordal) {
+        options.gnc_start != GncStart::kLeastSquares) {
+      chordal.joint = options.gnc_start == GncStart::kJointChordal;
+      chordal.joint_threshold = ChordalJointThreshold(options.inlier_threshold);
       chordal.robust = options.robust;
       chordal.rotation_threshold =
           ChordalRotationThreshold(options.inlier_threshold);
@@ -150,8 +157,9 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
     status = InitializeChordal(graph, anchors, chordal, poses, &report);
     start->outliers = std::move(report.outliers);
     start->mu = report.final_mu;
-    start->iterations =
-        report.rotation_gnc_iterations + report.translation_gnc_iterations;
+    start->iterations = report.rotation_gnc_iterations +
+                        report.translation_gnc_iterations +
+                        report.joint_gnc_iterations;
   }
   if (status.ok() && IsCancelled(options.cancel))
     status = CancelledError("interrupted during the initialisation");

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -250,6 +251,33 @@ TEST(InitializeTest, ExactMeasurementsReproduceTheTruth) {
   std::vector<SE3d> chordal3;
   ASSERT_TRUE(InitializeChordal(test.graph, anchors, &chordal3).ok());
   ExpectPosesNear(chordal3, chordal, 0, 0);
+}
+
+// The joint [R | t] system (ChordalOptions::joint): with exact measurements
+// the truth has no residual, so its normal equations (a general C W Cᵀ
+// block form, unlike the two stages' orthogonal couplings) must return it,
+// by Cholesky and by conjugate gradients, and GNC rejects nothing.
+TEST(InitializeTest, ExactMeasurementsThroughTheJointSystem) {
+  for (const LinearSolver solver :
+       {LinearSolver::kSparseCholesky, LinearSolver::kConjugateGradient}) {
+    std::mt19937 rng(3);
+    TestGraph test = MakeGraph(40, &rng);
+    const std::vector<int> anchors = GaugeVertices(test.graph, false);
+    PlaceAnchors(anchors, &test);
+    ChordalOptions options;
+    options.linear_solver = solver;
+    options.robust = Robust::kGncTls;
+    options.joint = true;
+    options.joint_threshold = ChordalJointThreshold(0.9999);
+    std::vector<SE3d> poses;
+    ChordalReport report;
+    ASSERT_TRUE(
+        InitializeChordal(test.graph, anchors, options, &poses, &report).ok());
+    ExpectPosesNear(poses, test.truth, 1e-7, 1e-7);
+    EXPECT_EQ(std::count(report.outliers.begin(), report.outliers.end(), 1), 0);
+    EXPECT_GE(report.joint_gnc_iterations, 1);
+    EXPECT_EQ(report.rotation_gnc_iterations, 0);
+  }
 }
 
 TEST(InitializeTest, ExactMeasurementsWithConjugateGradients) {

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "liegraph/datasets/generate.h"
+#include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
@@ -98,12 +100,20 @@ std::vector<int> PlantedOutliers(const GeneratedGraph& generated) {
 }
 
 TEST(RobustSolveTest, PlantedOutliersAreFoundExactly) {
-  for (const Robust robust : {Robust::kGncTls, Robust::kGncGm}) {
-    SCOPED_TRACE(std::string(NameOf(robust)));
+  for (const auto& [robust, start] :
+       {std::pair{Robust::kGncTls, GncStart::kChordal},
+        std::pair{Robust::kGncGm, GncStart::kChordal},
+        std::pair{Robust::kGncTls, GncStart::kJointChordal},
+        std::pair{Robust::kGncGm, GncStart::kJointChordal},
+        std::pair{Robust::kGncTls, GncStart::kTrustedTree},
+        std::pair{Robust::kGncGm, GncStart::kTrustedTree}}) {
+    SCOPED_TRACE(std::string(NameOf(robust)) + " from " +
+                 std::string(NameOf(start)));
     const GeneratedGraph generated = Sphere(0.3, 4);
     ASSERT_GT(PlantedOutliers(generated).size(), 50u);
     SolveOptions options;
     options.robust = robust;
+    options.gnc_start = start;
     SolveReport report;
     ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
     EXPECT_TRUE(report.usable);
@@ -132,14 +142,62 @@ TEST(RobustSolveTest, PlantedOutliersAreFoundExactly) {
 
 TEST(RobustSolveTest, WithoutOutliersItIsThePlainSolve) {
   const GeneratedGraph generated = Sphere(0.0, 5);
-  SolveReport plain, robust;
+  SolveReport plain;
   ASSERT_TRUE(Solve(generated.graph, SolveOptions(), &plain).ok());
+  for (const GncStart start :
+       {GncStart::kChordal, GncStart::kJointChordal, GncStart::kTrustedTree}) {
+    SCOPED_TRACE(std::string(NameOf(start)));
+    SolveOptions options;
+    options.robust = Robust::kGncTls;
+    options.gnc_start = start;
+    SolveReport robust;
+    ASSERT_TRUE(Solve(generated.graph, options, &robust).ok());
+    EXPECT_TRUE(robust.outlier_edges.empty());
+    EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
+                1e-6 * plain.g2o_chi2_final);
+  }
+}
+
+TEST(RobustSolveTest, TrustedTreeStartComposesTheOdometryAlone) {
+  // The start is the trusted chain composed from the anchor, whatever the
+  // other edges say: with the solver held at its start (no iteration), the
+  // poses are those of InitializeOdometry through the trusted edges, and
+  // every untrusted edge above the threshold there is out of the problem.
+  const GeneratedGraph generated = Sphere(0.3, 7);
   SolveOptions options;
   options.robust = Robust::kGncTls;
-  ASSERT_TRUE(Solve(generated.graph, options, &robust).ok());
-  EXPECT_TRUE(robust.outlier_edges.empty());
-  EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
-              1e-6 * plain.g2o_chi2_final);
+  options.gnc_start = GncStart::kTrustedTree;
+  options.max_iterations = 0;
+  SolveReport report;
+  ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
+  EdgeMask odometry(generated.graph.num_edges(), 0);
+  for (int e = 0; e < generated.graph.num_edges(); ++e)
+    odometry[e] = generated.edge_is_odometry[e];
+  std::vector<SE3d> chain;
+  ASSERT_TRUE(InitializeOdometry(generated.graph,
+                                 GaugeVertices(generated.graph, false),
+                                 odometry, &chain)
+                  .ok());
+  ASSERT_EQ(report.initial_poses.size(), chain.size());
+  for (size_t v = 0; v < chain.size(); ++v) {
+    EXPECT_LT(
+        (report.initial_poses[v].translation() - chain[v].translation()).norm(),
+        1e-9);
+  }
+}
+
+TEST(RobustSolveTest, TrustedTreeStartNeedsTrustedEdgesEverywhere) {
+  const GeneratedGraph generated = Sphere(0.1, 8);
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  options.gnc_start = GncStart::kTrustedTree;
+  options.trusted_edges = TrustedEdges::kNone;
+  SolveReport report;
+  const Status status = Solve(generated.graph, options, &report);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(status.message(),
+              ::testing::HasSubstr("not connected to an anchor through the "
+                                   "trusted edges"));
 }
 
 TEST(RobustSolveTest, PublishedScheduleFromALeastSquaresStartRunsToo) {
@@ -180,6 +238,11 @@ TEST(RobustSolveTest, BadOptionsAreInvalidArguments) {
             StatusCode::kInvalidArgument);
   options.gnc_mu_step = 1.4;
   options.trusted_edge_indices = {generated.graph.num_edges()};
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.trusted_edge_indices = {};
+  options.gnc_start = GncStart::kTrustedTree;  // makes its own start
+  options.init = Initialization::kFile;
   EXPECT_EQ(Solve(generated.graph, options, &report).code(),
             StatusCode::kInvalidArgument);
 }
