@@ -193,10 +193,11 @@ def load(args):
     states = [("start", args.input)] + ([("solved", args.solved)] if args.solved else [])
     summaries = [evaluate(solve, path, args.ground_truth) for _, path in states]
     positions, edges = read_graph(args.input)
-    graphs = [positions] + [read_graph(args.solved)[0] for _ in states[1:]]
-    for (label, path), graph in zip(states[1:], graphs[1:]):
-        if set(graph) != set(positions):
-            raise InputError(f"{path}: its vertex ids are not those of {args.input}")
+    graphs = [positions]
+    if args.solved:
+        graphs.append(read_graph(args.solved)[0])
+        if set(graphs[1]) != set(positions):
+            raise InputError(f"{args.solved}: its vertex ids are not those of {args.input}")
     truth = None
     if args.ground_truth:
         truth_positions = read_graph(args.ground_truth)[0]

@@ -260,6 +260,20 @@ void ComposeAlongForest(const PoseGraph& graph, const SpanningForest& forest,
   }
 }
 
+// Poses (anchors already set) composed along the forest: g_j = g_i Z_ij
+// forwards, g_i = g_j Z_ij⁻¹ backwards.
+void ComposePosesAlongForest(const PoseGraph& graph,
+                             const SpanningForest& forest,
+                             std::vector<SE3d>* poses) {
+  ComposeAlongForest(
+      graph, forest,
+      [](const SE3d& other, const Edge& edge, bool forwards) {
+        return forwards ? other * edge.measurement
+                        : other * edge.measurement.Inverse();
+      },
+      poses);
+}
+
 // The chordal problem's usable edges and their weights.
 struct ChordalEdges {
   std::vector<ChordalWeights> weights;
@@ -642,13 +656,7 @@ Status ChordalJoint(const PoseGraph& graph, const ChordalEdges& edges,
   }
   if (warm_start) {
     std::vector<SE3d> composed = graph.poses();  // the anchors' are kept
-    ComposeAlongForest(
-        graph, forest,
-        [](const SE3d& other, const Edge& edge, bool forwards) {
-          return forwards ? other * edge.measurement
-                          : other * edge.measurement.Inverse();
-        },
-        &composed);
+    ComposePosesAlongForest(graph, forest, &composed);
     for (const int v : free.vertices)
       (*joint)[v] =
           JointOf(composed[v].RotationMatrix(), composed[v].translation());
@@ -843,13 +851,7 @@ Status InitializeOdometry(const PoseGraph& graph,
 
   std::vector<SE3d> result(graph.num_vertices());
   for (const int a : sorted_anchors) result[a] = graph.vertices()[a].pose;
-  ComposeAlongForest(
-      graph, forest,
-      [](const SE3d& other, const Edge& edge, bool forwards) {
-        return forwards ? other * edge.measurement
-                        : other * edge.measurement.Inverse();
-      },
-      &result);
+  ComposePosesAlongForest(graph, forest, &result);
   if (!AllFinite(result)) {
     return NumericalFailureError(
         "odometry initialisation produced a non-finite pose");

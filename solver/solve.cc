@@ -111,8 +111,7 @@ Status ValidateSolveOptions(const SolveOptions& o) {
         "robust " + std::string(NameOf(o.robust)) +
         " needs whitened residuals: objective se3log, so3r3log or g2o, not "
         "chordal");
-  if (o.robust != Robust::kNone && o.gnc_start == GncStart::kTrustedTree &&
-      o.init == Initialization::kFile)
+  if (internal::UsesTrustedTreeStart(o) && o.init == Initialization::kFile)
     return InvalidArgumentError(
         "gnc_start trusted_tree makes its own start from the trusted edges: "
         "init must not be file");
@@ -152,9 +151,7 @@ void ClassifyAtTrustedTreeStart(const PoseGraph& graph,
                                 const SolveOptions& options,
                                 const internal::PoseGraphProblem& problem,
                                 internal::RobustStart* start) {
-  if (options.robust == Robust::kNone ||
-      options.gnc_start != GncStart::kTrustedTree)
-    return;
+  if (!internal::UsesTrustedTreeStart(options)) return;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   const std::vector<double> squared = problem.SquaredResiduals();
   const double threshold = ChiSquareQuantile(options.inlier_threshold, 6);

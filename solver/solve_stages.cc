@@ -129,8 +129,7 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
   *poses = graph.poses();
   *start = RobustStart();
   Status status;
-  if (options.robust != Robust::kNone &&
-      options.gnc_start == GncStart::kTrustedTree) {
+  if (UsesTrustedTreeStart(options)) {
     const std::vector<char> trusted = TrustedEdgeMask(graph, options);
     status = InitializeOdometry(graph, anchors, trusted, poses);
     if (!status.ok()) return status.WithPrefix("trusted-tree start: ");

@@ -54,6 +54,12 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
 // starts from the robust chordal initialisation, *outliers (one entry per
 // edge) marks the edges it judged outliers, and mu is where its schedule
 // ended (RobustStart); otherwise start->outliers is left empty.
+// A robust solve from the trusted edges' spanning tree (GncStart).
+inline bool UsesTrustedTreeStart(const SolveOptions& options) {
+  return options.robust != Robust::kNone &&
+         options.gnc_start == GncStart::kTrustedTree;
+}
+
 struct RobustStart {
   std::vector<char> outliers;  // empty: no robust start
   double mu = 0;
