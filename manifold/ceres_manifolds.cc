@@ -1,4 +1,4 @@
-// The storage of SE3d and unit quaternions for LieGroupManifold: loading,
+// The storage of SE3d, SE2d and unit quaternions for LieGroupManifold: loading,
 // sign-keeping stores, and the Plus/Minus Jacobians at the stored numbers.
 // The quaternion blocks are so3::Quaternion{Right,Left}{Plus,Minus}Jacobian
 // of the stored quaternion (normalised, sign kept).
@@ -99,6 +99,65 @@ void LieGroupStorage<Eigen::Quaterniond>::MinusJacobian(Perturbation side,
   WriteBlock(side == Perturbation::kRight ? so3::QuaternionRightMinusJacobian(q)
                                           : so3::QuaternionLeftMinusJacobian(q),
              jacobian, 4);
+}
+
+void LieGroupStorage<SE2d>::StoreLike(const SE2d& g, const double* like,
+                                      double* out) {
+  out[0] = g.translation()(0);
+  out[1] = g.translation()(1);
+  out[2] = like[2] + so2::NormalizeAngle(g.angle() - like[2]);
+}
+
+void LieGroupStorage<SE2d>::PlusJacobian(Perturbation side, const double* x,
+                                         double* jacobian) {
+  Eigen::Map<Eigen::Matrix<double, 3, 3, RowMajor>> J(jacobian);
+  J.setIdentity();
+  if (side == Perturbation::kRight) {
+    // x Exp(ξ) has translation t + R V(ω) v: ∂/∂v = R at ξ = 0.
+    J.topLeftCorner<2, 2>() = so2::Exp(x[2]);
+  } else {
+    // Exp(ξ) x has translation R(ω) t + V(ω) v: ∂/∂ω = Ĵt at ξ = 0.
+    J(0, 2) = -x[1];
+    J(1, 2) = x[0];
+  }
+}
+
+void LieGroupStorage<SE2d>::MinusJacobian(Perturbation side, const double* x,
+                                          double* jacobian) {
+  Eigen::Map<Eigen::Matrix<double, 3, 3, RowMajor>> J(jacobian);
+  J.setIdentity();
+  if (side == Perturbation::kRight) {
+    J.topLeftCorner<2, 2>() = so2::Exp(x[2]).transpose();
+  } else {
+    J(0, 2) = x[1];
+    J(1, 2) = -x[0];
+  }
+}
+
+bool PlanarAngleManifold::Plus(const double* x, const double* delta,
+                               double* x_plus_delta) const {
+  x_plus_delta[0] = x[0] + delta[0];
+  x_plus_delta[1] = x[1] + delta[1];
+  x_plus_delta[2] = so2::NormalizeAngle(x[2] + delta[2]);
+  return true;
+}
+
+bool PlanarAngleManifold::PlusJacobian(const double*, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 3, 3, RowMajor>>(jacobian).setIdentity();
+  return true;
+}
+
+bool PlanarAngleManifold::Minus(const double* y, const double* x,
+                                double* y_minus_x) const {
+  y_minus_x[0] = y[0] - x[0];
+  y_minus_x[1] = y[1] - x[1];
+  y_minus_x[2] = so2::NormalizeAngle(y[2] - x[2]);
+  return true;
+}
+
+bool PlanarAngleManifold::MinusJacobian(const double*, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 3, 3, RowMajor>>(jacobian).setIdentity();
+  return true;
 }
 
 }  // namespace liegraph

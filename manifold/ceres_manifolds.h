@@ -8,6 +8,7 @@
 // Groups:
 //   SE3d                [tx ty tz qx qy qz qw] (7), tangent ξ = [v; ω] (6)
 //   Eigen::Quaterniond  [qx qy qz qw] (4), tangent ω (3): SO(3)
+//   SE2d                [x y θ] (3), tangent ξ = [v; ω] (3): planar poses
 // Tangent rotations are full angles (ω, not ω/2). Plus keeps the sign of the
 // stored quaternion: of the two quaternions ±q of the result it writes the
 // one nearer to x's, so that a small step is a small change of the stored
@@ -15,6 +16,9 @@
 // those numbers; a Plus that canonicalised to w ≥ 0 would make both jump by
 // ~2 at every rotation near a half-turn. Poses leave the library canonical
 // (w ≥ 0): SE3d's constructors see to that.
+//
+// A stored angle θ is not wrapped by Plus either: of the angles θ + 2πk of
+// the result it writes the one nearest to x's, for the same reason.
 //
 // The pose parametrizations built from these (SE(3) right and left, SO(3)×R³
 // with ceres::ProductManifold, Ceres' quaternion baseline) are chosen in
@@ -27,6 +31,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "liegraph/manifold/se2.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
@@ -80,6 +85,20 @@ struct LieGroupStorage<Eigen::Quaterniond> {
   static void MinusJacobian(Perturbation side, const double* x, double* J);
 };
 
+template <>
+struct LieGroupStorage<SE2d> {
+  static constexpr int kAmbientSize = 3;
+  static constexpr int kTangentSize = 3;
+  using Tangent = Eigen::Vector3d;
+  static SE2d Load(const double* x) { return SE2d::FromArray(x); }
+  static SE2d Exp(const Tangent& delta) { return se2::Exp(delta); }
+  static Tangent Log(const SE2d& g) { return se2::Log(g); }
+  static SE2d Inverse(const SE2d& g) { return g.Inverse(); }
+  static void StoreLike(const SE2d& g, const double* like, double* out);
+  static void PlusJacobian(Perturbation side, const double* x, double* J);
+  static void MinusJacobian(Perturbation side, const double* x, double* J);
+};
+
 template <typename Group, Perturbation kSide = Perturbation::kRight>
 class LieGroupManifold final : public ceres::Manifold {
  public:
@@ -116,8 +135,27 @@ class LieGroupManifold final : public ceres::Manifold {
   }
 };
 
+// The planar baseline a Ceres user writes (Ceres' pose_graph_2d example):
+// [x y θ] moved as R² × an angle, Plus(x, δ) = [x + δx, y + δy,
+// θ + δθ wrapped to (−π, π]], Minus the difference with its angle wrapped;
+// both Jacobians are the identity. Unlike SE2Manifold it moves the
+// translation in the world frame, not the pose's own.
+class PlanarAngleManifold final : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return 3; }
+  int TangentSize() const override { return 3; }
+  bool Plus(const double* x, const double* delta,
+            double* x_plus_delta) const override;
+  bool PlusJacobian(const double* x, double* jacobian) const override;
+  bool Minus(const double* y, const double* x,
+             double* y_minus_x) const override;
+  bool MinusJacobian(const double* x, double* jacobian) const override;
+};
+
 using SE3Manifold = LieGroupManifold<SE3d, Perturbation::kRight>;
 using SE3LeftManifold = LieGroupManifold<SE3d, Perturbation::kLeft>;
+using SE2Manifold = LieGroupManifold<SE2d, Perturbation::kRight>;
+using SE2LeftManifold = LieGroupManifold<SE2d, Perturbation::kLeft>;
 using SO3Manifold = LieGroupManifold<Eigen::Quaterniond, Perturbation::kRight>;
 
 }  // namespace liegraph

@@ -33,6 +33,7 @@ class SE3 {
  public:
   using Scalar = T;
   using Quaternion = Eigen::Quaternion<T>;
+  static constexpr int kDimension = 3;        // of the space it moves
   static constexpr int kDof = 6;              // tangent [v; ω]
   static constexpr int kTranslationSize = 3;  // the first kDof coordinates
   static constexpr int kRotationDof = 3;      // the last ones

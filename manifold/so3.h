@@ -20,14 +20,10 @@
 #include <limits>
 #include <type_traits>
 
+#include "liegraph/manifold/eigen_types.h"
 #include "liegraph/manifold/series.h"
 
 namespace liegraph {
-
-template <typename T>
-using Vector3 = Eigen::Matrix<T, 3, 1>;
-template <typename T>
-using Matrix3 = Eigen::Matrix<T, 3, 3>;
 
 namespace internal {
 
