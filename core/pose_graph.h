@@ -3,8 +3,8 @@
 // the vertices held fixed. A graph is immutable and valid by construction:
 // it is made only by BasicPoseGraphBuilder (pose_graph_builder.h), which the
 // readers and generators use too, so its id index is built once and can
-// never be stale. Templated on the pose group (SE3d; the planar group fits
-// the same mould); PoseGraph is the 3-D graph.
+// never be stale. Templated on the pose group: PoseGraph is the 3-D graph
+// (SE3d), PoseGraph2D the planar one (SE2d).
 #ifndef LIEGRAPH_CORE_POSE_GRAPH_H_
 #define LIEGRAPH_CORE_POSE_GRAPH_H_
 
@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "liegraph/manifold/se2.h"
 #include "liegraph/manifold/se3.h"
 
 namespace liegraph {
@@ -27,7 +28,7 @@ class BasicPoseGraphBuilder;
 
 // The information matrix of an edge of a graph over `Group`, one row and
 // column per tangent coordinate of the measurement (SE3d: over g2o's
-// [t; vec(q)], t first).
+// [t; vec(q)], t first; SE2d: over g2o's [x y θ]).
 template <typename Group>
 using InformationOf = Eigen::Matrix<double, Group::kDof, Group::kDof>;
 
@@ -97,6 +98,10 @@ class BasicPoseGraph {
   const std::vector<int>& fixed() const { return shared_->fixed; }
   // The file it was read from, or a description of how it was made.
   const std::string& source() const { return shared_->source; }
+  // How many vertices no vertex line gave, made by the builder from the
+  // edges that name them (ImplyMissingVertices), at the identity: an
+  // edge-only file has no initial guess.
+  int implied_vertices() const { return shared_->implied_vertices; }
 
   const GraphTopology& topology() const { return shared_->topology; }
   int IndexOf(int64_t id) const { return shared_->topology.IndexOf(id); }
@@ -124,6 +129,7 @@ class BasicPoseGraph {
     std::vector<Edge> edges;
     std::vector<int> fixed;
     std::string source;
+    int implied_vertices = 0;
     GraphTopology topology;
   };
   std::shared_ptr<const Shared> shared_;
@@ -133,6 +139,9 @@ class BasicPoseGraph {
 using PoseGraph = BasicPoseGraph<SE3d>;
 using Vertex = BasicVertex<SE3d>;
 using Edge = BasicEdge<SE3d>;
+using PoseGraph2D = BasicPoseGraph<SE2d>;
+using Vertex2D = BasicVertex<SE2d>;
+using Edge2D = BasicEdge<SE2d>;
 
 }  // namespace liegraph
 

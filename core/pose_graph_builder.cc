@@ -151,6 +151,7 @@ Status BasicPoseGraphBuilder<Group>::ResolveReferences() {
         if (FindVertex(id) < 0) missing.push_back(id);
     std::sort(missing.begin(), missing.end());
     missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    implied_vertices_ += static_cast<int>(missing.size());
     for (const int64_t id : missing) {
       IndexVertex(id, static_cast<int>(vertices_.size()));
       vertices_.push_back({id, Group()});
@@ -198,6 +199,7 @@ Status BasicPoseGraphBuilder<Group>::Build(Graph* graph) {
                         shared->fixed.end());
     shared->edges = std::move(edges_);
     shared->source = source_;
+    shared->implied_vertices = implied_vertices_;
     graph->shared_ = std::move(shared);
     graph->vertices_ = std::move(vertices_);
   }
@@ -206,5 +208,6 @@ Status BasicPoseGraphBuilder<Group>::Build(Graph* graph) {
 }
 
 template class BasicPoseGraphBuilder<SE3d>;
+template class BasicPoseGraphBuilder<SE2d>;
 
 }  // namespace liegraph

@@ -55,6 +55,8 @@ class BasicPoseGraphBuilder {
   // Build with the identity pose, after the added ones in increasing id
   // order (for files that list only edges).
   void ImplyMissingVertices() { imply_missing_vertices_ = true; }
+  // For copies of a graph: its vertices count as `count` implied ones.
+  void KeepImpliedCount(int count) { implied_vertices_ = count; }
 
   int num_vertices() const { return static_cast<int>(vertices_.size()); }
   int num_edges() const { return static_cast<int>(edges_.size()); }
@@ -84,11 +86,14 @@ class BasicPoseGraphBuilder {
   std::unordered_map<int64_t, int> index_;
   bool dense_ = true;
   bool imply_missing_vertices_ = false;
+  int implied_vertices_ = 0;
   Status first_error_;
 };
 
 using PoseGraphBuilder = BasicPoseGraphBuilder<SE3d>;
 extern template class BasicPoseGraphBuilder<SE3d>;
+using PoseGraph2DBuilder = BasicPoseGraphBuilder<SE2d>;
+extern template class BasicPoseGraphBuilder<SE2d>;
 
 // `graph` with only the edges e with keep[e] (every vertex and the fixed
 // ones kept, the same source).
@@ -105,6 +110,7 @@ BasicPoseGraph<Group> KeepEdges(const BasicPoseGraph<Group>& graph,
                     edge.line);
   }
   for (const int v : graph.fixed()) builder.Fix(graph.vertices()[v].id);
+  builder.KeepImpliedCount(graph.implied_vertices());
   BasicPoseGraph<Group> result;
   builder.Build(&result);  // valid: a part of a valid graph
   return result;

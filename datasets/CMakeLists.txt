@@ -8,7 +8,7 @@
 #   internal/trajectories.h        the shapes' true paths and loop closures
 #   internal/line_reader.h         bounded-memory line reading, text check
 #   internal/text_fields.h         line splitting, strict numbers
-#   internal/upper_triangle.h      EDGE_SE3:QUAT information packing
+#   internal/upper_triangle.h      EDGE_SE3:QUAT / EDGE_SE2 information packing
 #   internal/graph_equality.h      exact graph comparison (tests, fuzzing)
 #   internal/random.h              reproducible uniform/Gaussian/rotations
 #   liegraph_generate.cc           the generator tool (gflags)
@@ -22,8 +22,7 @@ set(LIEGRAPH_DATASETS_SOURCES
     line_reader.cc
     random.cc
     text_fields.cc
-    trajectories.cc
-    upper_triangle.cc)
+    trajectories.cc)
 liegraph_library(datasets SOURCES ${LIEGRAPH_DATASETS_SOURCES}
                  DEPS liegraph::core)
 

@@ -1,6 +1,7 @@
-// The g2o text format for 3D pose graphs (VERTEX_SE3:QUAT, EDGE_SE3:QUAT,
-// FIX) and the TUM trajectory format: reading with errors as values that
-// name the file and line, and atomic writing.
+// The g2o text format for 3-D pose graphs (VERTEX_SE3:QUAT, EDGE_SE3:QUAT,
+// FIX) and planar ones (VERTEX_SE2, EDGE_SE2, FIX), and the TUM trajectory
+// format: reading with errors as values that name the file and line, and
+// atomic writing.
 //
 // Reading rules (ParseG2o / ReadG2o):
 // - Fields are separated by runs of spaces and tabs; CRLF line ends, blank
@@ -15,6 +16,19 @@
 //   EDGE_SE3:QUAT i j x y z qx qy qz qw I11 I12 … I16 I22 … I66 (the upper
 //   triangle of the 6×6 information over [t; vec(q)], row by row)
 //   FIX id [id …]
+//   VERTEX_SE2 id x y θ
+//   EDGE_SE2 i j x y θ I11 I12 I13 I22 I23 I33 (the upper triangle of the
+//   3×3 information over [x, y, θ])
+// - A file holds one dimension, set by its first vertex or edge line; a
+//   line of the other is "file:line: EDGE_SE2 in a 3-D file (line L is
+//   VERTEX_SE3:QUAT): a file holds poses of one dimension". ReadAnyG2o
+//   reads either; ReadG2o into a PoseGraph (PoseGraph2D) refuses a planar
+//   (3-D) file with "file: a planar graph …".
+// - Edge-only files (no vertex lines, as CSAIL, manhattan or the KITTI
+//   sequences are distributed): the vertices are the ids the edges name,
+//   in increasing order, at the identity; the graph's implied_vertices()
+//   counts them and a warning says there is no initial guess.
+// - Angles θ may be any finite number; they are stored in (−π, π].
 // - Quaternions are normalised (with a "file:line:" warning when the norm
 //   is off 1 by more than 1e-6) and stored with w ≥ 0.
 // - Edges and FIX lines may come before the vertices they name: references
@@ -26,8 +40,9 @@
 //   wrong field count, a field that is not a (finite, in-range) number or
 //   integer id, a quaternion of norm < 1e-12, an information matrix whose
 //   translation or rotation 3×3 block is not positive definite, a duplicate
-//   vertex id, a self-loop, an unknown vertex, no vertices or no edges, a
-//   file that cannot be opened or read. Syntax errors are reported at the
+//   vertex id, a self-loop, an unknown vertex, no edges, a
+//   file that cannot be opened or read, a file with no vertex or edge
+//   lines of either dimension. Syntax errors are reported at the
 //   first bad line; unknown-vertex errors are found after the whole file
 //   is read.
 // - An information matrix whose 3×3 blocks are positive definite but whose
@@ -57,6 +72,14 @@ struct G2oReadReport {
   std::vector<std::string> warnings;
   int information_not_positive_definite = 0;  // number of flagged edges
   int components = 0;                         // connected components
+  int implied_vertices = 0;  // made from the edges (edge-only files)
+};
+
+// What a g2o file holds: a 3-D graph or a planar one.
+struct AnyPoseGraph {
+  int dimension = 0;  // 3 or 2 once read
+  PoseGraph graph3d;
+  PoseGraph2D graph2d;
 };
 
 // For long reads: progress, and a way to stop.
@@ -82,6 +105,21 @@ Status ReadG2o(const std::string& path, PoseGraph* graph,
 Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
                 G2oReadReport* report = nullptr,
                 const G2oReadOptions& options = {}, uint64_t total_bytes = 0);
+Status ReadG2o(const std::string& path, PoseGraph2D* graph,
+               G2oReadReport* report = nullptr,
+               const G2oReadOptions& options = {});
+Status ParseG2o(std::istream& in, const std::string& name, PoseGraph2D* graph,
+                G2oReadReport* report = nullptr,
+                const G2oReadOptions& options = {}, uint64_t total_bytes = 0);
+
+// Either dimension, as the file's first vertex or edge line says.
+Status ReadAnyG2o(const std::string& path, AnyPoseGraph* graph,
+                  G2oReadReport* report = nullptr,
+                  const G2oReadOptions& options = {});
+Status ParseAnyG2o(std::istream& in, const std::string& name,
+                   AnyPoseGraph* graph, G2oReadReport* report = nullptr,
+                   const G2oReadOptions& options = {},
+                   uint64_t total_bytes = 0);
 
 // The g2o text of `graph`: every VERTEX_SE3:QUAT in vertex order, one
 // "FIX id" line per fixed vertex (ids ascending), then every EDGE_SE3:QUAT in
@@ -102,6 +140,13 @@ std::string FormatTum(const PoseGraph& graph);
 
 // Writes FormatTum(graph) like WriteG2o.
 Status WriteTum(const PoseGraph& graph, const std::string& path);
+
+// The planar twins: VERTEX_SE2 / FIX / EDGE_SE2 lines in the same order and
+// precision; TUM lines with z = 0 and the rotation about z as a quaternion.
+std::string FormatG2o(const PoseGraph2D& graph);
+Status WriteG2o(const PoseGraph2D& graph, const std::string& path);
+std::string FormatTum(const PoseGraph2D& graph);
+Status WriteTum(const PoseGraph2D& graph, const std::string& path);
 
 }  // namespace liegraph
 

@@ -1,4 +1,5 @@
-// Reading g2o 3D pose graphs: ParseG2o and ReadG2o (rules in g2o.h).
+// Reading g2o pose graphs, 3-D and planar: ParseAnyG2o, ReadAnyG2o and the
+// one-dimension ParseG2o/ReadG2o (rules in g2o.h).
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -24,14 +25,19 @@ namespace {
 
 constexpr std::string_view kVertexTag = "VERTEX_SE3:QUAT";
 constexpr std::string_view kEdgeTag = "EDGE_SE3:QUAT";
+constexpr std::string_view kVertex2Tag = "VERTEX_SE2";
+constexpr std::string_view kEdge2Tag = "EDGE_SE2";
 constexpr std::string_view kFixTag = "FIX";
-constexpr int kVertexValues = 8;  // id + pose
-constexpr int kEdgeValues = 30;   // i j + pose + 21 information entries
+constexpr int kVertexValues = 8;   // id + pose
+constexpr int kEdgeValues = 30;    // i j + pose + 21 information entries
+constexpr int kVertex2Values = 4;  // id x y θ
+constexpr int kEdge2Values = 11;   // i j x y θ + 6 information entries
 constexpr double kNormWarning = 1e-6;
 constexpr double kMinimumNorm = 1e-12;
 constexpr int kMaxWarningsPerKind = 10;
 
 const char* const kPoseFieldNames[7] = {"x", "y", "z", "qx", "qy", "qz", "qw"};
+const char* const kPose2FieldNames[3] = {"x", "y", "theta"};
 
 std::string ShortNumber(double value) {
   char buffer[32];
@@ -40,11 +46,12 @@ std::string ShortNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-// The name of information entry k of the upper triangle, e.g. "I(0,3)".
-std::string InformationFieldName(int k) {
+// The name of information entry k of the upper triangle of an n×n
+// matrix, e.g. "I(0,3)".
+std::string InformationFieldName(int k, int n) {
   int row = 0;
-  while (k >= 6 - row) {
-    k -= 6 - row;
+  while (k >= n - row) {
+    k -= n - row;
     ++row;
   }
   return "I(" + std::to_string(row) + "," + std::to_string(row + k) + ")";
@@ -59,15 +66,23 @@ double QuaternionNorm(const Eigen::Quaterniond& q) {
 
 class G2oParser {
  public:
-  explicit G2oParser(const std::string& name) : name_(name), builder_(name) {}
+  explicit G2oParser(const std::string& name)
+      : name_(name), builder_(name), builder2_(name) {}
 
   Status ParseLine(std::string_view text, int line) {
     SplitFields(text, &fields_);
     const std::vector<std::string_view>& fields = fields_;
     if (fields.empty()) return Status::Ok();
     const std::string_view tag = fields[0];
+    if (tag == kVertexTag || tag == kEdgeTag || tag == kVertex2Tag ||
+        tag == kEdge2Tag) {
+      const Status status = CheckDimension(tag, line);
+      if (!status.ok()) return status;
+    }
     if (tag == kVertexTag) return ParseVertex(fields, line);
     if (tag == kEdgeTag) return ParseEdge(fields, line);
+    if (tag == kVertex2Tag) return ParseVertex2(fields, line);
+    if (tag == kEdge2Tag) return ParseEdge2(fields, line);
     if (tag == kFixTag) return ParseFix(fields, line);
     CountUnknownTag(tag, line);
     return Status::Ok();
@@ -75,18 +90,46 @@ class G2oParser {
 
   // Resolves references and checks the whole graph; fills *graph only on
   // success. *report gets the warnings in either case.
-  Status Finish(PoseGraph* graph, G2oReadReport* report) {
-    PoseGraph parsed;
-    Status status = CheckGraph(&parsed);
+  Status Finish(AnyPoseGraph* graph, G2oReadReport* report) {
+    AnyPoseGraph parsed;
+    Status status;
+    if (dimension_ == 0) {
+      status = InvalidInputError(
+          name_ + ": no vertices or edges (" + std::string(kVertexTag) + " / " +
+          std::string(kEdgeTag) + " or " + std::string(kVertex2Tag) + " / " +
+          std::string(kEdge2Tag) + " lines)");
+    } else if (dimension_ == 3) {
+      status = CheckGraph(&builder_, kVertexTag, kEdgeTag, &parsed.graph3d);
+    } else {
+      status = CheckGraph(&builder2_, kVertex2Tag, kEdge2Tag, &parsed.graph2d);
+    }
+    parsed.dimension = dimension_;
     FinishWarnings();
     report->warnings = std::move(warnings_);
     report->information_not_positive_definite = not_positive_definite_;
     report->components = components_;
+    report->implied_vertices = implied_vertices_;
     if (status.ok()) *graph = std::move(parsed);
     return status;
   }
 
  private:
+  // A file holds one dimension: the first vertex or edge line sets it.
+  Status CheckDimension(std::string_view tag, int line) {
+    const int dimension = (tag == kVertexTag || tag == kEdgeTag) ? 3 : 2;
+    if (dimension_ == 0) {
+      dimension_ = dimension;
+      dimension_tag_ = std::string(tag);
+      dimension_line_ = line;
+      return Status::Ok();
+    }
+    if (dimension == dimension_) return Status::Ok();
+    return ErrorAt(
+        line, std::string(tag) + " in a " + std::to_string(dimension_) +
+                  "-D file (line " + std::to_string(dimension_line_) + " is " +
+                  dimension_tag_ + "): a file holds poses of one dimension");
+  }
+
   std::string At(int line) const {
     return name_ + ":" + std::to_string(line) + ": ";
   }
@@ -168,12 +211,64 @@ class G2oParser {
     std::array<double, kUpperTriangleSize> upper{};
     for (int k = 0; k < kUpperTriangleSize; ++k) {
       status = ParseNumber(
-          fields[10 + k], [k] { return InformationFieldName(k); }, line,
+          fields[10 + k], [k] { return InformationFieldName(k, 6); }, line,
           &upper[k]);
       if (!status.ok()) return status;
     }
     return builder_.AddEdge(from, to, measurement,
-                            InformationFromUpperTriangle(upper), line);
+                            InformationFromUpperTriangle<6>(upper), line);
+  }
+
+  // Parses x y θ from fields[first, first + 3).
+  Status ParsePose2(const std::vector<std::string_view>& fields, size_t first,
+                    int line, SE2d* pose) const {
+    double values[3];
+    for (int k = 0; k < 3; ++k) {
+      Status status = ParseNumber(
+          fields[first + k], [k] { return kPose2FieldNames[k]; }, line,
+          &values[k]);
+      if (!status.ok()) return status;
+    }
+    *pose = SE2d(values[2], Eigen::Vector2d(values[0], values[1]));
+    return Status::Ok();
+  }
+
+  Status ParseVertex2(const std::vector<std::string_view>& fields, int line) {
+    if (fields.size() != kVertex2Values + 1)
+      return ErrorAt(line, std::string(kVertex2Tag) + " needs " +
+                               std::to_string(kVertex2Values) +
+                               " values after the tag (id x y theta), found " +
+                               std::to_string(fields.size() - 1));
+    int64_t id = 0;
+    SE2d pose;
+    Status status = ParseId(fields[1], "vertex id", line, &id);
+    if (status.ok()) status = ParsePose2(fields, 2, line, &pose);
+    if (status.ok()) status = builder2_.AddVertex(id, pose, line);
+    return status;
+  }
+
+  Status ParseEdge2(const std::vector<std::string_view>& fields, int line) {
+    if (fields.size() != kEdge2Values + 1)
+      return ErrorAt(line, std::string(kEdge2Tag) + " needs " +
+                               std::to_string(kEdge2Values) +
+                               " values after the tag (i j x y theta and 6 "
+                               "information entries), found " +
+                               std::to_string(fields.size() - 1));
+    int64_t from = 0, to = 0;
+    SE2d measurement;
+    Status status = ParseId(fields[1], "edge vertex id", line, &from);
+    if (status.ok()) status = ParseId(fields[2], "edge vertex id", line, &to);
+    if (status.ok()) status = ParsePose2(fields, 3, line, &measurement);
+    if (!status.ok()) return status;
+    std::array<double, kUpperTriangleSizeOf<3>> upper{};
+    for (int k = 0; k < kUpperTriangleSizeOf<3>; ++k) {
+      status = ParseNumber(
+          fields[6 + k], [k] { return InformationFieldName(k, 3); }, line,
+          &upper[k]);
+      if (!status.ok()) return status;
+    }
+    return builder2_.AddEdge(from, to, measurement,
+                             InformationFromUpperTriangle<3>(upper), line);
   }
 
   Status ParseFix(const std::vector<std::string_view>& fields, int line) {
@@ -183,7 +278,7 @@ class G2oParser {
       int64_t id = 0;
       Status status = ParseId(fields[k], "FIX id", line, &id);
       if (!status.ok()) return status;
-      builder_.Fix(id, line);
+      fixes_.emplace_back(id, line);
     }
     return Status::Ok();
   }
@@ -199,16 +294,25 @@ class G2oParser {
     unknown_tags_.push_back({key, 1, line});
   }
 
-  Status CheckGraph(PoseGraph* graph) {
-    if (builder_.num_vertices() == 0)
-      return InvalidInputError(name_ + ": no " + std::string(kVertexTag) +
-                               " vertices");
-    if (builder_.num_edges() == 0)
-      return InvalidInputError(name_ + ": no " + std::string(kEdgeTag) +
+  // Edge-only files (no vertex lines) get their vertices from the edges,
+  // at the identity.
+  template <typename Group>
+  Status CheckGraph(BasicPoseGraphBuilder<Group>* builder,
+                    std::string_view vertex_tag, std::string_view edge_tag,
+                    BasicPoseGraph<Group>* graph) {
+    if (builder->num_edges() == 0)
+      return InvalidInputError(name_ + ": no " + std::string(edge_tag) +
                                " edges");
-    const Status status = builder_.Build(graph);
+    if (builder->num_vertices() == 0) builder->ImplyMissingVertices();
+    for (const auto& [id, line] : fixes_) builder->Fix(id, line);
+    const Status status = builder->Build(graph);
     if (!status.ok()) return status;
-    for (const Edge& edge : graph->edges()) {
+    implied_vertices_ = graph->implied_vertices();
+    if (implied_vertices_ > 0)
+      warnings_.push_back(name_ + ": no " + std::string(vertex_tag) +
+                          " lines: " + std::to_string(implied_vertices_) +
+                          " vertices implied by the edges (no initial guess)");
+    for (const auto& edge : graph->edges()) {
       if (edge.information_positive_definite) continue;
       if (not_positive_definite_++ == 0)
         first_not_positive_definite_ = edge.line;
@@ -233,9 +337,13 @@ class G2oParser {
       warnings_.push_back(
           name_ + ": " + std::to_string(not_positive_definite_) +
           (not_positive_definite_ == 1 ? " edge has" : " edges have") +
-          " a 6x6 information matrix that is not positive definite although "
-          "both 3x3 blocks are (first at line " +
-          std::to_string(first_not_positive_definite_) + ")");
+          (dimension_ == 3
+               ? " a 6x6 information matrix that is not positive definite "
+                 "although both 3x3 blocks are"
+               : " a 3x3 information matrix that is not positive definite "
+                 "although its translation block and angle entry are") +
+          " (first at line " + std::to_string(first_not_positive_definite_) +
+          ")");
     if (components_ > 1)
       warnings_.push_back(name_ + ": the graph has " +
                           std::to_string(components_) +
@@ -250,6 +358,12 @@ class G2oParser {
 
   const std::string name_;
   PoseGraphBuilder builder_;
+  PoseGraph2DBuilder builder2_;
+  int dimension_ = 0;  // 0 until the first vertex or edge line
+  std::string dimension_tag_;
+  int dimension_line_ = 0;
+  std::vector<std::pair<int64_t, int>> fixes_;  // (id, line)
+  int implied_vertices_ = 0;
   std::vector<std::string_view> fields_;  // of the line being parsed
   std::vector<UnknownTag> unknown_tags_;  // in order of appearance
   std::unordered_map<std::string, size_t> unknown_tag_position_;
@@ -262,9 +376,9 @@ class G2oParser {
 
 }  // namespace
 
-Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
-                G2oReadReport* report, const G2oReadOptions& options,
-                uint64_t total_bytes) {
+Status ParseAnyG2o(std::istream& in, const std::string& name,
+                   AnyPoseGraph* graph, G2oReadReport* report,
+                   const G2oReadOptions& options, uint64_t total_bytes) {
   G2oParser parser(name);
   LineReader lines(in, name);
   Status status;
@@ -280,7 +394,7 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
     if (status.ok()) status = parser.ParseLine(text, lines.line_number());
   }
   if (status.ok()) status = lines.status();
-  PoseGraph parsed;
+  AnyPoseGraph parsed;
   G2oReadReport found;
   const Status finished = parser.Finish(&parsed, &found);
   if (status.ok()) status = finished;
@@ -289,10 +403,10 @@ Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
   return status;
 }
 
-Status ReadG2o(const std::string& path, PoseGraph* graph, G2oReadReport* report,
-               const G2oReadOptions& options) {
+Status ReadAnyG2o(const std::string& path, AnyPoseGraph* graph,
+                  G2oReadReport* report, const G2oReadOptions& options) {
   if (path == kStandardStream)
-    return ParseG2o(std::cin, "<stdin>", graph, report, options);
+    return ParseAnyG2o(std::cin, "<stdin>", graph, report, options);
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored))
     return InvalidInputError(
@@ -308,8 +422,66 @@ Status ReadG2o(const std::string& path, PoseGraph* graph, G2oReadReport* report,
   }
   std::error_code no_size;
   const uintmax_t size = std::filesystem::file_size(path, no_size);
-  return ParseG2o(in, path, graph, report, options,
-                  no_size ? 0 : static_cast<uint64_t>(size));
+  return ParseAnyG2o(in, path, graph, report, options,
+                     no_size ? 0 : static_cast<uint64_t>(size));
+}
+
+namespace {
+
+// The graph of the wanted dimension out of `any`, or the error that says
+// the file holds the other one.
+Status Take(AnyPoseGraph* any, const std::string& name, PoseGraph* graph) {
+  if (any->dimension != 3)
+    return InvalidInputError(
+        name + ": a planar graph (" + std::string(kVertex2Tag) + "/" +
+        std::string(kEdge2Tag) + "), not a 3-D one: read it as a PoseGraph2D");
+  *graph = std::move(any->graph3d);
+  return Status::Ok();
+}
+Status Take(AnyPoseGraph* any, const std::string& name, PoseGraph2D* graph) {
+  if (any->dimension != 2)
+    return InvalidInputError(
+        name + ": a 3-D graph (" + std::string(kVertexTag) + "/" +
+        std::string(kEdgeTag) + "), not a planar one: read it as a PoseGraph");
+  *graph = std::move(any->graph2d);
+  return Status::Ok();
+}
+std::string StreamName(const std::string& path) {
+  return path == kStandardStream ? "<stdin>" : path;
+}
+
+}  // namespace
+
+Status ParseG2o(std::istream& in, const std::string& name, PoseGraph* graph,
+                G2oReadReport* report, const G2oReadOptions& options,
+                uint64_t total_bytes) {
+  AnyPoseGraph any;
+  const Status status =
+      ParseAnyG2o(in, name, &any, report, options, total_bytes);
+  return status.ok() ? Take(&any, name, graph) : status;
+}
+
+Status ParseG2o(std::istream& in, const std::string& name, PoseGraph2D* graph,
+                G2oReadReport* report, const G2oReadOptions& options,
+                uint64_t total_bytes) {
+  AnyPoseGraph any;
+  const Status status =
+      ParseAnyG2o(in, name, &any, report, options, total_bytes);
+  return status.ok() ? Take(&any, name, graph) : status;
+}
+
+Status ReadG2o(const std::string& path, PoseGraph* graph, G2oReadReport* report,
+               const G2oReadOptions& options) {
+  AnyPoseGraph any;
+  const Status status = ReadAnyG2o(path, &any, report, options);
+  return status.ok() ? Take(&any, StreamName(path), graph) : status;
+}
+
+Status ReadG2o(const std::string& path, PoseGraph2D* graph,
+               G2oReadReport* report, const G2oReadOptions& options) {
+  AnyPoseGraph any;
+  const Status status = ReadAnyG2o(path, &any, report, options);
+  return status.ok() ? Take(&any, StreamName(path), graph) : status;
 }
 
 }  // namespace liegraph

@@ -7,6 +7,8 @@
 #   internal/solve_stages.h        the stages Solve() chains
 #   internal/edge_costs.h          the analytic cost-function classes
 #   internal/residuals.h           the templated residuals (autodiff twins)
+#   internal/planar_residuals.h    the same for planar graphs (planar.h:
+#                                  planar_costs.cc, planar_solve.cc)
 #   internal/openmp_thread_cap.h   SuiteSparse's OpenMP threads
 #   internal/blas.h                which BLAS the factorisation calls
 #   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
@@ -20,7 +22,7 @@
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
           parametrization.cc robust.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
-          linear_solver_choice.cc
+          linear_solver_choice.cc planar_costs.cc planar_solve.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres
        ${CMAKE_DL_LIBS})
 # The chordal initialisation factors its large systems with CHOLMOD directly

@@ -214,6 +214,8 @@ std::unique_ptr<ceres::CostFunction> MakeAnalyticEdgeCost(
     case Objective::kChordal:
       return std::make_unique<ChordalEdgeCost>(measurement, weights.sqrt_kappa,
                                                weights.sqrt_tau);
+    case Objective::kSe2Log:
+      break;
   }
   return nullptr;
 }

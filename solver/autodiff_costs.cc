@@ -30,6 +30,8 @@ std::unique_ptr<ceres::CostFunction> MakeAutodiffEdgeCost(
           ceres::AutoDiffCostFunction<ChordalResidual, 12, 7, 7>>(
           new ChordalResidual{measurement, weights.sqrt_kappa,
                               weights.sqrt_tau});
+    case Objective::kSe2Log:
+      break;
   }
   return nullptr;
 }

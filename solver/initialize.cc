@@ -792,8 +792,9 @@ double ChordalJointThreshold(double inlier_probability) {
   return ChiSquareQuantile(inlier_probability, 6);
 }
 
-std::vector<int> GaugeVertices(const PoseGraph& graph,
-                               bool fix_each_component) {
+namespace {
+template <typename Graph>
+std::vector<int> GaugeVerticesOf(const Graph& graph, bool fix_each_component) {
   const int n = graph.num_vertices();
   std::vector<int> gauge = graph.fixed();
   if (n == 0) return gauge;
@@ -822,6 +823,16 @@ std::vector<int> GaugeVertices(const PoseGraph& graph,
   std::sort(gauge.begin(), gauge.end());
   gauge.erase(std::unique(gauge.begin(), gauge.end()), gauge.end());
   return gauge;
+}
+}  // namespace
+
+std::vector<int> GaugeVertices(const PoseGraph& graph,
+                               bool fix_each_component) {
+  return GaugeVerticesOf(graph, fix_each_component);
+}
+std::vector<int> GaugeVertices(const PoseGraph2D& graph,
+                               bool fix_each_component) {
+  return GaugeVerticesOf(graph, fix_each_component);
 }
 
 Status InitializeOdometry(const PoseGraph& graph,

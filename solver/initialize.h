@@ -22,6 +22,8 @@ namespace liegraph {
 // lowest-id vertex of every connected component (edges undirected) that has
 // none. Empty for an empty graph.
 std::vector<int> GaugeVertices(const PoseGraph& graph, bool fix_each_component);
+std::vector<int> GaugeVertices(const PoseGraph2D& graph,
+                               bool fix_each_component);
 
 // Poses by composing edge measurements along a breadth-first spanning tree
 // grown from all anchors at once (an edge i→j gives g_j = g_i Z_ij forwards and

@@ -1,5 +1,6 @@
-// liegraph_solve: optimise a 3D pose graph (g2o file, or with no input the
-// embedded default: a generated sphere with its ground truth) and report.
+// liegraph_solve: optimise a pose graph, 3-D or planar (g2o file, or with no
+// input the embedded default: a generated sphere with its ground truth) and
+// report.
 //
 // Exit status (tools/command_line.h): 0 solved; 1 the solver failed (the
 // result is still reported and written); 2 bad input or flags (one line on
@@ -27,6 +28,7 @@
 #include "liegraph/solver/internal/liegraph_solve_output.h"
 #include "liegraph/solver/internal/progress_printer.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
 #include "liegraph/tools/interrupts.h"
@@ -54,9 +56,18 @@ namespace lg = liegraph;
 
 DEFINE_string(
     input, "",
-    "g2o file to solve (VERTEX_SE3:QUAT / EDGE_SE3:QUAT / FIX), - for "
-    "standard input; empty: the embedded default, a generated sphere with "
-    "ground truth");
+    "g2o file to solve (VERTEX_SE3:QUAT / EDGE_SE3:QUAT / FIX, or planar "
+    "VERTEX_SE2 / EDGE_SE2; edge-only files too), - for standard input; "
+    "empty: the embedded default, a generated sphere with ground truth");
+DEFINE_string(dimension, "auto",
+              "auto (from the file's first vertex or edge line), 2 or 3: the "
+              "dimension the input must have");
+static bool IsDimension(const char* flag, const std::string& value) {
+  if (value == "auto" || value == "2" || value == "3") return true;
+  return lg::internal::RejectFlag(flag, "unknown value '" + value + "' for --" +
+                                            flag + " (expected auto, 2 or 3)");
+}
+DEFINE_validator(dimension, &IsDimension);
 DEFINE_string(output, "",
               "write the optimised graph here (g2o, atomically; - for "
               "standard output)");
@@ -70,10 +81,15 @@ DEFINE_string(summary_json, "",
 DEFINE_string(output_inliers, "",
               "write the optimised graph without the edges a robust solve "
               "judged outliers here (g2o; - for standard output)");
-DEFINE_string(objective, "se3log", lg::ChoicesHelp<lg::Objective>("objective"));
+DEFINE_string(objective, "se3log",
+              lg::ChoicesHelp<lg::Objective>(
+                  "objective (planar graphs: se2log, g2o, chordal; se3log "
+                  "stands for se2log there)"));
 DEFINE_validator(objective, &lg::IsNameOf<lg::Objective>);
 DEFINE_string(parametrization, "se3",
-              lg::ChoicesHelp<lg::PoseParametrization>("pose manifold"));
+              lg::ChoicesHelp<lg::PoseParametrization>(
+                  "pose manifold (planar graphs: se2, se2_left, angle_r2; se3 "
+                  "and se3_left stand for se2 and se2_left there)"));
 DEFINE_validator(parametrization, &lg::IsNameOf<lg::PoseParametrization>);
 DEFINE_string(jacobians, "analytic",
               lg::ChoicesHelp<lg::Jacobians>("derivatives"));
@@ -254,11 +270,20 @@ Status CheckPaths() {
 
 // The graph to solve, and the ground truth when there is one.
 struct Inputs {
-  PoseGraph graph;
-  PoseGraph truth;
+  AnyPoseGraph graph;
+  AnyPoseGraph truth;
   bool have_truth = false;
   std::string dataset;
 };
+
+// The error for a graph of the wrong dimension, or ok.
+Status CheckDimension(const std::string& name, const AnyPoseGraph& graph,
+                      int wanted, const char* why) {
+  if (graph.dimension == wanted) return Status::Ok();
+  return InvalidInputError(
+      name + ": a " + (graph.dimension == 2 ? "planar" : "3-D") +
+      " graph, but " + why + " " + (wanted == 2 ? "planar" : "3-D"));
+}
 
 // `read_options` for the input; the ground truth's progress is named after
 // its own file.
@@ -268,23 +293,30 @@ Status ReadInputs(const G2oReadOptions& read_options, ProgressPrinter* printer,
     GeneratedGraph generated;
     const Status status = Generate(GenerateOptions(), &generated);
     if (!status.ok()) return status;
-    inputs->graph = std::move(generated.graph);
-    inputs->truth = std::move(generated.ground_truth);
+    inputs->graph.dimension = 3;
+    inputs->graph.graph3d = std::move(generated.graph);
+    inputs->truth.dimension = 3;
+    inputs->truth.graph3d = std::move(generated.ground_truth);
     inputs->have_truth = true;
     inputs->dataset = "generated:sphere";
     std::cerr << "liegraph_solve: no --input: solving the embedded default, a "
                  "generated sphere ("
-              << inputs->graph.num_vertices() << " poses, "
-              << inputs->graph.num_edges()
+              << inputs->graph.graph3d.num_vertices() << " poses, "
+              << inputs->graph.graph3d.num_edges()
               << " edges, seed 1) and comparing it with its ground truth\n";
   } else {
     G2oReadReport read_report;
-    const Status status =
-        ReadG2o(FLAGS_input, &inputs->graph, &read_report, read_options);
+    Status status =
+        ReadAnyG2o(FLAGS_input, &inputs->graph, &read_report, read_options);
     if (!status.ok()) return status;
     for (const std::string& warning : read_report.warnings)
       std::cerr << "warning: " << warning << "\n";
     inputs->dataset = FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
+    if (FLAGS_dimension != "auto")
+      status = CheckDimension(inputs->dataset, inputs->graph,
+                              FLAGS_dimension == "2" ? 2 : 3,
+                              "--dimension asks for");
+    if (!status.ok()) return status;
   }
   if (FLAGS_ground_truth.empty()) return Status::Ok();
   inputs->have_truth = true;
@@ -293,7 +325,11 @@ Status ReadInputs(const G2oReadOptions& read_options, ProgressPrinter* printer,
     truth_options.on_progress = [printer](uint64_t done, uint64_t total) {
       printer->Reading(FLAGS_ground_truth, done, total);
     };
-  return ReadG2o(FLAGS_ground_truth, &inputs->truth, nullptr, truth_options);
+  const Status status =
+      ReadAnyG2o(FLAGS_ground_truth, &inputs->truth, nullptr, truth_options);
+  if (!status.ok()) return status;
+  return CheckDimension(FLAGS_ground_truth, inputs->truth,
+                        inputs->graph.dimension, "the input is");
 }
 
 // Progress on stderr for every phase (unless --quiet).
@@ -324,6 +360,57 @@ void ShowProgress(ProgressPrinter* printer, G2oReadOptions* read_options,
   options->on_gnc_step = [printer](const GncStep& step) { printer->Gnc(step); };
 }
 
+Status SolveGraph(const PoseGraph& graph, const SolveOptions& options,
+                  SolveReport* report) {
+  return Solve(graph, options, report);
+}
+Status SolveGraph(const PoseGraph2D& graph, const SolveOptions& options,
+                  PlanarSolveReport* report) {
+  return SolvePlanar(graph, options, report);
+}
+SolveOptions OptionsFor(const PoseGraph&, const SolveOptions& options) {
+  return options;
+}
+SolveOptions OptionsFor(const PoseGraph2D&, const SolveOptions& options) {
+  return PlanarOptions(options);
+}
+
+// Solves `graph` (compared with `truth` when the inputs have one), writes
+// the outputs and prints the summary; the exit status.
+template <typename Group>
+int SolveAndReport(const BasicPoseGraph<Group>& graph,
+                   const BasicPoseGraph<Group>& truth, const Inputs& inputs,
+                   const SolveToolRun& run3d, ProgressPrinter* printer) {
+  BasicSolveToolRun<Group> run;
+  run.options = OptionsFor(graph, run3d.options);
+  run.read_seconds = run3d.read_seconds;
+  run.dataset = inputs.dataset;
+  run.graph = &graph;
+  run.heap = FLAGS_heap;
+  Status status = SolveGraph(graph, run.options, &run.report);
+  printer->Finish();
+  if (!status.ok()) return ReportFailure(status);
+  if (inputs.have_truth) {
+    TrajectoryErrors errors;
+    status =
+        CompareToGroundTruth(graph.WithPoses(run.report.poses), truth, &errors);
+    if (!status.ok()) return ReportFailure(status.WithPrefix("ground truth: "));
+    run.errors = errors;
+    if constexpr (Group::kDimension == 3) {
+      if (run.options.robust != Robust::kNone)
+        run.classification =
+            ClassifyOutliers(graph, run.report.outlier_edges, truth);
+    }
+  }
+  status = WriteOutputs(run, Outputs());
+  if (!status.ok()) return ReportFailure(status);
+  if (FLAGS_ceres_report)
+    std::fprintf(stderr, "%s\n", run.report.summary.FullReport().c_str());
+  PrintSummary(run, WritesToStandardOutput() ? stderr : stdout);
+  if (run.report.interrupted) return kExitInterrupted;
+  return run.report.usable ? kExitSuccess : kExitSolverFailed;
+}
+
 int Run() {
   SolveToolRun run;
   Inputs inputs;
@@ -345,30 +432,11 @@ int Run() {
   run.read_seconds = std::chrono::duration<double>(
                          std::chrono::steady_clock::now() - read_start)
                          .count();
-  run.dataset = inputs.dataset;
-  run.graph = &inputs.graph;
-  run.heap = FLAGS_heap;
-
-  status = Solve(inputs.graph, run.options, &run.report);
-  printer.Finish();
-  if (!status.ok()) return ReportFailure(status);
-  if (inputs.have_truth) {
-    TrajectoryErrors errors;
-    status = CompareToGroundTruth(inputs.graph.WithPoses(run.report.poses),
-                                  inputs.truth, &errors);
-    if (!status.ok()) return ReportFailure(status.WithPrefix("ground truth: "));
-    run.errors = errors;
-    if (run.options.robust != Robust::kNone)
-      run.classification = ClassifyOutliers(
-          inputs.graph, run.report.outlier_edges, inputs.truth);
-  }
-  status = WriteOutputs(run, Outputs());
-  if (!status.ok()) return ReportFailure(status);
-  if (FLAGS_ceres_report)
-    std::fprintf(stderr, "%s\n", run.report.summary.FullReport().c_str());
-  PrintSummary(run, WritesToStandardOutput() ? stderr : stdout);
-  if (run.report.interrupted) return kExitInterrupted;
-  return run.report.usable ? kExitSuccess : kExitSolverFailed;
+  return inputs.graph.dimension == 2
+             ? SolveAndReport(inputs.graph.graph2d, inputs.truth.graph2d,
+                              inputs, run, &printer)
+             : SolveAndReport(inputs.graph.graph3d, inputs.truth.graph3d,
+                              inputs, run, &printer);
 }
 
 // A solve touches tens of megabytes of fresh heap (the graph, the chordal
@@ -399,7 +467,7 @@ void TuneTheHeap(HeapMode mode) {
 
 int main(int argc, char** argv) {
   liegraph::ParseCommandLine(
-      "optimises a 3D pose graph\n"
+      "optimises a pose graph (3-D or planar)\n"
       "  liegraph_solve                       solve the embedded default (a "
       "generated sphere)\n"
       "  liegraph_solve --input=graph.g2o --output=solved.g2o "

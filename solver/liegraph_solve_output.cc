@@ -9,6 +9,7 @@
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/solver/internal/blas.h"
+#include "liegraph/solver/planar.h"
 #include "liegraph/tools/json_object.h"
 
 namespace liegraph {
@@ -20,8 +21,9 @@ double PeakResidentMegabytes() {
   return usage.ru_maxrss / 1024.0;  // Linux reports kilobytes
 }
 
-void AddRobust(const SolveToolRun& run, JsonObject* json) {
-  const SolveReport& report = run.report;
+template <typename Group>
+void AddRobust(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+  const auto& report = run.report;
   json->Add("inlier_threshold", run.options.inlier_threshold);
   json->Add("inlier_threshold_squared", report.inlier_threshold_squared);
   json->Add("trusted_edges", NameOf(run.options.trusted_edges));
@@ -33,7 +35,7 @@ void AddRobust(const SolveToolRun& run, JsonObject* json) {
   // an edge made in code), final weight.
   std::vector<std::vector<double>> rows;
   for (const int e : report.outlier_edges) {
-    const Edge& edge = run.graph->edges()[e];
+    const auto& edge = run.graph->edges()[e];
     rows.push_back({static_cast<double>(edge.from),
                     static_cast<double>(edge.to),
                     static_cast<double>(edge.line), report.edge_weights[e]});
@@ -48,8 +50,9 @@ void AddRobust(const SolveToolRun& run, JsonObject* json) {
 
 // Each phase's time: reading, check, initialisation, building the problem,
 // the optimiser (and its split).
-void AddPhaseSeconds(const SolveToolRun& run, JsonObject* json) {
-  const SolveReport& report = run.report;
+template <typename Group>
+void AddPhaseSeconds(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+  const auto& report = run.report;
   json->Add("read_seconds", run.read_seconds);
   json->Add("check_seconds", report.check_seconds);
   json->Add("init_seconds", report.init_seconds);
@@ -61,11 +64,14 @@ void AddPhaseSeconds(const SolveToolRun& run, JsonObject* json) {
 
 }  // namespace
 
-std::string SummaryJson(const SolveToolRun& run) {
+template <typename Group>
+std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
   const SolveOptions& options = run.options;
-  const SolveReport& report = run.report;
+  const auto& report = run.report;
   JsonObject json;
   json.Add("dataset", run.dataset);
+  json.Add("dimension", Group::kDimension);
+  json.Add("implied_vertices", run.graph->implied_vertices());
   json.Add("poses", run.graph->num_vertices());
   json.Add("edges", run.graph->num_edges());
   json.Add("objective", NameOf(options.objective));
@@ -122,8 +128,10 @@ std::string SummaryJson(const SolveToolRun& run) {
   return json.str();
 }
 
-Status WriteOutputs(const SolveToolRun& run, const OutputPaths& paths) {
-  const PoseGraph solution = run.graph->WithPoses(run.report.poses);
+template <typename Group>
+Status WriteOutputs(const BasicSolveToolRun<Group>& run,
+                    const OutputPaths& paths) {
+  const BasicPoseGraph<Group> solution = run.graph->WithPoses(run.report.poses);
   Status status;
   if (!paths.output.empty()) status = WriteG2o(solution, paths.output);
   if (status.ok() && !paths.output_tum.empty())
@@ -138,13 +146,17 @@ Status WriteOutputs(const SolveToolRun& run, const OutputPaths& paths) {
   return status;
 }
 
-void PrintSummary(const SolveToolRun& run, std::FILE* out) {
+template <typename Group>
+void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
   const SolveOptions& options = run.options;
-  const SolveReport& report = run.report;
+  const auto& report = run.report;
   std::fprintf(out, "dataset          %s\n", run.dataset.c_str());
-  std::fprintf(out, "graph            %d poses, %d edges, %d fixed\n",
-               run.graph->num_vertices(), run.graph->num_edges(),
-               report.fixed_vertices);
+  std::fprintf(
+      out, "graph            %s%d poses, %d edges, %d fixed%s\n",
+      Group::kDimension == 2 ? "planar, " : "", run.graph->num_vertices(),
+      run.graph->num_edges(), report.fixed_vertices,
+      run.graph->implied_vertices() > 0 ? " (vertices implied by the edges)"
+                                        : "");
   std::fprintf(out,
                "configuration    objective=%s parametrization=%s "
                "jacobians=%s init=%s loss=%s robust=%s\n",
@@ -197,5 +209,12 @@ void PrintSummary(const SolveToolRun& run, std::FILE* out) {
                  run.errors->rpe_rmse_m, run.errors->matched);
   }
 }
+
+template std::string SummaryJson(const SolveToolRun&);
+template std::string SummaryJson(const PlanarSolveToolRun&);
+template Status WriteOutputs(const SolveToolRun&, const OutputPaths&);
+template Status WriteOutputs(const PlanarSolveToolRun&, const OutputPaths&);
+template void PrintSummary(const SolveToolRun&, std::FILE*);
+template void PrintSummary(const PlanarSolveToolRun&, std::FILE*);
 
 }  // namespace liegraph

@@ -9,6 +9,20 @@
 
 namespace liegraph {
 
+int ObjectiveDimension(Objective objective) {
+  switch (objective) {
+    case Objective::kSe3Log:
+    case Objective::kSo3R3Log:
+      return 3;
+    case Objective::kSe2Log:
+      return 2;
+    case Objective::kG2o:
+    case Objective::kChordal:
+      return 0;
+  }
+  return 0;
+}
+
 int ResidualSize(Objective objective) {
   return objective == Objective::kChordal ? 12 : 6;
 }

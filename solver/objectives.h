@@ -33,16 +33,19 @@
 
 namespace liegraph {
 
-enum class Objective { kSe3Log, kSo3R3Log, kG2o, kChordal };
+// g2o and chordal apply to both dimensions; se3log and so3r3log are 3-D,
+// se2log planar (planar.h).
+enum class Objective { kSe3Log, kSo3R3Log, kG2o, kChordal, kSe2Log };
 enum class Jacobians { kAnalytic, kAutodiff };
 
 template <>
 struct EnumNames<Objective> {
-  static constexpr std::array<EnumName<Objective>, 4> kTable{{
+  static constexpr std::array<EnumName<Objective>, 5> kTable{{
       {Objective::kSe3Log, "se3log"},
       {Objective::kSo3R3Log, "so3r3log"},
       {Objective::kG2o, "g2o"},
       {Objective::kChordal, "chordal"},
+      {Objective::kSe2Log, "se2log"},
   }};
 };
 
@@ -54,7 +57,9 @@ struct EnumNames<Jacobians> {
   }};
 };
 
-// 6, or 12 for chordal.
+// The dimension of the graphs the objective is for: 3, 2, or 0 for both.
+int ObjectiveDimension(Objective objective);
+// 6, or 12 for chordal (3-D objectives).
 int ResidualSize(Objective objective);
 
 // Whether the objective weights with the full 6×6 information (all but
@@ -72,7 +77,7 @@ bool UpperSquareRoot(const Matrix6d& information, Matrix6d* upper);
 // The cost function of one edge for `objective`, differentiated as asked.
 // The edge's information must be positive definite when the objective uses
 // all of it (see UsesFullInformation), and its diagonal blocks otherwise;
-// returns nullptr if not.
+// returns nullptr if not, or for a planar objective.
 std::unique_ptr<ceres::CostFunction> MakeEdgeCost(Objective objective,
                                                   Jacobians jacobians,
                                                   const SE3d& measurement,

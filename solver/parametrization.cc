@@ -20,8 +20,25 @@ std::unique_ptr<ceres::Manifold> MakePoseManifold(
     case PoseParametrization::kQuaternion:
       return std::make_unique<ceres::ProductManifold<
           ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>>();
+    case PoseParametrization::kSe2:
+      return std::make_unique<SE2Manifold>();
+    case PoseParametrization::kSe2Left:
+      return std::make_unique<SE2LeftManifold>();
+    case PoseParametrization::kAngleR2:
+      return std::make_unique<PlanarAngleManifold>();
   }
   return nullptr;
+}
+
+int PoseDimension(PoseParametrization parametrization) {
+  switch (parametrization) {
+    case PoseParametrization::kSe2:
+    case PoseParametrization::kSe2Left:
+    case PoseParametrization::kAngleR2:
+      return 2;
+    default:
+      return 3;
+  }
 }
 
 }  // namespace liegraph

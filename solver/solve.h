@@ -205,10 +205,14 @@ struct SolveOptions {
 // its range (e.g. "loss_scale must be > 0 (got -1)").
 Status ValidateSolveOptions(const SolveOptions& options);
 
-struct SolveReport {
-  std::vector<SE3d> poses;          // indexed like graph.vertices()
-  std::vector<SE3d> initial_poses;  // where the optimiser started
-  bool usable = false;              // Ceres' IsSolutionUsable()
+// What a solve found, for 3-D graphs (SolveReport) and planar ones
+// (PlanarSolveReport, planar_solve.h): the same fields, the poses of the
+// graph's group.
+template <typename Group>
+struct BasicSolveReport {
+  std::vector<Group> poses;          // indexed like graph.vertices()
+  std::vector<Group> initial_poses;  // where the optimiser started
+  bool usable = false;               // Ceres' IsSolutionUsable()
   std::string termination;  // CONVERGENCE, NO_CONVERGENCE, FAILURE, …,
                             // INTERRUPTED (SolveOptions::cancel)
   bool interrupted = false;
@@ -220,7 +224,7 @@ struct SolveReport {
   double linear_solver_seconds = 0;
   double initial_cost = 0;  // ½Σ‖r‖² of the chosen objective
   double final_cost = 0;
-  double g2o_chi2_initial = 0;  // Σ eᵀΩe, g2o's EdgeSE3 error
+  double g2o_chi2_initial = 0;  // Σ eᵀΩe, g2o's EdgeSE3 (EdgeSE2) error
   double g2o_chi2_final = 0;
   double chordal_initial = 0;  // the SE-Sync objective (no ½)
   double chordal_final = 0;
@@ -252,6 +256,7 @@ struct SolveReport {
   // stages (each one linear solve), 0 without it.
   int start_gnc_iterations = 0;
 };
+using SolveReport = BasicSolveReport<SE3d>;
 
 // Optimises the poses of `graph`. Errors (and no report): invalid argument
 // for options out of range; invalid input for a graph it cannot solve (no

@@ -12,22 +12,11 @@
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/planar.h"
 
 namespace liegraph {
 namespace internal {
-namespace {
-
-// "file:line: " for an edge read from a file, else "source: edge i -> j: ".
-std::string EdgeLocation(const PoseGraph& graph, const Edge& edge) {
-  std::ostringstream out;
-  out << graph.source();
-  if (edge.line > 0) {
-    out << ":" << edge.line << ": ";
-  } else {
-    out << ": edge " << edge.from << " -> " << edge.to << ": ";
-  }
-  return out.str();
-}
+namespace {}  // namespace
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
   switch (loss) {
@@ -40,6 +29,8 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
   }
   return nullptr;
 }
+
+namespace {
 
 // ρ(s) = w s, with w read at every evaluation: the weight GNC gives an edge.
 class EdgeWeightLoss final : public ceres::LossFunction {
@@ -73,6 +64,24 @@ class CallbackAdapter final : public ceres::IterationCallback {
 
 }  // namespace
 
+Status CheckDimensionOfOptions(int dimension, const SolveOptions& options) {
+  const char* choices = dimension == 3
+                            ? "3-D graphs take se3log, so3r3log, g2o or chordal"
+                            : "planar graphs take se2log, g2o or chordal";
+  const int objective = ObjectiveDimension(options.objective);
+  if (objective != 0 && objective != dimension)
+    return InvalidArgumentError(
+        "objective " + std::string(NameOf(options.objective)) + " is for " +
+        (objective == 3 ? "3-D" : "planar") + " graphs; " + choices);
+  if (PoseDimension(options.parametrization) != dimension)
+    return InvalidArgumentError(
+        "parametrization " + std::string(NameOf(options.parametrization)) +
+        " is for " + (dimension == 3 ? "planar" : "3-D") + " graphs; " +
+        (dimension == 3 ? "3-D graphs take se3, se3_left, so3xr3 or quaternion"
+                        : "planar graphs take se2, se2_left or angle_r2"));
+  return Status::Ok();
+}
+
 Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
                   CheckedGraph* checked) {
   *checked = CheckedGraph();
@@ -80,6 +89,9 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
     return InvalidInputError(graph.source() + ": the graph has no vertices");
   if (graph.edges().empty())
     return InvalidInputError(graph.source() + ": the graph has no edges");
+  Status status = CheckDimensionOfOptions(3, options);
+  if (status.ok()) status = RequireInitialGuess(graph, options);
+  if (!status.ok()) return status;
   checked->components_ = ConnectedComponents(graph.topology());
   for (const int e : options.trusted_edge_indices) {
     if (e < 0 || e >= graph.num_edges())
@@ -254,10 +266,11 @@ std::vector<double> PoseGraphProblem::SquaredResiduals() const {
   return squared;
 }
 
-LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
+LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
                                           const std::vector<int>& anchors,
                                           const SolveOptions& options,
-                                          const EdgeMask& active) {
+                                          const EdgeMask& active,
+                                          int block_size) {
   LinearSolverSetup setup;
   // The estimate is needed to choose the linear solver, or the library of a
   // sparse Cholesky (given or to be chosen).
@@ -266,9 +279,10 @@ LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
       (!options.sparse_library.has_value() &&
        *options.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY);
   if (needs_estimate) {
-    const FreeVertices free = NumberFreeVertices(graph.num_vertices(), anchors);
+    const FreeVertices free =
+        NumberFreeVertices(topology.num_vertices(), anchors);
     setup.estimate = EstimateCholesky(
-        free.count(), FreeCouplings(graph.topology(), free, active));
+        free.count(), FreeCouplings(topology, free, active), block_size);
   }
   if (options.linear_solver.has_value()) {
     setup.type = *options.linear_solver;
@@ -285,9 +299,9 @@ LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
   }
   int held = 0;
   for (const char a : active) held += a != 0;
-  if (needs_estimate && !active.empty() && held < graph.num_edges()) {
+  if (needs_estimate && !active.empty() && held < topology.num_edges()) {
     setup.reason += " (the " + std::to_string(held) + " of " +
-                    std::to_string(graph.num_edges()) + " edges GNC keeps)";
+                    std::to_string(topology.num_edges()) + " edges GNC keeps)";
   }
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
     setup.library = ceres::EIGEN_SPARSE;
@@ -332,9 +346,11 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
   return Status::Ok();
 }
 
-void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
-                std::vector<SE3d> initial_poses, std::vector<SE3d> poses,
-                SolveReport* report) {
+template <typename Group>
+void FillReport(const BasicPoseGraph<Group>& graph,
+                const LinearSolverSetup& setup,
+                std::vector<Group> initial_poses, std::vector<Group> poses,
+                BasicSolveReport<Group>* report) {
   const ceres::Solver::Summary& s = report->summary;
   report->usable = s.IsSolutionUsable();
   report->termination = ceres::TerminationTypeToString(s.termination_type);
@@ -368,6 +384,12 @@ void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
   report->initial_poses = std::move(initial_poses);
   report->poses = std::move(poses);
 }
+
+template void FillReport(const PoseGraph&, const LinearSolverSetup&,
+                         std::vector<SE3d>, std::vector<SE3d>, SolveReport*);
+template void FillReport(const PoseGraph2D&, const LinearSolverSetup&,
+                         std::vector<SE2d>, std::vector<SE2d>,
+                         PlanarSolveReport*);
 
 }  // namespace internal
 }  // namespace liegraph

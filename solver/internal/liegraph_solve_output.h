@@ -15,18 +15,23 @@
 
 namespace liegraph {
 
-// A finished run: what was solved, how, and what came out.
-struct SolveToolRun {
+// A finished run: what was solved, how, and what came out. For 3-D graphs
+// (SolveToolRun) and planar ones (PlanarSolveToolRun, whose options are
+// the planar ones that ran: PlanarOptions).
+template <typename Group>
+struct BasicSolveToolRun {
   std::string dataset;  // the input's name
-  const PoseGraph* graph = nullptr;
+  const BasicPoseGraph<Group>* graph = nullptr;
   SolveOptions options;
   std::string heap;         // --heap
   double read_seconds = 0;  // the input and the ground truth
-  SolveReport report;
+  BasicSolveReport<Group> report;
   std::optional<TrajectoryErrors> errors;  // with a ground truth
   // With a ground truth and a robust solve.
   std::optional<OutlierClassification> classification;
 };
+using SolveToolRun = BasicSolveToolRun<SE3d>;
+using PlanarSolveToolRun = BasicSolveToolRun<SE2d>;
 
 struct OutputPaths {
   std::string output;          // g2o
@@ -37,13 +42,17 @@ struct OutputPaths {
 
 // The JSON summary (every figure of the run, the per-iteration trace, the
 // outlier edges of a robust solve, peak memory).
-std::string SummaryJson(const SolveToolRun& run);
+template <typename Group>
+std::string SummaryJson(const BasicSolveToolRun<Group>& run);
 
 // Each output asked for, atomically (or to standard output for "-").
-Status WriteOutputs(const SolveToolRun& run, const OutputPaths& paths);
+template <typename Group>
+Status WriteOutputs(const BasicSolveToolRun<Group>& run,
+                    const OutputPaths& paths);
 
 // The human-readable summary.
-void PrintSummary(const SolveToolRun& run, std::FILE* out);
+template <typename Group>
+void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out);
 
 }  // namespace liegraph
 

@@ -44,6 +44,36 @@ class CheckedGraph {
   int components_ = 1;
 };
 
+// "file:line: " for an edge read from a file, else "source: edge i -> j: ".
+template <typename Graph>
+std::string EdgeLocation(const Graph& graph, const typename Graph::Edge& edge) {
+  std::string where = graph.source();
+  if (edge.line > 0) return where + ":" + std::to_string(edge.line) + ": ";
+  return where + ": edge " + std::to_string(edge.from) + " -> " +
+         std::to_string(edge.to) + ": ";
+}
+
+// The loss of SolveOptions::loss at its scale (nullptr for none).
+std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale);
+
+// Invalid argument if the objective or the parametrization is for graphs
+// of the other dimension ("objective se2log is for planar graphs; 3-D
+// graphs take se3log, so3r3log, g2o or chordal").
+Status CheckDimensionOfOptions(int dimension, const SolveOptions& options);
+
+// Invalid input for init file on a graph whose vertices were implied by
+// its edges (an edge-only file has no poses to start from).
+template <typename Graph>
+Status RequireInitialGuess(const Graph& graph, const SolveOptions& options) {
+  if (options.init != Initialization::kFile || graph.implied_vertices() == 0)
+    return Status::Ok();
+  return InvalidInputError(graph.source() + ": no vertex lines (" +
+                           std::to_string(graph.implied_vertices()) +
+                           " vertices implied by the edges): init file has "
+                           "no poses to start from")
+      .WithSuggestedOption("init=chordal");
+}
+
 // Stage 1: refuses a graph the options cannot solve (invalid input: no
 // vertices or edges; several components without fix_each_component;
 // information the objective cannot use, unless information_fix clamps it).
@@ -118,11 +148,18 @@ struct LinearSolverSetup {
   std::string reason;
   double function_tolerance = kDirectFunctionTolerance;
 };
-// `active` (empty: all) marks the edges the problem holds.
-LinearSolverSetup ChooseLinearSolverSetup(const PoseGraph& graph,
+// `active` (empty: all) marks the edges the problem holds; `block_size` is
+// the tangent size of a pose (6, or 3 for planar graphs).
+LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
                                           const std::vector<int>& anchors,
                                           const SolveOptions& options,
-                                          const EdgeMask& active = {});
+                                          const EdgeMask& active = {},
+                                          int block_size = 6);
+inline LinearSolverSetup ChooseLinearSolverSetup(
+    const PoseGraph& graph, const std::vector<int>& anchors,
+    const SolveOptions& options, const EdgeMask& active = {}) {
+  return ChooseLinearSolverSetup(graph.topology(), anchors, options, active);
+}
 
 // Stage 6: runs Ceres with `options` and `setup` on the problem.
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
@@ -164,9 +201,12 @@ EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
                      const std::vector<char>& trusted);
 
 // Stage 7: the report from Ceres' summary and the poses before and after.
-void FillReport(const PoseGraph& graph, const LinearSolverSetup& setup,
-                std::vector<SE3d> initial_poses, std::vector<SE3d> poses,
-                SolveReport* report);
+// For 3-D graphs (PoseGraph, SE3d) and planar ones (PoseGraph2D, SE2d).
+template <typename Group>
+void FillReport(const BasicPoseGraph<Group>& graph,
+                const LinearSolverSetup& setup,
+                std::vector<Group> initial_poses, std::vector<Group> poses,
+                BasicSolveReport<Group>* report);
 
 }  // namespace internal
 }  // namespace liegraph

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "liegraph/core/pose_graph.h"
 #include "liegraph/datasets/internal/random.h"
 #include "liegraph/datasets/internal/text_fields.h"
 #include "liegraph/datasets/internal/upper_triangle.h"
@@ -53,7 +54,7 @@ TEST(TextFieldsTest, ParsesOnlyWholeFiniteNumbers) {
 TEST(InformationTest, UpperTrianglePacksRowByRowAndRoundTrips) {
   std::array<double, kUpperTriangleSize> upper{};
   for (int k = 0; k < kUpperTriangleSize; ++k) upper[k] = k + 1;
-  const Matrix6d information = InformationFromUpperTriangle(upper);
+  const Matrix6d information = InformationFromUpperTriangle<6>(upper);
   EXPECT_EQ(information(0, 5), 6);
   EXPECT_EQ(information(5, 0), 6);
   EXPECT_EQ(information(1, 1), 7);

@@ -54,8 +54,12 @@ TEST(FuzzRegressionTest, HandcraftedEdgeCases) {
       {"VERTEX_SE3:QUAT",
        "fuzz.g2o:1: VERTEX_SE3:QUAT needs 8 values after the tag (id x y z qx "
        "qy qz qw), found 0"},
-      {"#\n#\r\n\r\r\r", "fuzz.g2o: no VERTEX_SE3:QUAT vertices"},
-      {"FIX 0", "fuzz.g2o: no VERTEX_SE3:QUAT vertices"},
+      {"#\n#\r\n\r\r\r",
+       "fuzz.g2o: no vertices or edges (VERTEX_SE3:QUAT / EDGE_SE3:QUAT or "
+       "VERTEX_SE2 / EDGE_SE2 lines)"},
+      {"FIX 0",
+       "fuzz.g2o: no vertices or edges (VERTEX_SE3:QUAT / EDGE_SE3:QUAT or "
+       "VERTEX_SE2 / EDGE_SE2 lines)"},
       {"VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 0 0 0 1e300 1e300 "
        "1e300 1e300\nEDGE_SE3:QUAT 0 1 0 0 0 0 0 0 1" +
            kInformation,
@@ -90,8 +94,7 @@ TEST(FuzzRegressionTest, HandcraftedEdgeCases) {
 // must be added here too.
 TEST(FuzzRegressionTest, SeedCorpusHonoursTheContract) {
   const std::map<std::string, std::string> verdicts = {
-      {"bad_number.g2o",
-       "fuzz.g2o:2: field x ('1.0abc') is not a number"},
+      {"bad_number.g2o", "fuzz.g2o:2: field x ('1.0abc') is not a number"},
       {"disconnected.g2o", ""},
       {"edges_first.g2o", ""},
       {"minimal.g2o", ""},

@@ -382,15 +382,18 @@ TEST(G2oRejectTest, FixOfUnknownId) {
 }
 
 TEST(G2oRejectTest, NoVerticesOrNoEdges) {
-  ExpectRejected("", "in.g2o: ", "no VERTEX_SE3:QUAT vertices");
+  ExpectRejected("", "in.g2o: ", "no vertices or edges (VERTEX_SE3:QUAT");
   ExpectRejected("# only a comment\n\n",
-                 "in.g2o: ", "no VERTEX_SE3:QUAT vertices");
+                 "in.g2o: ", "no vertices or edges (VERTEX_SE3:QUAT");
+  ExpectRejected(VertexLine(0) + VertexLine(1),
+                 "in.g2o: ", "no EDGE_SE3:QUAT edges");
+}
+
+TEST(G2oRejectTest, APlanarFileIsNotReadAsA3DGraph) {
   ExpectRejected(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
-      "in.g2o: ", "no VERTEX_SE3:QUAT vertices");
-  ExpectRejected(VertexLine(0) + VertexLine(1),
-                 "in.g2o: ", "no EDGE_SE3:QUAT edges");
+      "in.g2o: ", "a planar graph (VERTEX_SE2/EDGE_SE2), not a 3-D one");
 }
 
 TEST(G2oRejectTest, ReportsTheFirstBadLine) {

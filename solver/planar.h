@@ -1,0 +1,98 @@
+// Planar pose graphs (PoseGraph2D: SE(2) poses [x y θ], EDGE_SE2
+// information over [x, y, θ]): the objectives, the metrics, the
+// initialisations and SolvePlanar(), the planar twin of Solve().
+//
+// Objectives, with E = Z⁻¹ g_i⁻¹ g_j and Ω = LᵀL (L upper triangular):
+// clang-format off
+//   se2log   r = L Log_SE2(E)
+//   g2o      r = L [t(E); θ(E)], θ(E) in (−π, π]   (g2o's EdgeSE2: ‖r‖² is its χ²)
+//   chordal  r = [√τ (t_j − t_i − R_i t̃); √κ vec(R_j − R_i R̃)]  (SE-Sync's, 2-D)
+// clang-format on
+// with τ = 2/tr(Ω_t⁻¹) and κ = Ω_θθ, the weights SE-Sync reads from a
+// planar edge. Derivations: docs/math.md, "Planar poses".
+//
+// SolvePlanar takes the same SolveOptions as Solve(); the 3-D names of the
+// defaults stand for their planar twins (objective se3log for se2log,
+// parametrization se3 / se3_left for se2 / se2_left: PlanarOptions), and
+// 3-D-only choices (so3r3log, so3xr3, quaternion) are invalid arguments.
+// Not yet planar: robust (GNC) solves, and the chordal initialisation's
+// iterative solver (its systems are factored, which on planar graphs of up
+// to 10⁵ poses takes well under a second).
+#ifndef LIEGRAPH_SOLVER_PLANAR_H_
+#define LIEGRAPH_SOLVER_PLANAR_H_
+
+#include <ceres/cost_function.h>
+
+#include <memory>
+#include <vector>
+
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
+#include "liegraph/manifold/se2.h"
+#include "liegraph/solver/metrics.h"
+#include "liegraph/solver/objectives.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+
+using PlanarSolveReport = BasicSolveReport<SE2d>;
+
+// κ = Ω_θθ, τ = 2/tr(Ω_t⁻¹) (τ = 0 if Ω_t is singular).
+ChordalWeights PlanarChordalWeightsOf(const Eigen::Matrix3d& information);
+
+// 3 (se2log, g2o) or 6 (chordal).
+int PlanarResidualSize(Objective objective);
+
+// The cost of one planar edge on the two 3-double pose blocks [x y θ], with
+// true ambient Jacobians (so every planar manifold can be attached).
+// nullptr for a 3-D objective or information the objective cannot use.
+std::unique_ptr<ceres::CostFunction> MakePlanarEdgeCost(
+    Objective objective, Jacobians jacobians, const SE2d& measurement,
+    const Eigen::Matrix3d& information);
+
+// Σ eᵀΩe with g2o's EdgeSE2 error e = [t(E); θ(E)].
+double G2oChi2(const PoseGraph2D& graph, const std::vector<SE2d>& poses);
+// SE-Sync's objective (no ½) with the planar weights.
+double ChordalObjective(const PoseGraph2D& graph,
+                        const std::vector<SE2d>& poses);
+
+// The planar pose as a 3-D one (z = 0, rotation about z), and the graph the
+// same way (each edge's information over [x y θ] placed on [x, y, vec(q)_z]
+// as 4Ω_θθ…, with unit weight on z and the other two rotation axes): for
+// the 3-D metrics and tools.
+SE3d EmbedInSpace(const SE2d& pose);
+PoseGraph EmbedInSpace(const PoseGraph2D& graph);
+
+// ATE/RPE of `estimate` against `truth` (matched by id), as the 3-D
+// CompareToGroundTruth computes them on the embedded graphs.
+Status CompareToGroundTruth(const PoseGraph2D& estimate,
+                            const PoseGraph2D& truth, TrajectoryErrors* errors);
+
+// Odometry: the measurements composed along a breadth-first spanning forest
+// from the anchors, which keep their poses (InitializeOdometry's rules).
+Status InitializePlanarOdometry(const PoseGraph2D& graph,
+                                const std::vector<int>& anchors,
+                                std::vector<SE2d>* poses);
+
+// Chordal initialisation in 2-D: the rotations as unit complex numbers
+// z = (cos θ, sin θ) from the linear least squares Σ κ ‖z_j − z_i z̃_ij‖²
+// (½ of the chordal rotation term) with the anchors' rotations held, each
+// z then projected to the circle; then the translations from the linear
+// least squares Σ τ ‖t_j − t_i − R_i t̃_ij‖² with the anchors' held. Both are
+// factored with Eigen's sparse Cholesky.
+Status InitializePlanarChordal(const PoseGraph2D& graph,
+                               const std::vector<int>& anchors,
+                               std::vector<SE2d>* poses);
+
+// The planar options of `options`: se3log → se2log, se3 → se2,
+// se3_left → se2_left; everything else as given.
+SolveOptions PlanarOptions(const SolveOptions& options);
+
+// Optimises the poses of a planar graph (Solve()'s stages and errors, on
+// 3-double blocks). Robust solves are an invalid argument for now.
+Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& options,
+                   PlanarSolveReport* report);
+
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_PLANAR_H_
