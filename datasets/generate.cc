@@ -53,7 +53,10 @@ Status ResolveLayout(const GenerateOptions& options, Layout* layout) {
     if (options.rings != 0 || options.per_ring != 0)
       return InvalidArgumentError(
           "rings and per_ring apply only to sphere, torus and corridor");
-    layout->poses = options.poses > 0 ? options.poses : 1000;
+    const int default_poses = options.shape == GeneratorShape::kManhattan ? 3500
+                              : options.shape == GeneratorShape::kCity ? 10000
+                                                                       : 1000;
+    layout->poses = options.poses > 0 ? options.poses : default_poses;
   } else {
     // sphere 50×50 (sphere2500), torus 100×50 (torus3D), corridor 10×100.
     const bool torus = options.shape == GeneratorShape::kTorus;
@@ -127,6 +130,10 @@ Trajectory MakeTrajectory(const GenerateOptions& options,
       return GridTrajectory(layout.poses);
     case GeneratorShape::kCorridor:
       return CorridorTrajectory(layout.poses, layout.per_ring);
+    case GeneratorShape::kManhattan:
+      return ManhattanTrajectory(layout.poses, &random);
+    case GeneratorShape::kCity:
+      return CityTrajectory(layout.poses);
     case GeneratorShape::kRandom:
       break;
   }
@@ -136,6 +143,7 @@ Trajectory MakeTrajectory(const GenerateOptions& options,
 std::string Description(const GenerateOptions& options, const Layout& layout) {
   std::ostringstream text;
   text << "liegraph::Generate shape=" << NameOf(options.shape)
+       << (GeneratedDimension(options) == 2 ? " dimension=2" : "")
        << " poses=" << layout.poses;
   if (layout.per_ring > 0) text << " per_ring=" << layout.per_ring;
   text << " seed=" << options.seed
@@ -146,72 +154,120 @@ std::string Description(const GenerateOptions& options, const Layout& layout) {
 }
 
 // The diagonal of the bounding box of the positions (at least 1 m).
-double TrajectoryScale(const std::vector<SE3d>& poses) {
+template <typename Group>
+double TrajectoryScale(const std::vector<Group>& poses) {
   if (poses.empty()) return 1.0;
-  Eigen::Vector3d low = poses[0].translation(), high = low;
-  for (const SE3d& pose : poses) {
+  auto low = poses[0].translation(), high = low;
+  for (const Group& pose : poses) {
     low = low.cwiseMin(pose.translation());
     high = high.cwiseMax(pose.translation());
   }
   return std::max(1.0, (high - low).norm());
 }
 
-// Z_true · Exp([n_v; n_ω]).
-SE3d Perturb(const SE3d& exact, double translation_sigma, double rotation_sigma,
-             Random* random) {
-  Vector6<double> xi;
-  for (int k = 0; k < 3; ++k) xi(k) = translation_sigma * random->Gaussian();
-  for (int k = 3; k < 6; ++k) xi(k) = rotation_sigma * random->Gaussian();
-  return (exact * se3::Exp(xi)).Normalized();
-}
+// What the generator needs of each dimension's group.
+template <typename Group>
+struct Noise;
 
-SE3d RandomRelativePose(double scale, Random* random) {
-  const Eigen::Quaterniond rotation = random->UniformRotation();
-  Eigen::Vector3d translation;
-  for (int k = 0; k < 3; ++k)
-    translation(k) = random->Uniform(-0.5 * scale, 0.5 * scale);
-  return SE3d(rotation, translation);
-}
+template <>
+struct Noise<SE3d> {
+  using Information = Matrix6d;
+  static SE3d FromTrajectory(const SE3d& pose) { return pose; }
+  // Z_true · Exp([n_v; n_ω]).
+  static SE3d Perturb(const SE3d& exact, double translation_sigma,
+                      double rotation_sigma, Random* random) {
+    Vector6<double> xi;
+    for (int k = 0; k < 3; ++k) xi(k) = translation_sigma * random->Gaussian();
+    for (int k = 3; k < 6; ++k) xi(k) = rotation_sigma * random->Gaussian();
+    return (exact * se3::Exp(xi)).Normalized();
+  }
+  static SE3d RandomRelativePose(double scale, Random* random) {
+    const Eigen::Quaterniond rotation = random->UniformRotation();
+    Eigen::Vector3d translation;
+    for (int k = 0; k < 3; ++k)
+      translation(k) = random->Uniform(-0.5 * scale, 0.5 * scale);
+    return SE3d(rotation, translation);
+  }
+  // diag((1/σ_t)² I, (2/σ_r)² I): see generate.h. Computed as squares of
+  // the inverses, which round better (400, not 399.99999999999994, for
+  // 0.05).
+  static Matrix6d InformationFromSigmas(double translation_sigma,
+                                        double rotation_sigma) {
+    const double inverse_translation_sigma = 1.0 / translation_sigma;
+    const double inverse_half_rotation_sigma = 2.0 / rotation_sigma;
+    Matrix6d information = Matrix6d::Zero();
+    information.topLeftCorner<3, 3>().diagonal().setConstant(
+        inverse_translation_sigma * inverse_translation_sigma);
+    information.bottomRightCorner<3, 3>().diagonal().setConstant(
+        inverse_half_rotation_sigma * inverse_half_rotation_sigma);
+    return information;
+  }
+};
+
+template <>
+struct Noise<SE2d> {
+  using Information = Eigen::Matrix3d;
+  // The yaw and position of a pose of a planar trajectory.
+  static SE2d FromTrajectory(const SE3d& pose) {
+    const Eigen::Matrix3d R = pose.RotationMatrix();
+    return SE2d(std::atan2(R(1, 0), R(0, 0)), pose.translation().head<2>());
+  }
+  static SE2d Perturb(const SE2d& exact, double translation_sigma,
+                      double rotation_sigma, Random* random) {
+    Eigen::Vector3d xi;
+    for (int k = 0; k < 2; ++k) xi(k) = translation_sigma * random->Gaussian();
+    xi(2) = rotation_sigma * random->Gaussian();
+    return exact * se2::Exp(xi);
+  }
+  static SE2d RandomRelativePose(double scale, Random* random) {
+    const double angle = random->Uniform(-so2::kPi, so2::kPi);
+    Eigen::Vector2d translation;
+    for (int k = 0; k < 2; ++k)
+      translation(k) = random->Uniform(-0.5 * scale, 0.5 * scale);
+    return SE2d(angle, translation);
+  }
+  // diag((1/σ_t)², (1/σ_t)², (1/σ_r)²) over [x, y, θ].
+  static Eigen::Matrix3d InformationFromSigmas(double translation_sigma,
+                                               double rotation_sigma) {
+    const double inverse_translation_sigma = 1.0 / translation_sigma;
+    const double inverse_rotation_sigma = 1.0 / rotation_sigma;
+    return Eigen::Vector3d(
+               inverse_translation_sigma * inverse_translation_sigma,
+               inverse_translation_sigma * inverse_translation_sigma,
+               inverse_rotation_sigma * inverse_rotation_sigma)
+        .asDiagonal();
+  }
+};
 
 // The poses in the frame of the first one, so vertex 0 is the identity.
-std::vector<SE3d> RelativeToFirstPose(const std::vector<SE3d>& poses) {
-  const SE3d first_inverse = poses[0].Inverse();
-  std::vector<SE3d> relative;
-  relative.reserve(poses.size());
-  for (const SE3d& pose : poses)
-    relative.push_back((first_inverse * pose).Normalized());
-  relative[0] = SE3d();
-  return relative;
-}
-
-// diag((1/σ_t)² I, (2/σ_r)² I): see generate.h. Computed as squares of the
-// inverses, which round better (400, not 399.99999999999994, for 0.05).
-Matrix6d InformationFromSigmas(double translation_sigma,
-                               double rotation_sigma) {
-  const double inverse_translation_sigma = 1.0 / translation_sigma;
-  const double inverse_half_rotation_sigma = 2.0 / rotation_sigma;
-  Matrix6d information = Matrix6d::Zero();
-  information.topLeftCorner<3, 3>().diagonal().setConstant(
-      inverse_translation_sigma * inverse_translation_sigma);
-  information.bottomRightCorner<3, 3>().diagonal().setConstant(
-      inverse_half_rotation_sigma * inverse_half_rotation_sigma);
-  return information;
+template <typename Group>
+std::vector<Group> RelativeToFirstPose(const std::vector<SE3d>& trajectory) {
+  std::vector<Group> poses;
+  poses.reserve(trajectory.size());
+  for (const SE3d& pose : trajectory)
+    poses.push_back(Noise<Group>::FromTrajectory(pose));
+  const Group first_inverse = poses[0].Inverse();
+  for (Group& pose : poses) pose = (first_inverse * pose).Normalized();
+  poses[0] = Group();
+  return poses;
 }
 
 // One edge of the generated graphs, by vertex number.
+template <typename Group>
 struct EdgeSpec {
   int from = 0;
   int to = 0;
-  SE3d measurement;
+  Group measurement;
 };
 
 // In file order the edges k−1 → k, each followed by the closures j → k,
 // with exact measurements; *odometry marks the k−1 → k ones.
-std::vector<EdgeSpec> ExactEdges(
-    const std::vector<SE3d>& truth,
+template <typename Group>
+std::vector<EdgeSpec<Group>> ExactEdges(
+    const std::vector<Group>& truth,
     const std::vector<std::pair<int, int>>& loop_closures,
     std::vector<bool>* odometry) {
-  std::vector<EdgeSpec> edges;
+  std::vector<EdgeSpec<Group>> edges;
   const int n = static_cast<int>(truth.size());
   auto add_edge = [&](int from, int to, bool is_odometry) {
     edges.push_back(
@@ -229,20 +285,23 @@ std::vector<EdgeSpec> ExactEdges(
 }
 
 // Noisy copies of the exact measurements, six Gaussians per edge in order.
-std::vector<EdgeSpec> AddNoise(const GenerateOptions& options,
-                               std::vector<EdgeSpec> edges) {
+template <typename Group>
+std::vector<EdgeSpec<Group>> AddNoise(const GenerateOptions& options,
+                                      std::vector<EdgeSpec<Group>> edges) {
   Random noise(Random::StreamSeed(options.seed, kNoiseStream));
-  for (EdgeSpec& edge : edges)
-    edge.measurement = Perturb(edge.measurement, options.translation_sigma,
-                               options.rotation_sigma, &noise);
+  for (EdgeSpec<Group>& edge : edges)
+    edge.measurement =
+        Noise<Group>::Perturb(edge.measurement, options.translation_sigma,
+                              options.rotation_sigma, &noise);
   return edges;
 }
 
 // Replaces a uniformly chosen round(ratio × #closures) loop closures;
 // returns which edges were replaced.
+template <typename Group>
 std::vector<bool> ReplaceLoopClosuresByOutliers(
     const GenerateOptions& options, double scale,
-    const std::vector<bool>& odometry, std::vector<EdgeSpec>* edges) {
+    const std::vector<bool>& odometry, std::vector<EdgeSpec<Group>>* edges) {
   std::vector<bool> outlier(edges->size(), false);
   std::vector<size_t> closures;
   for (size_t e = 0; e < edges->size(); ++e)
@@ -257,16 +316,18 @@ std::vector<bool> ReplaceLoopClosuresByOutliers(
   std::sort(closures.begin(), closures.begin() + outliers);
   for (size_t c = 0; c < outliers; ++c) {
     outlier[closures[c]] = true;
-    (*edges)[closures[c]].measurement = RandomRelativePose(scale, &random);
+    (*edges)[closures[c]].measurement =
+        Noise<Group>::RandomRelativePose(scale, &random);
   }
   return outlier;
 }
 
 // The initial guess: the noisy odometry composed from the true first pose.
-std::vector<SE3d> ComposeOdometry(const SE3d& first,
-                                  const std::vector<EdgeSpec>& edges,
-                                  const std::vector<bool>& odometry) {
-  std::vector<SE3d> poses = {first};
+template <typename Group>
+std::vector<Group> ComposeOdometry(const Group& first,
+                                   const std::vector<EdgeSpec<Group>>& edges,
+                                   const std::vector<bool>& odometry) {
+  std::vector<Group> poses = {first};
   for (size_t e = 0; e < edges.size(); ++e)
     if (odometry[e])
       poses.push_back((poses.back() * edges[e].measurement).Normalized());
@@ -274,41 +335,42 @@ std::vector<SE3d> ComposeOdometry(const SE3d& first,
 }
 
 // Vertices 0 … n − 1 at `poses`, the edges, vertex 0 fixed.
-PoseGraph MakeGraph(const std::string& source, const std::vector<SE3d>& poses,
-                    const std::vector<EdgeSpec>& edges,
-                    const Matrix6d& information) {
-  PoseGraphBuilder builder(source);
+template <typename Group>
+BasicPoseGraph<Group> MakeGraph(
+    const std::string& source, const std::vector<Group>& poses,
+    const std::vector<EdgeSpec<Group>>& edges,
+    const typename Noise<Group>::Information& information) {
+  BasicPoseGraphBuilder<Group> builder(source);
   builder.Reserve(poses.size(), edges.size());
   for (size_t k = 0; k < poses.size(); ++k)
     builder.AddVertex(static_cast<int64_t>(k), poses[k]);
-  for (const EdgeSpec& edge : edges)
+  for (const EdgeSpec<Group>& edge : edges)
     builder.AddEdge(edge.from, edge.to, edge.measurement, information);
   builder.Fix(0);
-  PoseGraph graph;
+  BasicPoseGraph<Group> graph;
   builder.Build(&graph);  // valid by construction
   return graph;
 }
 
-}  // namespace
-
-Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
+template <typename Group, typename Generated>
+Status GenerateIn(const GenerateOptions& options, Generated* out) {
   Layout layout;
   Status status = ResolveLayout(options, &layout);
   if (status.ok()) status = CheckNoiseOptions(options);
   if (!status.ok()) return status;
 
   const Trajectory trajectory = MakeTrajectory(options, layout);
-  const std::vector<SE3d> truth = RelativeToFirstPose(trajectory.poses);
-  GeneratedGraph result;
-  const std::vector<EdgeSpec> exact =
+  const std::vector<Group> truth = RelativeToFirstPose<Group>(trajectory.poses);
+  Generated result;
+  const std::vector<EdgeSpec<Group>> exact =
       ExactEdges(truth, trajectory.loop_closures, &result.edge_is_odometry);
-  std::vector<EdgeSpec> noisy = AddNoise(options, exact);
+  std::vector<EdgeSpec<Group>> noisy = AddNoise(options, exact);
   result.edge_is_outlier = ReplaceLoopClosuresByOutliers(
       options, TrajectoryScale(truth), result.edge_is_odometry, &noisy);
 
   const std::string description = Description(options, layout);
-  const Matrix6d information =
-      InformationFromSigmas(options.translation_sigma, options.rotation_sigma);
+  const auto information = Noise<Group>::InformationFromSigmas(
+      options.translation_sigma, options.rotation_sigma);
   result.graph = MakeGraph(
       description, ComposeOdometry(truth[0], noisy, result.edge_is_odometry),
       noisy, information);
@@ -318,30 +380,75 @@ Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
   return Status::Ok();
 }
 
-PoseGraph TrueGraph(const GeneratedGraph& generated) {
+}  // namespace
+
+bool IsPlanarShape(GeneratorShape shape) {
+  return shape == GeneratorShape::kManhattan ||
+         shape == GeneratorShape::kCity || shape == GeneratorShape::kCorridor;
+}
+
+int GeneratedDimension(const GenerateOptions& options) {
+  if (options.dimension != 0) return options.dimension;
+  return options.shape == GeneratorShape::kManhattan ||
+                 options.shape == GeneratorShape::kCity
+             ? 2
+             : 3;
+}
+
+Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
+  const int dimension = GeneratedDimension(options);
+  if (dimension != 3)
+    return InvalidArgumentError(
+        "dimension " + std::to_string(dimension) + " (shape " +
+        std::string(NameOf(options.shape)) +
+        "): a 3-D graph needs dimension 3 (GeneratePlanar makes planar ones)");
+  return GenerateIn<SE3d>(options, out);
+}
+
+Status GeneratePlanar(const GenerateOptions& options, GeneratedGraph2D* out) {
+  const int dimension = GeneratedDimension(options);
+  if (dimension != 2)
+    return InvalidArgumentError("dimension " + std::to_string(dimension) +
+                                ": GeneratePlanar makes planar graphs "
+                                "(dimension 2)");
+  if (!IsPlanarShape(options.shape))
+    return InvalidArgumentError(
+        "shape " + std::string(NameOf(options.shape)) +
+        " is not planar; planar graphs take manhattan, city or corridor");
+  return GenerateIn<SE2d>(options, out);
+}
+
+namespace {
+
+template <typename Generated>
+auto TrueGraphOf(const Generated& generated) {
   std::vector<char> keep(generated.ground_truth.num_edges(), 1);
   for (size_t e = 0; e < keep.size(); ++e)
     keep[e] = !generated.edge_is_outlier[e];
   return KeepEdges(generated.ground_truth, keep);
 }
 
-Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
-                   PoseGraph* out, std::vector<bool>* is_outlier) {
+template <typename Group>
+Status AddOutliersTo(const BasicPoseGraph<Group>& graph, int count,
+                     uint64_t seed, BasicPoseGraph<Group>* out,
+                     std::vector<bool>* is_outlier) {
   if (count < 0)
     return InvalidArgumentError("add_outliers must be >= 0 (got " +
                                 std::to_string(count) + ")");
   if (count > 0 && (graph.num_vertices() < 2 || graph.num_edges() == 0))
     return InvalidArgumentError(
         "add_outliers needs a graph with at least 2 vertices and an edge");
-  PoseGraphBuilder builder(graph.source() + " with " + std::to_string(count) +
-                           " outliers (seed " + std::to_string(seed) + ")");
+  BasicPoseGraphBuilder<Group> builder(
+      graph.source() + " with " + std::to_string(count) + " outliers (seed " +
+      std::to_string(seed) + ")");
   builder.Reserve(graph.num_vertices(), graph.num_edges() + count);
-  for (const Vertex& vertex : graph.vertices())
+  for (const auto& vertex : graph.vertices())
     builder.AddVertex(vertex.id, vertex.pose);
-  for (const Edge& edge : graph.edges())
+  for (const auto& edge : graph.edges())
     builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information,
                     edge.line);
   for (const int v : graph.fixed()) builder.Fix(graph.vertices()[v].id);
+  builder.KeepImpliedCount(graph.implied_vertices());
   std::vector<bool> outlier(graph.num_edges(), false);
   if (count > 0) {
     // The information of the edge of median trace.
@@ -350,7 +457,7 @@ Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
       traces.emplace_back(graph.edges()[e].information.trace(), e);
     std::nth_element(traces.begin(), traces.begin() + traces.size() / 2,
                      traces.end());
-    const Matrix6d information =
+    const auto information =
         graph.edges()[traces[traces.size() / 2].second].information;
     const double scale = TrajectoryScale(graph.poses());
     Random random(Random::StreamSeed(seed, kOutlierStream));
@@ -359,16 +466,35 @@ Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
       const uint64_t i = random.UniformIndex(n);
       const uint64_t j = (i + 1 + random.UniformIndex(n - 1)) % n;  // ≠ i
       builder.AddEdge(graph.vertices()[i].id, graph.vertices()[j].id,
-                      RandomRelativePose(scale, &random), information);
+                      Noise<Group>::RandomRelativePose(scale, &random),
+                      information);
       outlier.push_back(true);
     }
   }
-  PoseGraph result;
+  BasicPoseGraph<Group> result;
   const Status status = builder.Build(&result);
   if (!status.ok()) return status;
   *out = std::move(result);
   if (is_outlier != nullptr) *is_outlier = std::move(outlier);
   return Status::Ok();
+}
+
+}  // namespace
+
+PoseGraph TrueGraph(const GeneratedGraph& generated) {
+  return TrueGraphOf(generated);
+}
+PoseGraph2D TrueGraph(const GeneratedGraph2D& generated) {
+  return TrueGraphOf(generated);
+}
+
+Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
+                   PoseGraph* out, std::vector<bool>* is_outlier) {
+  return AddOutliersTo(graph, count, seed, out, is_outlier);
+}
+Status AddOutliers(const PoseGraph2D& graph, int count, uint64_t seed,
+                   PoseGraph2D* out, std::vector<bool>* is_outlier) {
+  return AddOutliersTo(graph, count, seed, out, is_outlier);
 }
 
 }  // namespace liegraph

@@ -1,6 +1,7 @@
 // Synthetic pose graphs with ground truth: sphere, torus, grid, corridor and
-// random-walk trajectories, Gaussian measurement noise in the tangent space,
-// optional outlier loop closures.
+// random-walk trajectories in 3-D, Manhattan-like and city-block worlds and
+// the corridor in the plane, Gaussian measurement noise in the tangent
+// space, optional outlier loop closures.
 //
 // - Vertices are numbered 0…N−1 along the walk; vertex 0 is at the identity
 //   and is the one FIX'ed vertex. Edges: for each k the odometry edge
@@ -32,24 +33,42 @@
 
 namespace liegraph {
 
-enum class GeneratorShape { kSphere, kTorus, kGrid, kCorridor, kRandom };
+// manhattan and city are planar shapes (trajectories.h); corridor is flat
+// too, so it can be generated in either dimension.
+enum class GeneratorShape {
+  kSphere,
+  kTorus,
+  kGrid,
+  kCorridor,
+  kRandom,
+  kManhattan,
+  kCity
+};
 
 template <>
 struct EnumNames<GeneratorShape> {
-  static constexpr std::array<EnumName<GeneratorShape>, 5> kTable{{
+  static constexpr std::array<EnumName<GeneratorShape>, 7> kTable{{
       {GeneratorShape::kSphere, "sphere"},
       {GeneratorShape::kTorus, "torus"},
       {GeneratorShape::kGrid, "grid"},
       {GeneratorShape::kCorridor, "corridor"},
       {GeneratorShape::kRandom, "random"},
+      {GeneratorShape::kManhattan, "manhattan"},
+      {GeneratorShape::kCity, "city"},
   }};
 };
+
+// Whether the shape lies in a plane (it can make a planar graph).
+bool IsPlanarShape(GeneratorShape shape);
 
 struct GenerateOptions {
   GeneratorShape shape = GeneratorShape::kSphere;
   // Number of poses; 0: the shape's default (sphere 50×50, torus 100×50,
-  // corridor 10×100, grid 1000, random 1000).
+  // corridor 10×100, grid 1000, random 1000, manhattan 3500, city 10000).
   int poses = 0;
+  // 3 (Generate) or 2 (GeneratePlanar, planar shapes only); 0: the shape's
+  // own, 2 for manhattan and city, 3 for the others.
+  int dimension = 0;
   // sphere, torus: rings and poses per ring; corridor: passes and poses per
   // pass. 0: derived from `poses` (per_ring ≈ √poses) or the default. When
   // poses, rings and per_ring are all given, poses = rings × per_ring.
@@ -74,15 +93,34 @@ struct GeneratedGraph {
   std::vector<bool> edge_is_odometry;
 };
 
+// The planar twin: SE(2) poses, noise Z = Z_true · se2::Exp([n_v; n_ω])
+// (n_v ∈ R²), information diag(1/σ_t², 1/σ_t², 1/σ_r²) over g2o's
+// [x, y, θ], outliers with a uniform angle and a translation uniform in a
+// square of side the diagonal of the bounding box.
+struct GeneratedGraph2D {
+  PoseGraph2D graph;
+  PoseGraph2D ground_truth;
+  std::vector<bool> edge_is_outlier;
+  std::vector<bool> edge_is_odometry;
+};
+
+// The dimension the options make: `dimension`, or the shape's own.
+int GeneratedDimension(const GenerateOptions& options);
+
 // Builds the graph; on error (an invalid argument such as "rotation_sigma
-// must be > 0 (got 0)") *out is untouched.
+// must be > 0 (got 0)", or a planar dimension: GeneratePlanar) *out is
+// untouched.
 Status Generate(const GenerateOptions& options, GeneratedGraph* out);
+// The same for planar graphs (dimension 2 or the shape's: manhattan, city,
+// corridor).
+Status GeneratePlanar(const GenerateOptions& options, GeneratedGraph2D* out);
 
 // The ground truth as a file holds it: the true poses and only the true
 // edges (an outlier's "measurement" is no true motion). liegraph_solve
 // --ground_truth tells outliers from inliers by it: an edge is an outlier
 // when the truth has no edge between the same two vertices.
 PoseGraph TrueGraph(const GeneratedGraph& generated);
+PoseGraph2D TrueGraph(const GeneratedGraph2D& generated);
 
 // The benchmark protocol of the robust-SLAM papers (Sünderhauf & Protzel's
 // Vertigo): `graph` with `count` wrong loop closures appended, each between
@@ -93,6 +131,8 @@ PoseGraph TrueGraph(const GeneratedGraph& generated);
 // `seed`. *is_outlier marks the added edges (per edge of *out).
 Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
                    PoseGraph* out, std::vector<bool>* is_outlier);
+Status AddOutliers(const PoseGraph2D& graph, int count, uint64_t seed,
+                   PoseGraph2D* out, std::vector<bool>* is_outlier);
 
 }  // namespace liegraph
 

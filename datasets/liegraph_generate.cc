@@ -7,6 +7,7 @@
 //       --output=sphere.g2o --ground_truth=sphere_truth.g2o
 //   liegraph_generate --input=garage.g2o --add_outliers=100 --seed=3
 //       --output=garage_outliers.g2o --ground_truth=garage_truth.g2o
+//   liegraph_generate --shape=manhattan --output=manhattan.g2o   (planar)
 //
 // The ground truth holds the true poses and only the true edges, which is
 // how liegraph_solve --ground_truth tells outliers from inliers.
@@ -33,6 +34,9 @@ DEFINE_int32(rings, 0,
              "sphere/torus: rings; corridor: passes (0: from --poses)");
 DEFINE_int32(per_ring, 0,
              "sphere/torus: poses per ring; corridor: poses per pass");
+DEFINE_int32(dimension, 0,
+             "2 (planar: manhattan, city, corridor) or 3; 0: the shape's own "
+             "(2 for manhattan and city, 3 for the others)");
 DEFINE_uint64(seed, 1, "random seed (same seed, same bytes)");
 DEFINE_double(rotation_sigma, 0.01, "rotation noise per axis, rad");
 DEFINE_double(translation_sigma, 0.05, "translation noise per axis, m");
@@ -78,6 +82,7 @@ Status OptionsFromFlags(GenerateOptions* options) {
   options->poses = FLAGS_poses;
   options->rings = FLAGS_rings;
   options->per_ring = FLAGS_per_ring;
+  options->dimension = FLAGS_dimension;
   options->seed = FLAGS_seed;
   options->rotation_sigma = FLAGS_rotation_sigma;
   options->translation_sigma = FLAGS_translation_sigma;
@@ -96,7 +101,7 @@ Status CheckInputMode() {
     return Status::Ok();
   }
   for (const char* flag :
-       {"shape", "poses", "rings", "per_ring", "rotation_sigma",
+       {"shape", "poses", "rings", "per_ring", "dimension", "rotation_sigma",
         "translation_sigma", "outlier_ratio"}) {
     if (!gflags::GetCommandLineFlagInfoOrDie(flag).is_default)
       return InvalidArgumentError("--" + std::string(flag) +
@@ -109,55 +114,95 @@ Status CheckInputMode() {
   return Status::Ok();
 }
 
-// The graph and its truth: generated, or read and corrupted; *is_outlier
-// marks the outliers among graph's edges.
-Status MakeGraphs(std::string* what, PoseGraph* graph, PoseGraph* truth,
-                  std::vector<bool>* is_outlier) {
-  if (FLAGS_input.empty()) {
-    GenerateOptions options;
-    GeneratedGraph generated;
-    Status status = OptionsFromFlags(&options);
-    if (status.ok()) status = Generate(options, &generated);
-    if (!status.ok()) return status;
-    *graph = generated.graph;
-    *truth = TrueGraph(generated);
-    *is_outlier = generated.edge_is_outlier;
-    *what = std::string(NameOf(options.shape));
-  } else {
-    Status status = OptionsFromFlags(nullptr);
-    if (status.ok()) status = ReadG2o(FLAGS_input, truth);
-    if (status.ok())
-      status = AddOutliers(*truth, FLAGS_add_outliers, FLAGS_seed, graph,
-                           is_outlier);
-    if (!status.ok()) return status;
-    *what = FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
-  }
+// The graph and its truth, in one dimension.
+template <typename Group>
+struct Graphs {
+  BasicPoseGraph<Group> graph, truth;
+  std::vector<bool> is_outlier;
+};
+
+Status Generated(const GenerateOptions& options, Graphs<SE3d>* out) {
+  GeneratedGraph generated;
+  const Status status = Generate(options, &generated);
+  if (!status.ok()) return status;
+  out->graph = std::move(generated.graph);
+  out->truth = TrueGraph(generated);
+  out->is_outlier = std::move(generated.edge_is_outlier);
+  return Status::Ok();
+}
+Status Generated(const GenerateOptions& options, Graphs<SE2d>* out) {
+  GeneratedGraph2D generated;
+  const Status status = GeneratePlanar(options, &generated);
+  if (!status.ok()) return status;
+  out->graph = std::move(generated.graph);
+  out->truth = TrueGraph(generated);
+  out->is_outlier = std::move(generated.edge_is_outlier);
   return Status::Ok();
 }
 
-int Run() {
-  std::string what;
-  PoseGraph graph, truth;
-  std::vector<bool> is_outlier;
-  Status status = CheckInputMode();
-  if (status.ok()) status = MakeGraphs(&what, &graph, &truth, &is_outlier);
-  if (status.ok() && !FLAGS_output.empty())
-    status = WriteG2o(graph, FLAGS_output);
+// Writes the outputs asked for and says what was written.
+template <typename Group>
+int WriteGraphs(const std::string& what, const Graphs<Group>& graphs) {
+  Status status;
+  if (!FLAGS_output.empty()) status = WriteG2o(graphs.graph, FLAGS_output);
   if (status.ok() && !FLAGS_output_inliers.empty()) {
-    std::vector<char> keep(is_outlier.size());
-    for (size_t e = 0; e < keep.size(); ++e) keep[e] = !is_outlier[e];
-    status = WriteG2o(KeepEdges(graph, keep), FLAGS_output_inliers);
+    std::vector<char> keep(graphs.is_outlier.size());
+    for (size_t e = 0; e < keep.size(); ++e) keep[e] = !graphs.is_outlier[e];
+    status = WriteG2o(KeepEdges(graphs.graph, keep), FLAGS_output_inliers);
   }
   if (status.ok() && !FLAGS_ground_truth.empty())
-    status = WriteG2o(truth, FLAGS_ground_truth);
+    status = WriteG2o(graphs.truth, FLAGS_ground_truth);
   if (!status.ok()) return ReportFailure(status);
   const bool to_stdout =
       FLAGS_output == kStandardStream || FLAGS_ground_truth == kStandardStream;
   (to_stdout ? std::cerr : std::cout)
-      << what << ": " << graph.num_vertices() << " poses, " << graph.num_edges()
-      << " edges (" << std::count(is_outlier.begin(), is_outlier.end(), true)
+      << what << ": " << (Group::kDimension == 2 ? "planar, " : "")
+      << graphs.graph.num_vertices() << " poses, " << graphs.graph.num_edges()
+      << " edges ("
+      << std::count(graphs.is_outlier.begin(), graphs.is_outlier.end(), true)
       << " outliers)\n";
   return kExitSuccess;
+}
+
+// Generates a graph in the options' dimension.
+int GenerateAndWrite() {
+  GenerateOptions options;
+  Status status = OptionsFromFlags(&options);
+  if (!status.ok()) return ReportFailure(status);
+  const std::string what(NameOf(options.shape));
+  if (GeneratedDimension(options) == 2) {
+    Graphs<SE2d> graphs;
+    status = Generated(options, &graphs);
+    return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
+  }
+  Graphs<SE3d> graphs;
+  status = Generated(options, &graphs);
+  return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
+}
+
+// Reads --input (either dimension) and adds the outliers.
+template <typename Group>
+int CorruptAndWrite(const std::string& what,
+                    const BasicPoseGraph<Group>& input) {
+  Graphs<Group> graphs;
+  graphs.truth = input;
+  const Status status = AddOutliers(input, FLAGS_add_outliers, FLAGS_seed,
+                                    &graphs.graph, &graphs.is_outlier);
+  return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
+}
+
+int Run() {
+  Status status = CheckInputMode();
+  if (!status.ok()) return ReportFailure(status);
+  if (FLAGS_input.empty()) return GenerateAndWrite();
+  status = OptionsFromFlags(nullptr);
+  AnyPoseGraph input;
+  if (status.ok()) status = ReadAnyG2o(FLAGS_input, &input);
+  if (!status.ok()) return ReportFailure(status);
+  const std::string what =
+      FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
+  return input.dimension == 2 ? CorruptAndWrite(what, input.graph2d)
+                              : CorruptAndWrite(what, input.graph3d);
 }
 
 }  // namespace
@@ -165,7 +210,8 @@ int Run() {
 
 int main(int argc, char** argv) {
   liegraph::ParseCommandLine(
-      "writes a synthetic 3D pose graph and its ground truth as g2o files\n"
+      "writes a synthetic pose graph (3-D, or planar) and its ground truth as "
+      "g2o files\n"
       "  liegraph_generate --shape=sphere --output=graph.g2o "
       "--ground_truth=truth.g2o",
       __FILE__, &argc, &argv);

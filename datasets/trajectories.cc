@@ -248,4 +248,146 @@ Trajectory RandomWalkTrajectory(int poses, Random* random) {
   return out;
 }
 
+namespace {
+
+constexpr int kClosureMinimumGap = 10;
+constexpr int kClosuresPerPlace = 2;
+
+// Integer lattice positions walked in 1 m steps: the poses (heading = the
+// direction of the next step; the last keeps the previous one) and the
+// closures to the latest earlier visits of the same position.
+class LatticeWalk {
+ public:
+  explicit LatticeWalk(int poses) : poses_(poses) {}
+  bool Full() const { return static_cast<int>(cells_.size()) >= poses_; }
+  // Walks from the current position to (x, y) along x, then along y.
+  void WalkTo(int64_t x, int64_t y) {
+    if (cells_.empty()) {
+      cells_.push_back({x, y});
+      return;
+    }
+    while (!Full()) {
+      const auto [cx, cy] = cells_.back();
+      if (cx != x) {
+        cells_.push_back({cx + (x > cx ? 1 : -1), cy});
+      } else if (cy != y) {
+        cells_.push_back({cx, cy + (y > cy ? 1 : -1)});
+      } else {
+        return;
+      }
+    }
+  }
+  void Step(int dx, int dy) {
+    if (Full()) return;
+    const auto [cx, cy] = cells_.back();
+    cells_.push_back({cx + dx, cy + dy});
+  }
+  const std::array<int64_t, 2>& position() const { return cells_.back(); }
+
+  Trajectory Finish() const {
+    Trajectory out;
+    const int n = static_cast<int>(cells_.size());
+    std::unordered_map<int64_t, std::vector<int>> visits;
+    Eigen::Vector3d heading = Eigen::Vector3d::UnitX();
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d here(static_cast<double>(cells_[k][0]),
+                                 static_cast<double>(cells_[k][1]), 0.0);
+      if (k + 1 < n) {
+        const Eigen::Vector3d next(static_cast<double>(cells_[k + 1][0]),
+                                   static_cast<double>(cells_[k + 1][1]), 0.0);
+        heading = next - here;
+      }
+      out.poses.push_back(
+          PoseFromHeading(here, heading, Eigen::Vector3d::UnitZ()));
+      std::vector<int>& earlier =
+          visits[cells_[k][0] * 4'000'000'000LL + cells_[k][1]];
+      int added = 0;
+      for (auto it = earlier.rbegin();
+           it != earlier.rend() && added < kClosuresPerPlace; ++it) {
+        if (*it > k - kClosureMinimumGap) continue;
+        out.loop_closures.emplace_back(*it, k);
+        ++added;
+      }
+      earlier.push_back(k);
+    }
+    std::sort(out.loop_closures.begin(), out.loop_closures.end(),
+              [](const auto& a, const auto& b) {
+                return a.second != b.second ? a.second < b.second
+                                            : a.first < b.first;
+              });
+    return out;
+  }
+
+ private:
+  int poses_;
+  std::vector<std::array<int64_t, 2>> cells_;
+};
+
+}  // namespace
+
+Trajectory ManhattanTrajectory(int poses, Random* random) {
+  constexpr int kStreet = 8;
+  const int64_t blocks = std::max<int64_t>(
+      2, std::llround(1.3 * std::sqrt(static_cast<double>(poses)) / kStreet));
+  const int64_t side = blocks * kStreet;
+  LatticeWalk walk(poses);
+  walk.WalkTo(0, 0);
+  int dx = 1, dy = 0;
+  while (!walk.Full()) {
+    const auto [x, y] = walk.position();
+    if (x % kStreet == 0 && y % kStreet == 0) {
+      // At a crossing: on (½), left or right (¼ each), never out of the
+      // square; turn back only at a dead end.
+      const int choices[3][2] = {{dx, dy}, {-dy, dx}, {dy, -dx}};
+      const double u = random->Uniform();
+      int pick = u < 0.5 ? 0 : (u < 0.75 ? 1 : 2);
+      for (int tries = 0; tries < 3; ++tries, pick = (pick + 1) % 3) {
+        const int64_t nx = x + kStreet * choices[pick][0];
+        const int64_t ny = y + kStreet * choices[pick][1];
+        if (nx >= 0 && nx <= side && ny >= 0 && ny <= side) break;
+      }
+      const int64_t nx = x + kStreet * choices[pick][0];
+      const int64_t ny = y + kStreet * choices[pick][1];
+      if (nx >= 0 && nx <= side && ny >= 0 && ny <= side) {
+        dx = choices[pick][0];
+        dy = choices[pick][1];
+      } else {
+        dx = -dx;
+        dy = -dy;
+      }
+    }
+    walk.Step(dx, dy);
+  }
+  return walk.Finish();
+}
+
+Trajectory CityTrajectory(int poses) {
+  constexpr int kBlock = 10;
+  constexpr int kPerBlock = 4 * kBlock + kBlock;  // around it, then on
+  const int64_t blocks =
+      std::max<int64_t>(1, (poses + kPerBlock - 1) / kPerBlock);
+  const int64_t columns = std::max<int64_t>(
+      2, std::llround(std::ceil(std::sqrt(static_cast<double>(blocks)))));
+  // The blocks' south-west corners in snake order, row by row.
+  std::vector<std::array<int64_t, 2>> order;
+  for (int64_t b = 0; b < columns * columns; ++b) {
+    const int64_t row = b / columns, column = b % columns;
+    order.push_back({kBlock * (row % 2 == 0 ? column : columns - 1 - column),
+                     kBlock * row});
+  }
+  LatticeWalk walk(poses);
+  walk.WalkTo(0, 0);
+  for (int pass = 0; !walk.Full(); ++pass) {
+    for (size_t b = 0; b < order.size() && !walk.Full(); ++b) {
+      const auto [x, y] = order[pass % 2 == 0 ? b : order.size() - 1 - b];
+      walk.WalkTo(x, y);  // along the shared street
+      walk.WalkTo(x + kBlock, y);
+      walk.WalkTo(x + kBlock, y + kBlock);
+      walk.WalkTo(x, y + kBlock);
+      walk.WalkTo(x, y);
+    }
+  }
+  return walk.Finish();
+}
+
 }  // namespace liegraph

@@ -63,7 +63,7 @@ def evaluate(solve_binary, path, ground_truth=None):
 
 def read_graph(path):
     """Positions by vertex id and the edges (from, to, line) of a g2o file
-    that liegraph_solve has already accepted."""
+    that liegraph_solve has already accepted (3-D or planar)."""
     positions, edges = {}, []
     with open(path, encoding="utf-8", errors="replace") as f:
         for number, line in enumerate(f, start=1):
@@ -72,7 +72,9 @@ def read_graph(path):
                 continue
             if fields[0] == "VERTEX_SE3:QUAT":
                 positions[int(fields[1])] = [float(v) for v in fields[2:5]]
-            elif fields[0] == "EDGE_SE3:QUAT":
+            elif fields[0] == "VERTEX_SE2":  # planar: z = 0
+                positions[int(fields[1])] = [float(v) for v in fields[2:4]] + [0.0]
+            elif fields[0] in ("EDGE_SE3:QUAT", "EDGE_SE2"):
                 edges.append((int(fields[1]), int(fields[2]), number))
     return positions, edges
 
@@ -171,7 +173,8 @@ def draw_3d(axis, positions, edges, kinds, truth):
 def row_title(label, path, summary, lines):
     """The costs of one state: on one line, or on up to three (3-D view)."""
     parts = [f"{label} ({os.path.basename(path)})",
-             f"g2o χ² {summary['g2o_chi2_final']:.6g}, se3log cost {summary['final_cost']:.6g}"]
+             f"g2o χ² {summary['g2o_chi2_final']:.6g}, "
+             f"{summary.get('objective', 'se3log')} cost {summary['final_cost']:.6g}"]
     if "ate_rmse_m" in summary:
         parts.append(f"ATE {summary['ate_rmse_m']:.4g} m / {summary['rotation_rmse_deg']:.3g}°")
     return "\n".join(parts) if lines > 1 else parts[0] + ": " + ", ".join(parts[1:])

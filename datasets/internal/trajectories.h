@@ -44,6 +44,23 @@ Trajectory CorridorTrajectory(int poses, int per_pass);
 // (at least 10 steps back) within 1.5 m.
 Trajectory RandomWalkTrajectory(int poses, Random* random);
 
+// Planar shapes (every pose at z = 0, rotated about z only; the planar
+// generator reads them as SE(2) poses). Both walk 1 m steps along the
+// streets of a lattice of square blocks and close a loop where the walk
+// comes back to a place it has been, at least 10 steps earlier (at most
+// the two latest such visits), as a robot recognising a street corner.
+//
+// A Manhattan-like world (Olson's manhattan graph): a random walk along
+// streets 8 m apart inside a square of side ≈ 1.3·√poses m, turning left,
+// right or going on at each crossing.
+Trajectory ManhattanTrajectory(int poses, Random* random);
+
+// A city-block loop world (like city10000): 10 m blocks in a square
+// arrangement, visited in a snake order; the walk goes once around each
+// block, then along a shared street to the next one, and starts over
+// (reversed) when all are done.
+Trajectory CityTrajectory(int poses);
+
 }  // namespace liegraph
 
 #endif  // LIEGRAPH_DATASETS_INTERNAL_TRAJECTORIES_H_

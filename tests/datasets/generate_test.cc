@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -468,6 +469,142 @@ TEST(TrueGraphTest, LeavesTheOutliersOut) {
     EXPECT_EQ(truth.edges()[k].from, generated.ground_truth.edges()[e].from);
     ++k;
   }
+}
+
+}  // namespace
+}  // namespace liegraph
+
+namespace liegraph {
+namespace {
+
+GeneratedGraph2D MustGeneratePlanar(const GenerateOptions& options) {
+  GeneratedGraph2D out;
+  const Status status = GeneratePlanar(options, &out);
+  EXPECT_TRUE(status.ok()) << status.message();
+  return out;
+}
+
+GenerateOptions PlanarShape(GeneratorShape shape, int poses) {
+  GenerateOptions options;
+  options.shape = shape;
+  options.poses = poses;
+  options.dimension = 2;
+  return options;
+}
+
+class GeneratePlanarTest : public ::testing::TestWithParam<GeneratorShape> {};
+
+// The documented structure: ids 0…n−1, vertex 0 fixed at the identity,
+// the odometry first at each k, closures j → k with j ≤ k − 10, noise-free
+// truth whose measurements are exactly g_i⁻¹ g_j, and the walk on the 1 m
+// lattice with headings along the axes.
+TEST_P(GeneratePlanarTest, HasTheDocumentedStructure) {
+  const GeneratedGraph2D g = MustGeneratePlanar(PlanarShape(GetParam(), 600));
+  ASSERT_EQ(g.graph.num_vertices(), 600);
+  EXPECT_EQ(g.graph.fixed(), std::vector<int>{0});
+  EXPECT_EQ(g.graph.vertices()[0].pose.translation().norm(), 0.0);
+  int closures = 0;
+  for (int e = 0; e < g.graph.num_edges(); ++e) {
+    const EdgeEnds& ends = g.graph.ends(e);
+    if (g.edge_is_odometry[e]) {
+      EXPECT_EQ(ends.to, ends.from + 1);
+      continue;
+    }
+    ++closures;
+    if (GetParam() != GeneratorShape::kCorridor) {
+      EXPECT_LE(ends.from, ends.to - 10);
+    }
+    const auto& truth = g.ground_truth;
+    const SE2d exact = truth.vertices()[ends.from].pose.Inverse() *
+                       truth.vertices()[ends.to].pose;
+    const Eigen::Vector3d difference =
+        se2::Log(SE2d(exact.Inverse() * truth.edges()[e].measurement));
+    EXPECT_LT(difference.norm(), 1e-9);
+    if (GetParam() != GeneratorShape::kCorridor) {
+      // Closures join visits of the same place.
+      EXPECT_LT(exact.translation().norm(), 1e-9);
+    }
+  }
+  EXPECT_GT(closures, 30) << NameOf(GetParam());
+  for (const Vertex2D& vertex : g.ground_truth.vertices()) {
+    const double quarter_turns = vertex.pose.angle() / (so2::kPi / 2);
+    EXPECT_NEAR(quarter_turns, std::round(quarter_turns), 1e-9);
+  }
+  const Eigen::Matrix3d information = g.graph.edges()[0].information;
+  EXPECT_EQ(information(0, 0), 400.0);        // 1 / 0.05²
+  EXPECT_NEAR(information(2, 2), 1e4, 1e-9);  // 1 / 0.01²
+  EXPECT_EQ(information(0, 2), 0.0);
+}
+
+TEST_P(GeneratePlanarTest, IsReproducibleAndReadsBackExactly) {
+  GenerateOptions options = PlanarShape(GetParam(), 400);
+  options.outlier_ratio = 0.2;
+  const std::string text = FormatG2o(MustGeneratePlanar(options).graph);
+  EXPECT_EQ(FormatG2o(MustGeneratePlanar(options).graph), text);
+  std::istringstream in(text);
+  PoseGraph2D read;
+  ASSERT_TRUE(ParseG2o(in, "generated", &read).ok());
+  EXPECT_EQ(FormatG2o(read), text);
+  options.seed = 2;
+  if (GetParam() == GeneratorShape::kManhattan) {
+    EXPECT_NE(FormatG2o(MustGeneratePlanar(options).graph), text);
+  }
+}
+
+TEST_P(GeneratePlanarTest, OutliersReplaceTheRequestedFractionOfClosures) {
+  GenerateOptions options = PlanarShape(GetParam(), 500);
+  options.outlier_ratio = 0.3;
+  const GeneratedGraph2D g = MustGeneratePlanar(options);
+  int closures = 0, outliers = 0;
+  for (int e = 0; e < g.graph.num_edges(); ++e) {
+    closures += !g.edge_is_odometry[e];
+    outliers += g.edge_is_outlier[e];
+    if (g.edge_is_outlier[e]) {
+      EXPECT_FALSE(g.edge_is_odometry[e]);
+    }
+  }
+  EXPECT_EQ(outliers, std::lround(0.3 * closures));
+  EXPECT_EQ(TrueGraph(g).num_edges(), g.graph.num_edges() - outliers);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, GeneratePlanarTest,
+                         ::testing::Values(GeneratorShape::kManhattan,
+                                           GeneratorShape::kCity,
+                                           GeneratorShape::kCorridor),
+                         [](const auto& info) {
+                           return std::string(NameOf(info.param));
+                         });
+
+TEST(GeneratePlanarTest, PlanarShapesDefaultToTwoDimensions) {
+  GenerateOptions options;
+  options.shape = GeneratorShape::kManhattan;
+  EXPECT_EQ(GeneratedDimension(options), 2);
+  options.shape = GeneratorShape::kCorridor;
+  EXPECT_EQ(GeneratedDimension(options), 3);
+  GeneratedGraph out;
+  options.shape = GeneratorShape::kCity;
+  options.poses = 100;
+  EXPECT_THAT(Generate(options, &out).message(),
+              HasSubstr("GeneratePlanar makes planar ones"));
+  options.dimension = 3;  // a flat 3-D graph
+  ASSERT_TRUE(Generate(options, &out).ok());
+  EXPECT_EQ(out.graph.num_vertices(), 100);
+  GeneratedGraph2D planar;
+  options.shape = GeneratorShape::kSphere;
+  options.dimension = 2;
+  EXPECT_THAT(GeneratePlanar(options, &planar).message(),
+              HasSubstr("shape sphere is not planar"));
+}
+
+TEST(AddOutliersTest, CorruptsAPlanarGraph) {
+  const GeneratedGraph2D g =
+      MustGeneratePlanar(PlanarShape(GeneratorShape::kManhattan, 300));
+  PoseGraph2D out;
+  std::vector<bool> is_outlier;
+  ASSERT_TRUE(AddOutliers(g.graph, 7, 3, &out, &is_outlier).ok());
+  EXPECT_EQ(out.num_edges(), g.graph.num_edges() + 7);
+  EXPECT_EQ(std::count(is_outlier.begin(), is_outlier.end(), true), 7);
+  EXPECT_EQ(out.edges().back().information, g.graph.edges()[0].information);
 }
 
 }  // namespace
