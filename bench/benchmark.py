@@ -201,14 +201,28 @@ def slim(result):
 # Datasets
 
 
+def is_planar(path):
+    """Whether the g2o file's first vertex or edge line is planar (SE2)."""
+    with open(path, errors="replace") as f:
+        for line in f:
+            tag = line.split(maxsplit=1)[0] if line.strip() else ""
+            if tag.startswith(("VERTEX_SE2", "EDGE_SE2")):
+                return True
+            if tag.startswith(("VERTEX_SE3", "EDGE_SE3")):
+                return False
+    return False
+
+
 def find_datasets(directory, generated_sizes, tools):
-    """[(name, path, truth or None, kind)] for every public graph present and
-    the generated sphere / torus / grid."""
+    """[(name, path, truth or None, kind)] for every public 3-D graph present
+    and the generated sphere / torus / grid. Planar graphs are
+    bench/planar_benchmark.py's."""
     out = []
     if os.path.isdir(directory):
         for entry in sorted(os.listdir(directory), key=str.lower):
-            if entry.endswith((".g2o", ".txt")):
-                out.append((os.path.splitext(entry)[0], os.path.join(directory, entry), None, "public"))
+            path = os.path.join(directory, entry)
+            if entry.endswith((".g2o", ".txt")) and not is_planar(path):
+                out.append((os.path.splitext(entry)[0], path, None, "public"))
     else:
         log(f"benchmark: {directory} is absent: public graphs skipped")
     for shape, extra in generated_sizes:

@@ -27,6 +27,7 @@
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/internal/liegraph_solve_output.h"
 #include "liegraph/solver/internal/progress_printer.h"
+#include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
@@ -83,8 +84,8 @@ DEFINE_string(output_inliers, "",
               "judged outliers here (g2o; - for standard output)");
 DEFINE_string(objective, "se3log",
               lg::ChoicesHelp<lg::Objective>(
-                  "objective (planar graphs: se2log, g2o, chordal; se3log "
-                  "stands for se2log there)"));
+                  "objective (planar graphs: se2log, g2o, chordal; the "
+                  "default se3log stands for g2o there)"));
 DEFINE_validator(objective, &lg::IsNameOf<lg::Objective>);
 DEFINE_string(parametrization, "se3",
               lg::ChoicesHelp<lg::PoseParametrization>(
@@ -287,7 +288,8 @@ Status CheckDimension(const std::string& name, const AnyPoseGraph& graph,
 
 // `read_options` for the input; the ground truth's progress is named after
 // its own file.
-Status ReadInputs(const G2oReadOptions& read_options, ProgressPrinter* printer,
+Status ReadInputs(const SolveOptions& options,
+                  const G2oReadOptions& read_options, ProgressPrinter* printer,
                   Inputs* inputs) {
   if (FLAGS_input.empty()) {
     GeneratedGraph generated;
@@ -309,14 +311,22 @@ Status ReadInputs(const G2oReadOptions& read_options, ProgressPrinter* printer,
     Status status =
         ReadAnyG2o(FLAGS_input, &inputs->graph, &read_report, read_options);
     if (!status.ok()) return status;
-    for (const std::string& warning : read_report.warnings)
-      std::cerr << "warning: " << warning << "\n";
     inputs->dataset = FLAGS_input == kStandardStream ? "<stdin>" : FLAGS_input;
     if (FLAGS_dimension != "auto")
       status = CheckDimension(inputs->dataset, inputs->graph,
                               FLAGS_dimension == "2" ? 2 : 3,
                               "--dimension asks for");
+    // Checked before the warnings are printed, so that these bad inputs
+    // are one line (exit status 2) even for an edge-only file, whose
+    // warning init file would only repeat.
+    if (status.ok())
+      status =
+          inputs->graph.dimension == 2
+              ? internal::RequireInitialGuess(inputs->graph.graph2d, options)
+              : internal::RequireInitialGuess(inputs->graph.graph3d, options);
     if (!status.ok()) return status;
+    for (const std::string& warning : read_report.warnings)
+      std::cerr << "warning: " << warning << "\n";
   }
   if (FLAGS_ground_truth.empty()) return Status::Ok();
   inputs->have_truth = true;
@@ -424,7 +434,8 @@ int Run() {
   ShowProgress(&printer, &read_options, &run.options);
   run.options.cancel = cancel;
   const auto read_start = std::chrono::steady_clock::now();
-  if (status.ok()) status = ReadInputs(read_options, &printer, &inputs);
+  if (status.ok())
+    status = ReadInputs(run.options, read_options, &printer, &inputs);
   if (status.ok() && IsCancelled(cancel))
     status = CancelledError("interrupted while reading");
   printer.Finish();

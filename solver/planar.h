@@ -11,10 +11,13 @@
 // with τ = 2/tr(Ω_t⁻¹) and κ = Ω_θθ, the weights SE-Sync reads from a
 // planar edge. Derivations: docs/math.md, "Planar poses".
 //
-// SolvePlanar takes the same SolveOptions as Solve(); the 3-D names of the
-// defaults stand for their planar twins (objective se3log for se2log,
-// parametrization se3 / se3_left for se2 / se2_left: PlanarOptions), and
-// 3-D-only choices (so3r3log, so3xr3, quaternion) are invalid arguments.
+// SolvePlanar takes the same SolveOptions as Solve(); the 3-D defaults stand
+// for the planar ones (PlanarOptions: objective se3log for g2o,
+// parametrization se3 / se3_left for se2 / se2_left), and 3-D-only choices
+// (so3r3log, so3xr3, quaternion) are invalid arguments. The planar default
+// objective is g2o, not se2log, by measurement: on MIT the se2log minimum
+// has a g2o χ² of 108.5 and the g2o one 41.16 (from it, the g2o objective
+// goes on to 41.16), while the times are alike (bench/planar.md).
 // Not yet planar: robust (GNC) solves, and the chordal initialisation's
 // iterative solver (its systems are factored, which on planar graphs of up
 // to 10⁵ poses takes well under a second).
@@ -36,6 +39,9 @@
 namespace liegraph {
 
 using PlanarSolveReport = BasicSolveReport<SE2d>;
+
+// What SolveOptions' default objective (se3log) means for a planar graph.
+inline constexpr Objective kDefaultPlanarObjective = Objective::kG2o;
 
 // κ = Ω_θθ, τ = 2/tr(Ω_t⁻¹) (τ = 0 if Ω_t is singular).
 ChordalWeights PlanarChordalWeightsOf(const Eigen::Matrix3d& information);
@@ -84,8 +90,8 @@ Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
                                std::vector<SE2d>* poses);
 
-// The planar options of `options`: se3log → se2log, se3 → se2,
-// se3_left → se2_left; everything else as given.
+// The planar options of `options`: se3log → kDefaultPlanarObjective,
+// se3 → se2, se3_left → se2_left; everything else as given.
 SolveOptions PlanarOptions(const SolveOptions& options);
 
 // Optimises the poses of a planar graph (Solve()'s stages and errors, on

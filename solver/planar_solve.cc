@@ -194,7 +194,7 @@ Status InitializePlanarChordal(const PoseGraph2D& graph,
 SolveOptions PlanarOptions(const SolveOptions& options) {
   SolveOptions planar = options;
   if (planar.objective == Objective::kSe3Log)
-    planar.objective = Objective::kSe2Log;
+    planar.objective = kDefaultPlanarObjective;
   if (planar.parametrization == PoseParametrization::kSe3)
     planar.parametrization = PoseParametrization::kSe2;
   if (planar.parametrization == PoseParametrization::kSe3Left)

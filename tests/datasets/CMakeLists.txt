@@ -1,7 +1,8 @@
 # tests/datasets/: the datasets layer (reading, writing, generation), the
 # public benchmark files when present, and the liegraph_generate tool.
 liegraph_test(datasets_g2o_test
-    SOURCES g2o_read_test.cc g2o_write_test.cc fuzz_regression_test.cc line_reader_test.cc
+    SOURCES g2o_read_test.cc g2o_write_test.cc g2o_planar_test.cc
+        fuzz_regression_test.cc line_reader_test.cc
     DEPS liegraph::datasets)
 liegraph_test(datasets_building_blocks_test SOURCES building_blocks_test.cc
     DEPS liegraph::datasets)

@@ -52,9 +52,10 @@ void ExpectBadFlags(const std::string& arguments, const std::string& message) {
 }
 
 TEST(GenerateToolTest, BadFlagsExitWithTwoAndTouchNothing) {
-  ExpectBadFlags("--shape=cube",
-                 "liegraph_generate: unknown value 'cube' for --shape "
-                 "(expected sphere, torus, grid, corridor, random, manhattan, city)");
+  ExpectBadFlags(
+      "--shape=cube",
+      "liegraph_generate: unknown value 'cube' for --shape "
+      "(expected sphere, torus, grid, corridor, random, manhattan, city)");
   ExpectBadFlags("--no_such_flag=3",
                  "unknown command line flag 'no_such_flag'");
   ExpectBadFlags("--poses=12abc",
