@@ -9,6 +9,8 @@ Sections:
   matrix    objective (se2log, g2o) x parametrization (se2, se2_left,
             angle_r2) x jacobians x init, wall-time ratios to the Ceres
             pose_graph_2d configuration measured in the same run
+  robust    generated worlds with wrong loop closures: ATE against the
+            outlier-free solve, precision and recall, by GNC start
   basin     how often each start reaches the minimum next to the truth as
             the rotation noise of a generated manhattan world grows
 
@@ -19,6 +21,7 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
 import sys
 import time
 
@@ -107,6 +110,68 @@ def run_matrix(tools, datasets, args):
                         status = r.get("error") or f"{r['wall']:.3f} s, {r['iterations']} it"
                         B.log(f"matrix {name} {objective} {p}/{j}/{init}: {status}")
     return out
+
+
+ROBUST_METHODS = [("none", []), ("gnc_tls (chordal start)", ["--robust=gnc_tls"]),
+                  ("gnc_tls (trusted tree)", ["--robust=gnc_tls", "--gnc_start=trusted_tree"]),
+                  ("gnc_tls (least squares)", ["--robust=gnc_tls", "--gnc_start=least_squares"])]
+
+
+def run_robust(tools, args):
+    """Generated planar worlds with a growing share of wrong loop closures:
+    ATE of each method against the outlier-free solve's, and precision and
+    recall of its classification."""
+    out = []
+    for shape in args.robust_shapes.split(","):
+        for ratio in [float(r) for r in args.robust_ratios.split(",")]:
+            for seed in range(1, args.robust_seeds + 1):
+                name = f"robust-{shape}-{ratio}-{seed}"
+                graph, truth = tools.generate(name, [f"--shape={shape}", f"--seed={seed}",
+                                                     f"--outlier_ratio={ratio}", "--poses=3000"])
+                inliers = os.path.join(tools.work, name + "_inliers.g2o")
+                if not os.path.exists(inliers):
+                    subprocess.run([tools.generate_bin, f"--shape={shape}", f"--seed={seed}",
+                                      f"--outlier_ratio={ratio}", "--poses=3000",
+                                      f"--output_inliers={inliers}"], check=True, stdout=subprocess.DEVNULL)
+                clean = tools.solve(inliers, [f"--ground_truth={truth}"])
+                for method, flags in ROBUST_METHODS:
+                    r = tools.solve(graph, flags + [f"--ground_truth={truth}"])
+                    out.append({"shape": shape, "ratio": ratio, "seed": seed, "method": method,
+                                "ate": r.get("ate_rmse_m"), "clean_ate": clean.get("ate_rmse_m"),
+                                "precision": r.get("outlier_precision"), "recall": r.get("outlier_recall"),
+                                "wall": r.get("wall"), "clean_wall": clean.get("wall"), "error": r.get("error")})
+            B.log(f"robust {shape} {ratio}: done")
+    return out
+
+
+def robust_section(rows):
+    lines = ["## Wrong loop closures (generated planar worlds, 3000 poses)", "",
+             "Per shape and share of loop closures replaced by random poses, the median over seeds of: "
+             "ATE / the ATE of the solve of the same graph without its wrong closures (1.00 = as good as "
+             "knowing them), precision / recall of the edges judged outliers, and wall time / the "
+             "outlier-free solve's.", "",
+             "| shape | wrong | method | ATE ratio | precision | recall | time ratio |",
+             "|---|---:|---|---:|---:|---:|---:|"]
+    keys = []
+    for r in rows:
+        key = (r["shape"], r["ratio"], r["method"])
+        if key not in keys:
+            keys.append(key)
+    for shape, ratio, method in keys:
+        runs = [r for r in rows if (r["shape"], r["ratio"], r["method"]) == (shape, ratio, method)
+                and r["ate"] is not None and r["clean_ate"]]
+        if not runs:
+            lines.append(f"| {shape} | {ratio:.0%} | {method} | error | | | |")
+            continue
+        med = lambda values: statistics.median(values) if values else None
+        ate = med([r["ate"] / r["clean_ate"] for r in runs])
+        prec = med([r["precision"] for r in runs if r["precision"] is not None])
+        rec = med([r["recall"] for r in runs if r["recall"] is not None])
+        t = med([r["wall"] / r["clean_wall"] for r in runs])
+        lines.append(f"| {shape} | {ratio:.0%} | {method} | {ate:.3g} | {g(prec, 4) if prec is not None else '–'} | "
+                     f"{g(rec, 4) if rec is not None else '–'} | {t:.2f} |")
+    lines.append("")
+    return lines
 
 
 BASIN_LINES = [("se2", "analytic", "file"), ("se2_left", "analytic", "file"),
@@ -200,9 +265,12 @@ def matrix_section(rows):
 def targets_section(matrix):
     lines = ["## Targets (issue \"Planar pose graphs\")", "",
              "Default = `liegraph_solve` with no flags (g2o objective, chordal start, se2, analytic). "
-             "Ceres = the pose_graph_2d configuration. Same run, medians.", "",
-             "| graph | default wall | Ceres wall | ratio (target ≤ 0.5) | default χ² | Ceres χ² | best χ² of any cell |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+             "Ceres = the pose_graph_2d configuration. Same run, medians. Wall is the whole process "
+             "(start, read, metrics, JSON: about 20 ms of fixed cost here); init + solve is the "
+             "initialisation and Ceres' time alone.", "",
+             "| graph | default wall | Ceres wall | ratio (target ≤ 0.5) | init + solve: default / Ceres | ratio | "
+             "default χ² | Ceres χ² | best χ² of any cell |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     by_graph = {}
     for r in matrix:
         by_graph.setdefault(r["dataset"], []).append(r)
@@ -214,7 +282,10 @@ def targets_section(matrix):
         if not d or not b or "error" in d or "error" in b:
             lines.append(f"| {name} | | | | | | |")
             continue
+        d_inner = d["init_seconds"] + d["solve_seconds"]
+        b_inner = b["init_seconds"] + b["solve_seconds"]
         lines.append(f"| {name} | {d['wall']:.3f} s | {b['wall']:.3f} s | {d['wall'] / b['wall']:.2f} | "
+                     f"{d_inner:.3f} / {b_inner:.3f} s | {d_inner / b_inner:.2f} | "
                      f"{d['g2o_chi2_final']:.7g} | {b['g2o_chi2_final']:.7g} ({b['termination']}) | {best:.7g} |")
     lines.append("")
     return lines
@@ -245,6 +316,8 @@ def write_report(results, path):
     if "matrix" in results:
         lines += targets_section(results["matrix"])
         lines += matrix_section(results["matrix"])
+    if "robust" in results:
+        lines += robust_section(results["robust"])
     if "basin" in results:
         lines += basin_section(results["basin"])
     with open(path + ".tmp", "w") as f:
@@ -262,7 +335,10 @@ def main():
     parser.add_argument("--datasets", default=os.path.join(root, "..", "shared", "datasets"))
     parser.add_argument("--work", default="/tmp/liegraph-bench-planar")
     parser.add_argument("--report", default=os.path.join(root, "bench", "planar.md"))
-    parser.add_argument("--sections", default="optimum,matrix,basin")
+    parser.add_argument("--sections", default="optimum,matrix,robust,basin")
+    parser.add_argument("--robust_shapes", default="manhattan,city")
+    parser.add_argument("--robust_ratios", default="0,0.2,0.5,0.7,0.9")
+    parser.add_argument("--robust_seeds", type=int, default=3)
     parser.add_argument("--basin_graph", default="--shape=manhattan --poses=500")
     parser.add_argument("--basin_levels", default="0.05,0.1,0.2,0.3,0.5,0.7,1")
     parser.add_argument("--basin_seeds", type=int, default=10)
@@ -285,6 +361,8 @@ def main():
             results["optimum"] = run_optimum(tools, datasets, args)
         if "matrix" in sections:
             results["matrix"] = run_matrix(tools, datasets, args)
+        if "robust" in sections:
+            results["robust"] = run_robust(tools, args)
         if "basin" in sections:
             results["basin"] = run_basin(tools, args)
         results["elapsed"] = time.monotonic() - started

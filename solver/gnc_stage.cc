@@ -29,19 +29,6 @@ void SolveTotals::Add(const ceres::Solver::Summary& s) {
   linear_solver_seconds += s.linear_solver_time_in_seconds;
 }
 
-std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
-                                  const SolveOptions& options) {
-  std::vector<char> trusted(graph.num_edges(), 0);
-  if (options.trusted_edges == TrustedEdges::kOdometry) {
-    for (int e = 0; e < graph.num_edges(); ++e) {
-      const Edge& edge = graph.edges()[e];
-      trusted[e] = edge.to - edge.from == 1 || edge.from - edge.to == 1;
-    }
-  }
-  for (const int e : options.trusted_edge_indices) trusted[e] = 1;
-  return trusted;
-}
-
 EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
                      const std::vector<char>& trusted) {
   EdgeMask wanted(graph.num_edges(), 1);

@@ -406,11 +406,9 @@ int SolveAndReport(const BasicPoseGraph<Group>& graph,
         CompareToGroundTruth(graph.WithPoses(run.report.poses), truth, &errors);
     if (!status.ok()) return ReportFailure(status.WithPrefix("ground truth: "));
     run.errors = errors;
-    if constexpr (Group::kDimension == 3) {
-      if (run.options.robust != Robust::kNone)
-        run.classification =
-            ClassifyOutliers(graph, run.report.outlier_edges, truth);
-    }
+    if (run.options.robust != Robust::kNone)
+      run.classification =
+          ClassifyOutliers(graph, run.report.outlier_edges, truth);
   }
   status = WriteOutputs(run, Outputs());
   if (!status.ok()) return ReportFailure(status);

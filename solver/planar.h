@@ -18,9 +18,14 @@
 // objective is g2o, not se2log, by measurement: on MIT the se2log minimum
 // has a g2o χ² of 108.5 and the g2o one 41.16 (from it, the g2o objective
 // goes on to 41.16), while the times are alike (bench/planar.md).
-// Not yet planar: robust (GNC) solves, and the chordal initialisation's
-// iterative solver (its systems are factored, which on planar graphs of up
-// to 10⁵ poses takes well under a second).
+// Robust solves (GNC) work as in 3-D with the planar threshold
+// c̄² = ChiSquareQuantile(inlier_threshold, 3) and the same starts: the
+// robust chordal initialisation (gnc_start chordal, the default:
+// InitializeRobustPlanarChordal), the trusted edges' tree (trusted_tree) or
+// a least-squares solve (least_squares: the published schedule). The joint
+// chordal start is 3-D only: joint_chordal stands for chordal here. Not planar
+// yet: the chordal initialisation's iterative solver (its systems are factored,
+// well under a second on planar graphs of 10⁵ poses).
 #ifndef LIEGRAPH_SOLVER_PLANAR_H_
 #define LIEGRAPH_SOLVER_PLANAR_H_
 
@@ -29,6 +34,7 @@
 #include <memory>
 #include <vector>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/manifold/se2.h"
@@ -74,11 +80,19 @@ PoseGraph EmbedInSpace(const PoseGraph2D& graph);
 Status CompareToGroundTruth(const PoseGraph2D& estimate,
                             const PoseGraph2D& truth, TrajectoryErrors* errors);
 
+// ClassifyOutliers (metrics.h) on the embedded graphs.
+OutlierClassification ClassifyOutliers(const PoseGraph2D& graph,
+                                       const std::vector<int>& outlier_edges,
+                                       const PoseGraph2D& truth);
+
 // Odometry: the measurements composed along a breadth-first spanning forest
 // from the anchors, which keep their poses (InitializeOdometry's rules).
+// With `through` (one entry per edge; empty: all), only along the edges it
+// marks.
 Status InitializePlanarOdometry(const PoseGraph2D& graph,
                                 const std::vector<int>& anchors,
-                                std::vector<SE2d>* poses);
+                                std::vector<SE2d>* poses,
+                                const EdgeMask& through = {});
 
 // Chordal initialisation in 2-D: the rotations as unit complex numbers
 // z = (cos θ, sin θ) from the linear least squares Σ κ ‖z_j − z_i z̃_ij‖²
@@ -90,12 +104,33 @@ Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
                                std::vector<SE2d>* poses);
 
+// The robust chordal start for planar graphs (SolveOptions::robust with
+// gnc_start chordal), as InitializeChordal's in 3-D: GNC's schedule on the
+// rotation stage (threshold PlanarChordalRotationThreshold), then on the
+// translation stage with the rotation outliers left out
+// (PlanarChordalTranslationThreshold); the trusted edges keep weight 1.
+// For isotropic information an inlier's κ‖ΔR‖²_F is ≈ 2·χ²₁ (‖ΔR‖²_F =
+// 4 sin²(θ/2)·2 ≈ 2θ², κ = 1/σ²) and its τ‖Δt‖² ≈ χ²₂.
+struct PlanarRobustStart {
+  std::vector<char> outliers;  // per edge; empty: no robust start
+  double mu = 0;               // where the schedule ended
+  int iterations = 0;          // GNC steps of both stages
+};
+double PlanarChordalRotationThreshold(double inlier_probability);
+double PlanarChordalTranslationThreshold(double inlier_probability);
+Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
+                                     const std::vector<int>& anchors,
+                                     const SolveOptions& options,
+                                     std::vector<SE2d>* poses,
+                                     PlanarRobustStart* start);
+
 // The planar options of `options`: se3log → kDefaultPlanarObjective,
-// se3 → se2, se3_left → se2_left; everything else as given.
+// se3 → se2, se3_left → se2_left, gnc_start joint_chordal → chordal;
+// everything else as given.
 SolveOptions PlanarOptions(const SolveOptions& options);
 
 // Optimises the poses of a planar graph (Solve()'s stages and errors, on
-// 3-double blocks). Robust solves are an invalid argument for now.
+// 3-double blocks).
 Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& options,
                    PlanarSolveReport* report);
 

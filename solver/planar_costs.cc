@@ -285,4 +285,11 @@ Status CompareToGroundTruth(const PoseGraph2D& estimate,
                               errors);
 }
 
+OutlierClassification ClassifyOutliers(const PoseGraph2D& graph,
+                                       const std::vector<int>& outlier_edges,
+                                       const PoseGraph2D& truth) {
+  return ClassifyOutliers(EmbedInSpace(graph), outlier_edges,
+                          EmbedInSpace(truth));
+}
+
 }  // namespace liegraph

@@ -6,14 +6,18 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <utility>
 
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/parametrization.h"
@@ -102,17 +106,20 @@ struct PairwiseSystem {
 
 Status InitializePlanarOdometry(const PoseGraph2D& graph,
                                 const std::vector<int>& anchors,
-                                std::vector<SE2d>* poses) {
+                                std::vector<SE2d>* poses,
+                                const EdgeMask& through) {
   for (const int a : anchors)
     if (a < 0 || a >= graph.num_vertices())
       return InvalidInputError("odometry: anchor index " + std::to_string(a) +
                                " is not a vertex index");
-  const SpanningForest forest = BreadthFirstForest(graph.topology(), anchors);
+  const SpanningForest forest =
+      BreadthFirstForest(graph.topology(), anchors, through);
   if (forest.unreached > 0)
     return InvalidInputError(
         graph.source() + ": vertex " +
         std::to_string(graph.vertices()[forest.first_unreached].id) +
-        " is not connected to a held vertex (" +
+        " is not connected to a held vertex" +
+        (through.empty() ? "" : " through the trusted edges") + " (" +
         std::to_string(forest.unreached) + " such vertices)");
   std::vector<SE2d> result = graph.poses();
   for (const int v : forest.order) {
@@ -126,68 +133,218 @@ Status InitializePlanarOdometry(const PoseGraph2D& graph,
   return Status::Ok();
 }
 
+namespace {
+
+// The two linear stages of the planar chordal initialisation, each
+// weighted per edge (GNC's weights; 1 without).
+class PlanarChordalStages {
+ public:
+  PlanarChordalStages(const PoseGraph2D& graph, const std::vector<int>& anchors)
+      : graph_(graph),
+        free_(NumberFreeVertices(graph.num_vertices(), anchors)),
+        weights_(UsableWeights(graph, &usable_)),
+        anchors_(anchors) {}
+  const EdgeMask& usable() const { return usable_; }
+
+  // z_j = R̃ z_i (z = (cos θ, sin θ): z_i z̃ as complex numbers), each z
+  // projected to the circle.
+  Status Rotations(const std::vector<double>& scale) {
+    std::vector<Eigen::Vector2d> held(graph_.num_vertices());
+    for (const int a : anchors_) {
+      const double angle = graph_.vertices()[a].pose.angle();
+      held[a] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    }
+    PairwiseSystem system(free_, graph_.num_edges());
+    for (int e = 0; e < graph_.num_edges(); ++e) {
+      if (!usable_[e]) continue;
+      const EdgeEnds& ends = graph_.ends(e);
+      system.Add(ends.from, ends.to, weights_[e].kappa * Scale(scale, e),
+                 graph_.edges()[e].measurement.RotationMatrix(),
+                 Eigen::Vector2d::Zero(), held);
+    }
+    Eigen::VectorXd z;
+    const Status status =
+        SolveSystem(free_.count(), system.triplets, system.b, "rotations", &z);
+    if (!status.ok()) return status;
+    angle_.resize(graph_.num_vertices());
+    for (int v = 0; v < graph_.num_vertices(); ++v) {
+      const int a = free_.position[v];
+      angle_[v] = a < 0 ? graph_.vertices()[v].pose.angle()
+                        : std::atan2(z(2 * a + 1), z(2 * a));
+    }
+    return Status::Ok();
+  }
+
+  // t_j = t_i + R_i t̃ at the rotations found.
+  Status Translations(const std::vector<double>& scale) {
+    std::vector<Eigen::Vector2d> held(graph_.num_vertices());
+    for (const int a : anchors_)
+      held[a] = graph_.vertices()[a].pose.translation();
+    PairwiseSystem system(free_, graph_.num_edges());
+    for (int e = 0; e < graph_.num_edges(); ++e) {
+      if (!usable_[e]) continue;
+      const EdgeEnds& ends = graph_.ends(e);
+      system.Add(ends.from, ends.to, weights_[e].tau * Scale(scale, e),
+                 Eigen::Matrix2d::Identity(),
+                 so2::Exp(angle_[ends.from]) *
+                     graph_.edges()[e].measurement.translation(),
+                 held);
+    }
+    Eigen::VectorXd t;
+    const Status status = SolveSystem(free_.count(), system.triplets, system.b,
+                                      "translations", &t);
+    if (!status.ok()) return status;
+    poses_ = graph_.poses();
+    for (int v = 0; v < graph_.num_vertices(); ++v) {
+      const int a = free_.position[v];
+      if (a >= 0)
+        poses_[v] = SE2d(angle_[v], Eigen::Vector2d(t.segment<2>(2 * a)));
+    }
+    return Status::Ok();
+  }
+
+  // κ‖R_j − R_i R̃‖²_F and τ‖t_j − t_i − R_i t̃‖² per edge (0 if unusable).
+  std::vector<double> RotationResiduals() const {
+    std::vector<double> squared(graph_.num_edges(), 0.0);
+    for (int e = 0; e < graph_.num_edges(); ++e) {
+      if (!usable_[e]) continue;
+      const EdgeEnds& ends = graph_.ends(e);
+      squared[e] = weights_[e].kappa *
+                   (so2::Exp(angle_[ends.to]) -
+                    so2::Exp(angle_[ends.from]) *
+                        graph_.edges()[e].measurement.RotationMatrix())
+                       .squaredNorm();
+    }
+    return squared;
+  }
+  std::vector<double> TranslationResiduals() const {
+    std::vector<double> squared(graph_.num_edges(), 0.0);
+    for (int e = 0; e < graph_.num_edges(); ++e) {
+      if (!usable_[e]) continue;
+      const EdgeEnds& ends = graph_.ends(e);
+      squared[e] =
+          weights_[e].tau *
+          (poses_[ends.to].translation() - poses_[ends.from].translation() -
+           so2::Exp(angle_[ends.from]) *
+               graph_.edges()[e].measurement.translation())
+              .squaredNorm();
+    }
+    return squared;
+  }
+  const std::vector<SE2d>& poses() const { return poses_; }
+
+ private:
+  // A GNC weight, floored so that the systems stay positive definite when
+  // an edge that ties a vertex to the rest is weighted out.
+  static double Scale(const std::vector<double>& scale, int e) {
+    constexpr double kFloor = 1e-9;
+    return scale.empty() ? 1.0 : std::max(scale[e], kFloor);
+  }
+
+  const PoseGraph2D& graph_;
+  const FreeVertices free_;
+  EdgeMask usable_;
+  const std::vector<ChordalWeights> weights_;
+  const std::vector<int>& anchors_;
+  std::vector<double> angle_;
+  std::vector<SE2d> poses_;
+};
+
+Status CheckReached(const PoseGraph2D& graph, const std::vector<int>& anchors,
+                    const EdgeMask& usable) {
+  const SpanningForest forest =
+      BreadthFirstForest(graph.topology(), anchors, usable);
+  if (forest.unreached == 0) return Status::Ok();
+  return InvalidInputError(
+      graph.source() + ": vertex " +
+      std::to_string(graph.vertices()[forest.first_unreached].id) +
+      " is not connected to a held vertex through edges with usable "
+      "information (" +
+      std::to_string(forest.unreached) + " such vertices)");
+}
+
+}  // namespace
+
 Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
                                std::vector<SE2d>* poses) {
-  EdgeMask usable;
-  const std::vector<ChordalWeights> weights = UsableWeights(graph, &usable);
-  const SpanningForest forest =
-      BreadthFirstForest(graph.topology(), anchors, usable);
-  if (forest.unreached > 0)
-    return InvalidInputError(
-        graph.source() + ": vertex " +
-        std::to_string(graph.vertices()[forest.first_unreached].id) +
-        " is not connected to a held vertex through edges with usable "
-        "information (" +
-        std::to_string(forest.unreached) + " such vertices)");
-  const int n = graph.num_vertices();
-  const FreeVertices free = NumberFreeVertices(n, anchors);
-  std::vector<Eigen::Vector2d> held(n, Eigen::Vector2d::Zero());
-  for (const int a : anchors) {
-    const double angle = graph.vertices()[a].pose.angle();
-    held[a] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
-  }
-  // Rotations: z_j = R̃ z_i (z = (cos θ, sin θ): z_i z̃ as complex numbers).
-  PairwiseSystem rotations(free, graph.num_edges());
-  for (int e = 0; e < graph.num_edges(); ++e) {
-    if (!usable[e]) continue;
-    const EdgeEnds& ends = graph.ends(e);
-    rotations.Add(ends.from, ends.to, weights[e].kappa,
-                  graph.edges()[e].measurement.RotationMatrix(),
-                  Eigen::Vector2d::Zero(), held);
-  }
-  Eigen::VectorXd z;
-  Status status = SolveSystem(free.count(), rotations.triplets, rotations.b,
-                              "rotations", &z);
+  PlanarChordalStages stages(graph, anchors);
+  Status status = CheckReached(graph, anchors, stages.usable());
+  if (status.ok()) status = stages.Rotations({});
+  if (status.ok()) status = stages.Translations({});
   if (!status.ok()) return status;
-  std::vector<double> angle(n);
-  for (int v = 0; v < n; ++v) {
-    const int a = free.position[v];
-    angle[v] = a < 0 ? graph.vertices()[v].pose.angle()
-                     : std::atan2(z(2 * a + 1), z(2 * a));
-  }
-  // Translations: t_j = t_i + R_i t̃.
-  for (const int a : anchors) held[a] = graph.vertices()[a].pose.translation();
-  PairwiseSystem translations(free, graph.num_edges());
-  for (int e = 0; e < graph.num_edges(); ++e) {
-    if (!usable[e]) continue;
-    const EdgeEnds& ends = graph.ends(e);
-    translations.Add(
-        ends.from, ends.to, weights[e].tau, Eigen::Matrix2d::Identity(),
-        so2::Exp(angle[ends.from]) * graph.edges()[e].measurement.translation(),
-        held);
-  }
-  Eigen::VectorXd t;
-  status = SolveSystem(free.count(), translations.triplets, translations.b,
-                       "translations", &t);
+  *poses = stages.poses();
+  return Status::Ok();
+}
+
+double PlanarChordalRotationThreshold(double inlier_probability) {
+  return 2 * ChiSquareQuantile(inlier_probability, 1);
+}
+
+double PlanarChordalTranslationThreshold(double inlier_probability) {
+  return ChiSquareQuantile(inlier_probability, 2);
+}
+
+Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
+                                     const std::vector<int>& anchors,
+                                     const SolveOptions& options,
+                                     std::vector<SE2d>* poses,
+                                     PlanarRobustStart* start) {
+  PlanarChordalStages stages(graph, anchors);
+  Status status = CheckReached(graph, anchors, stages.usable());
+  if (status.ok()) status = stages.Rotations({});
   if (!status.ok()) return status;
-  std::vector<SE2d> result = graph.poses();
-  for (int v = 0; v < n; ++v) {
-    const int a = free.position[v];
-    if (a >= 0)
-      result[v] = SE2d(angle[v], Eigen::Vector2d(t.segment<2>(2 * a)));
+  const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
+  internal::GncSchedule schedule;
+  schedule.kind = options.robust;
+  schedule.mu_step = options.gnc_mu_step;
+  schedule.max_iterations = options.gnc_max_iterations;
+  schedule.threshold = PlanarChordalRotationThreshold(options.inlier_threshold);
+  internal::GncOutcome rotations;
+  status = internal::RunGncSchedule(
+      schedule, trusted, stages.RotationResiduals(),
+      [&](const std::vector<double>& weights) {
+        return stages.Rotations(weights);
+      },
+      [&] { return stages.RotationResiduals(); }, {}, &rotations);
+  if (!status.ok()) return status;
+  const int m = graph.num_edges();
+  start->outliers.assign(m, 0);
+  std::vector<double> kept(m, 1.0);
+  for (int e = 0; e < m; ++e) {
+    start->outliers[e] =
+        internal::IsGncOutlier(options.robust, rotations.weights[e],
+                               rotations.squared[e], schedule.threshold);
+    if (start->outliers[e]) kept[e] = 0;
   }
-  *poses = std::move(result);
+  // Translations: the rotation outliers left out (their residual counts as
+  // infinite, so their weight is 0).
+  status = stages.Translations(kept);
+  if (!status.ok()) return status;
+  const auto residuals = [&] {
+    std::vector<double> squared = stages.TranslationResiduals();
+    for (int e = 0; e < m; ++e)
+      if (start->outliers[e]) squared[e] = HUGE_VAL;
+    return squared;
+  };
+  schedule.threshold =
+      PlanarChordalTranslationThreshold(options.inlier_threshold);
+  internal::GncOutcome translations;
+  status = internal::RunGncSchedule(
+      schedule, trusted, residuals(),
+      [&](const std::vector<double>& weights) {
+        return stages.Translations(weights);
+      },
+      residuals, {}, &translations);
+  if (!status.ok()) return status;
+  for (int e = 0; e < m; ++e)
+    start->outliers[e] =
+        start->outliers[e] ||
+        internal::IsGncOutlier(options.robust, translations.weights[e],
+                               translations.squared[e], schedule.threshold);
+  start->mu = translations.mu;
+  start->iterations = rotations.iterations + translations.iterations;
+  *poses = stages.poses();
   return Status::Ok();
 }
 
@@ -199,6 +356,8 @@ SolveOptions PlanarOptions(const SolveOptions& options) {
     planar.parametrization = PoseParametrization::kSe2;
   if (planar.parametrization == PoseParametrization::kSe3Left)
     planar.parametrization = PoseParametrization::kSe2Left;
+  if (planar.gnc_start == GncStart::kJointChordal)
+    planar.gnc_start = GncStart::kChordal;
   return planar;
 }
 
@@ -216,6 +375,12 @@ Status CheckPlanarGraph(const PoseGraph2D& graph, const SolveOptions& options,
   Status status = internal::CheckDimensionOfOptions(2, options);
   if (status.ok()) status = internal::RequireInitialGuess(graph, options);
   if (!status.ok()) return status;
+  for (const int e : options.trusted_edge_indices)
+    if (e < 0 || e >= graph.num_edges())
+      return InvalidArgumentError("trusted edge index " + std::to_string(e) +
+                                  " is not an edge index (graph has " +
+                                  std::to_string(graph.num_edges()) +
+                                  " edges)");
   report->components = ConnectedComponents(graph.topology());
   if (report->components > 1 && !options.fix_each_component)
     return InvalidInputError(graph.source() + ": the graph has " +
@@ -242,9 +407,22 @@ Status CheckPlanarGraph(const PoseGraph2D& graph, const SolveOptions& options,
 
 Status PlanarInitialPoses(const PoseGraph2D& graph,
                           const std::vector<int>& anchors,
-                          const SolveOptions& options,
-                          std::vector<SE2d>* poses) {
+                          const SolveOptions& options, std::vector<SE2d>* poses,
+                          PlanarRobustStart* start) {
   Status status;
+  if (options.robust != Robust::kNone &&
+      options.gnc_start == GncStart::kChordal &&
+      options.init == Initialization::kChordal) {
+    status =
+        InitializeRobustPlanarChordal(graph, anchors, options, poses, start);
+    return status.ok() ? status
+                       : status.WithPrefix("robust chordal initialisation: ");
+  }
+  if (internal::UsesTrustedTreeStart(options)) {
+    status = InitializePlanarOdometry(
+        graph, anchors, poses, internal::TrustedEdgeMask(graph, options));
+    return status.ok() ? status : status.WithPrefix("trusted tree: ");
+  }
   switch (options.init) {
     case Initialization::kFile:
       *poses = graph.poses();
@@ -261,6 +439,177 @@ Status PlanarInitialPoses(const PoseGraph2D& graph,
                                          " initialisation: ");
 }
 
+// The ceres::Problem of a planar solve: one [x y θ] block per vertex, one
+// cost per edge (scaled by a weight of its own in a robust solve), the
+// anchors held constant.
+class PlanarProblem {
+ public:
+  Status Build(const PoseGraph2D& graph,
+               const std::vector<Eigen::Matrix3d>& information,
+               const std::vector<SE2d>& poses, const std::vector<int>& anchors,
+               const SolveOptions& options) {
+    blocks_.resize(poses.size());
+    for (size_t k = 0; k < poses.size(); ++k)
+      poses[k].ToArray(blocks_[k].data());
+    ends_ = graph.topology().all_ends();
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_ = std::make_unique<ceres::Problem>(problem_options);
+    manifold_ = MakePoseManifold(options.parametrization);
+    loss_ = internal::MakeLoss(options.loss, options.loss_scale);
+    for (auto& block : blocks_)
+      problem_->AddParameterBlock(block.data(), 3, manifold_.get());
+    const bool weighted = options.robust != Robust::kNone;
+    weights_.assign(weighted ? graph.num_edges() : 0, 1.0);
+    costs_.reserve(graph.num_edges());
+    for (int e = 0; e < graph.num_edges(); ++e) {
+      const Edge2D& edge = graph.edges()[e];
+      costs_.push_back(MakePlanarEdgeCost(options.objective, options.jacobians,
+                                          edge.measurement, information[e]));
+      if (costs_.back() == nullptr)
+        return InvalidInputError(internal::EdgeLocation(graph, edge) +
+                                 "information cannot weight the " +
+                                 std::string(NameOf(options.objective)) +
+                                 " objective");
+      ceres::LossFunction* loss = loss_.get();
+      if (weighted) {
+        weight_losses_.push_back(
+            std::make_unique<internal::EdgeWeightLoss>(&weights_[e]));
+        loss = weight_losses_.back().get();
+      }
+      problem_->AddResidualBlock(costs_.back().get(), loss,
+                                 blocks_[ends_[e].from].data(),
+                                 blocks_[ends_[e].to].data());
+    }
+    for (const int k : anchors)
+      problem_->SetParameterBlockConstant(blocks_[k].data());
+    return Status::Ok();
+  }
+  ceres::Problem& problem() { return *problem_; }
+  std::vector<double>& weights() { return weights_; }
+  std::vector<SE2d> Poses() const {
+    std::vector<SE2d> poses(blocks_.size());
+    for (size_t k = 0; k < blocks_.size(); ++k)
+      poses[k] = SE2d::FromArray(blocks_[k].data());
+    return poses;
+  }
+  // ‖r_e‖² of every edge, without weights or loss.
+  std::vector<double> SquaredResiduals() const {
+    std::vector<double> squared(costs_.size());
+    double residual[6];
+    for (size_t e = 0; e < costs_.size(); ++e) {
+      const double* parameters[2] = {blocks_[ends_[e].from].data(),
+                                     blocks_[ends_[e].to].data()};
+      costs_[e]->Evaluate(parameters, residual, nullptr);
+      squared[e] = 0;
+      for (int k = 0; k < costs_[e]->num_residuals(); ++k)
+        squared[e] += residual[k] * residual[k];
+    }
+    return squared;
+  }
+
+ private:
+  std::vector<std::array<double, 3>> blocks_;
+  std::vector<EdgeEnds> ends_;
+  std::unique_ptr<ceres::Manifold> manifold_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
+  std::vector<double> weights_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> weight_losses_;
+  std::unique_ptr<ceres::Problem> problem_;
+};
+
+// Graduated non-convexity on the planar problem (Solve()'s RunGnc, with
+// every edge kept in the problem: planar factorisations are cheap).
+Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
+                    Robust kind, std::optional<double> initial_mu,
+                    double cost_tolerance,
+                    const internal::LinearSolverSetup& setup,
+                    PlanarProblem* problem, internal::SolveTotals* totals,
+                    PlanarSolveReport* report) {
+  internal::GncSchedule schedule;
+  schedule.cost_tolerance = cost_tolerance;
+  schedule.kind = kind;
+  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, SE2d::kDof);
+  schedule.mu_step = options.gnc_mu_step;
+  schedule.max_iterations = options.gnc_max_iterations;
+  schedule.initial_mu = initial_mu;
+  const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
+  const auto solve = [&](const std::vector<double>& weights) {
+    problem->weights() = weights;
+    const Status status = internal::RunCeres(
+        options, setup, &problem->problem(), &report->summary);
+    if (!status.ok()) return status;
+    totals->Add(report->summary);
+    if (IsCancelled(options.cancel))
+      return CancelledError("interrupted during graduated non-convexity");
+    return Status::Ok();
+  };
+  const auto residuals = [problem] { return problem->SquaredResiduals(); };
+  const auto on_step = [&](int iteration, double mu,
+                           const std::vector<double>& weights,
+                           const std::vector<double>& squared) {
+    if (!options.on_gnc_step) return;
+    GncStep step;
+    step.iteration = iteration;
+    step.mu = mu;
+    for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
+    step.solves = totals->solves;
+    for (size_t e = 0; e < weights.size(); ++e)
+      step.cost += weights[e] * squared[e];
+    options.on_gnc_step(step);
+  };
+  internal::GncOutcome outcome;
+  const Status status =
+      internal::RunGncSchedule(schedule, trusted, problem->SquaredResiduals(),
+                               solve, residuals, on_step, &outcome);
+  if (status.code() == StatusCode::kCancelled) {
+    report->interrupted = true;
+  } else if (!status.ok()) {
+    return status;
+  }
+  report->inlier_threshold_squared = schedule.threshold;
+  report->edge_weights = outcome.weights;
+  report->outlier_edges.clear();
+  for (int e = 0; e < graph.num_edges(); ++e)
+    if (internal::IsGncOutlier(kind, outcome.weights[e], outcome.squared[e],
+                               schedule.threshold))
+      report->outlier_edges.push_back(e);
+  report->gnc_iterations += outcome.iterations;
+  report->gnc_solves = totals->solves;
+  return Status::Ok();
+}
+
+// Solve()'s RunRobustStages for planar graphs: from a classified start
+// (robust chordal, trusted tree), a Geman–McClure pass at μ = 1 before TLS
+// goes on where the start's schedule ended (or GM alone at μ = 1); from a
+// least-squares start, the published schedule.
+Status RunPlanarRobustStages(const PoseGraph2D& graph,
+                             const SolveOptions& options,
+                             const PlanarRobustStart& start,
+                             const internal::LinearSolverSetup& setup,
+                             PlanarProblem* problem,
+                             internal::SolveTotals* totals,
+                             PlanarSolveReport* report) {
+  constexpr double kWarmUpCostTolerance = 1e-3;
+  constexpr double kFinalCostTolerance = 1e-5;
+  if (start.outliers.empty())
+    return RunPlanarGnc(graph, options, options.robust, {}, kFinalCostTolerance,
+                        setup, problem, totals, report);
+  if (options.robust == Robust::kGncTls) {
+    const Status status =
+        RunPlanarGnc(graph, options, Robust::kGncGm, 1.0, kWarmUpCostTolerance,
+                     setup, problem, totals, report);
+    if (!status.ok() || report->interrupted) return status;
+  }
+  const double mu =
+      options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
+  return RunPlanarGnc(graph, options, options.robust, mu, kFinalCostTolerance,
+                      setup, problem, totals, report);
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
       .count();
@@ -273,11 +622,6 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
   Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
   const SolveOptions options = PlanarOptions(given);
-  if (options.robust != Robust::kNone)
-    return InvalidArgumentError(
-        "robust " + std::string(NameOf(options.robust)) +
-        " is not available for planar graphs yet (robust none; a loss "
-        "such as cauchy works)");
   auto phase = [&options](const char* name, bool finished, double seconds) {
     if (options.on_phase) options.on_phase({name, finished, seconds});
   };
@@ -297,7 +641,8 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
   start = std::chrono::steady_clock::now();
   phase("init", false, 0);
   std::vector<SE2d> poses;
-  status = PlanarInitialPoses(graph, anchors, options, &poses);
+  PlanarRobustStart robust_start;
+  status = PlanarInitialPoses(graph, anchors, options, &poses, &robust_start);
   if (!status.ok()) return status;
   result.init_seconds = Seconds(start);
   phase("init", true, result.init_seconds);
@@ -306,36 +651,25 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
 
   start = std::chrono::steady_clock::now();
   phase("build", false, 0);
-  std::vector<std::array<double, 3>> blocks(poses.size());
-  for (size_t k = 0; k < poses.size(); ++k) poses[k].ToArray(blocks[k].data());
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  const std::unique_ptr<ceres::Manifold> manifold =
-      MakePoseManifold(options.parametrization);
-  const std::unique_ptr<ceres::LossFunction> loss =
-      internal::MakeLoss(options.loss, options.loss_scale);
-  for (auto& block : blocks)
-    problem.AddParameterBlock(block.data(), 3, manifold.get());
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  costs.reserve(graph.num_edges());
-  for (int e = 0; e < graph.num_edges(); ++e) {
-    const Edge2D& edge = graph.edges()[e];
-    costs.push_back(MakePlanarEdgeCost(options.objective, options.jacobians,
-                                       edge.measurement, information[e]));
-    if (costs.back() == nullptr)
-      return InvalidInputError(internal::EdgeLocation(graph, edge) +
-                               "information cannot weight the " +
-                               std::string(NameOf(options.objective)) +
-                               " objective");
-    problem.AddResidualBlock(costs.back().get(), loss.get(),
-                             blocks[graph.ends(e).from].data(),
-                             blocks[graph.ends(e).to].data());
+  PlanarProblem problem;
+  status = problem.Build(graph, information, poses, anchors, options);
+  if (!status.ok()) return status;
+  std::vector<SE2d> initial_poses = problem.Poses();
+  // The trusted tree's start classifies: an untrusted edge above the
+  // threshold there starts as an outlier; so do the robust chordal start's.
+  if (internal::UsesTrustedTreeStart(options)) {
+    const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
+    const std::vector<double> squared = problem.SquaredResiduals();
+    const double threshold =
+        ChiSquareQuantile(options.inlier_threshold, SE2d::kDof);
+    robust_start.outliers.assign(graph.num_edges(), 0);
+    for (int e = 0; e < graph.num_edges(); ++e)
+      robust_start.outliers[e] = !trusted[e] && !(squared[e] <= threshold);
+    robust_start.mu = 1;
   }
-  for (const int k : anchors)
-    problem.SetParameterBlockConstant(blocks[k].data());
+  for (size_t e = 0; e < robust_start.outliers.size(); ++e)
+    if (robust_start.outliers[e]) problem.weights()[e] = 0;
+  result.start_gnc_iterations = robust_start.iterations;
   const internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
       graph.topology(), anchors, options, {}, SE2d::kDof);
   result.build_seconds = Seconds(start);
@@ -345,21 +679,24 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
 
   start = std::chrono::steady_clock::now();
   phase("solve", false, 0);
-  status = internal::RunCeres(options, setup, &problem, &result.summary);
+  status =
+      internal::RunCeres(options, setup, &problem.problem(), &result.summary);
   if (!status.ok()) return status;
-  result.interrupted = IsCancelled(options.cancel);
-  phase("solve", true, Seconds(start));
-  std::vector<SE2d> solved(blocks.size());
-  for (size_t k = 0; k < blocks.size(); ++k)
-    solved[k] = SE2d::FromArray(blocks[k].data());
   internal::SolveTotals totals;
   totals.Add(result.summary);
+  result.interrupted = IsCancelled(options.cancel);
+  if (options.robust != Robust::kNone && !result.interrupted) {
+    status = RunPlanarRobustStages(graph, options, robust_start, setup,
+                                   &problem, &totals, &result);
+    if (!status.ok()) return status;
+  }
+  phase("solve", true, Seconds(start));
   result.initial_cost = totals.initial_cost;
   result.iterations = totals.iterations;
   result.solve_seconds = totals.solve_seconds;
   result.evaluation_seconds = totals.evaluation_seconds;
   result.linear_solver_seconds = totals.linear_solver_seconds;
-  internal::FillReport(graph, setup, std::move(poses), std::move(solved),
+  internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
   *report = std::move(result);
   return Status::Ok();

@@ -32,20 +32,6 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
 
 namespace {
 
-// ρ(s) = w s, with w read at every evaluation: the weight GNC gives an edge.
-class EdgeWeightLoss final : public ceres::LossFunction {
- public:
-  explicit EdgeWeightLoss(const double* weight) : weight_(weight) {}
-  void Evaluate(double s, double rho[3]) const override {
-    rho[0] = *weight_ * s;
-    rho[1] = *weight_;
-    rho[2] = 0;
-  }
-
- private:
-  const double* weight_;
-};
-
 // SolveOptions::on_iteration after every iteration, and a stop, at the
 // current iterate, once SolveOptions::cancel is set.
 class CallbackAdapter final : public ceres::IterationCallback {

@@ -53,6 +53,20 @@ std::string EdgeLocation(const Graph& graph, const typename Graph::Edge& edge) {
          std::to_string(edge.to) + ": ";
 }
 
+// ρ(s) = w s, with w read at every evaluation: the weight GNC gives an edge.
+class EdgeWeightLoss final : public ceres::LossFunction {
+ public:
+  explicit EdgeWeightLoss(const double* weight) : weight_(weight) {}
+  void Evaluate(double s, double rho[3]) const override {
+    rho[0] = *weight_ * s;
+    rho[1] = *weight_;
+    rho[2] = 0;
+  }
+
+ private:
+  const double* weight_;
+};
+
 // The loss of SolveOptions::loss at its scale (nullptr for none).
 std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale);
 
@@ -191,8 +205,19 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
               SolveTotals* totals, SolveReport* report);
 
 // Which edges GNC holds at weight 1: the trusted ones of the options.
-std::vector<char> TrustedEdgeMask(const PoseGraph& graph,
-                                  const SolveOptions& options);
+template <typename Graph>
+std::vector<char> TrustedEdgeMask(const Graph& graph,
+                                  const SolveOptions& options) {
+  std::vector<char> trusted(graph.num_edges(), 0);
+  if (options.trusted_edges == TrustedEdges::kOdometry) {
+    for (int e = 0; e < graph.num_edges(); ++e) {
+      const auto& edge = graph.edges()[e];
+      trusted[e] = edge.to - edge.from == 1 || edge.from - edge.to == 1;
+    }
+  }
+  for (const int e : options.trusted_edge_indices) trusted[e] = 1;
+  return trusted;
+}
 
 // The edges a weighted solve needs: the trusted ones, those weighted above
 // kInactiveWeight (internal/gnc.h), and as few others as keep every vertex

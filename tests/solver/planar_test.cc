@@ -12,12 +12,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/datasets/generate.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/solve.h"
@@ -662,21 +664,77 @@ TEST(PlanarSolve, ThreeDimensionalChoicesAreInvalidArguments) {
   EXPECT_TRUE(report.poses.empty());  // no report on error
 }
 
-TEST(PlanarSolve, RobustSolvesAreRefused) {
-  const PlanarTestGraph test = MakeLoop(6, 2);
-  for (const Robust robust : {Robust::kGncTls, Robust::kGncGm}) {
-    SolveOptions options;
-    options.robust = robust;
-    PlanarSolveReport report;
-    const Status status = SolvePlanar(test.graph, options, &report);
-    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
-    EXPECT_THAT(status.message(),
-                HasSubstr("robust " + std::string(NameOf(robust)) +
-                          " is not available for planar graphs"));
+// GNC on a generated manhattan world with 30 % of its loop closures
+// replaced by random poses: from the robust chordal start and from the
+// trusted tree it judges exactly the wrong ones outliers (from the
+// least-squares start it may not: that start is pulled by them) and lands
+// where the solve of the outlier-free graph does.
+TEST(PlanarRobust, FindsTheWrongClosuresOfAGeneratedWorld) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kManhattan;
+  generate.poses = 400;
+  generate.seed = 5;
+  generate.outlier_ratio = 0.3;
+  GeneratedGraph2D generated;
+  ASSERT_TRUE(GeneratePlanar(generate, &generated).ok());
+  std::vector<int> wrong;
+  std::vector<char> keep(generated.graph.num_edges());
+  for (int e = 0; e < generated.graph.num_edges(); ++e) {
+    if (generated.edge_is_outlier[e]) wrong.push_back(e);
+    keep[e] = !generated.edge_is_outlier[e];
   }
-  // A robust loss is.
+  ASSERT_GT(wrong.size(), 20u);
+  const PoseGraph2D clean = KeepEdges(generated.graph, keep);
+  const std::vector<SE2d> reference = SolveOrDie(clean, Tight()).poses;
+  for (const GncStart start : {GncStart::kChordal, GncStart::kTrustedTree}) {
+    SCOPED_TRACE(NameOf(start));
+    SolveOptions options = Tight();
+    options.robust = Robust::kGncTls;
+    options.gnc_start = start;
+    const PlanarSolveReport report = SolveOrDie(generated.graph, options);
+    EXPECT_EQ(report.outlier_edges, wrong);
+    EXPECT_DOUBLE_EQ(report.inlier_threshold_squared,
+                     ChiSquareQuantile(options.inlier_threshold, 3));
+    double largest = 0;
+    for (size_t v = 0; v < reference.size(); ++v)
+      largest = std::max(
+          largest,
+          (report.poses[v].translation() - reference[v].translation()).norm());
+    EXPECT_LT(largest, 1e-4);
+  }
+  // Without GNC the wrong closures pull the solution metres away.
+  const PlanarSolveReport plain = SolveOrDie(generated.graph, Tight());
+  double largest = 0;
+  for (size_t v = 0; v < reference.size(); ++v)
+    largest = std::max(
+        largest,
+        (plain.poses[v].translation() - reference[v].translation()).norm());
+  EXPECT_GT(largest, 1.0);
+}
+
+TEST(PlanarRobust, RejectsNothingOnACleanGraphAndMapsTheJointStart) {
+  const PlanarTestGraph test = MakeLoop(12, 3, 0.01, 0.01);
+  // (The loop's ids are not consecutive: no odometry to trust, so no
+  // trusted tree either.)
+  for (const GncStart start : {GncStart::kChordal, GncStart::kLeastSquares}) {
+    SolveOptions options = Tight();
+    options.robust = Robust::kGncGm;
+    options.gnc_start = start;
+    const PlanarSolveReport report = SolveOrDie(test.graph, options);
+    EXPECT_TRUE(report.outlier_edges.empty()) << NameOf(start);
+    EXPECT_GT(report.gnc_iterations, 0);
+  }
   SolveOptions options;
+  options.gnc_start = GncStart::kJointChordal;
+  EXPECT_EQ(PlanarOptions(options).gnc_start, GncStart::kChordal);
+  // Robust solves take no loss, as in 3-D; a loss alone is fine.
+  options = SolveOptions();
+  options.robust = Robust::kGncTls;
   options.loss = Loss::kCauchy;
+  PlanarSolveReport report;
+  EXPECT_EQ(SolvePlanar(test.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.robust = Robust::kNone;
   EXPECT_TRUE(SolveOrDie(test.graph, options).usable);
 }
 
