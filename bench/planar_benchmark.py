@@ -234,7 +234,9 @@ def matrix_section(rows):
              "Median wall time of the whole process; ratio = this configuration's wall time / the Ceres "
              "`pose_graph_2d` configuration's (g2o error, angle + R², autodiff, the file's poses, Ceres' "
              "trust region; from odometry on edge-only files), measured in the same run. χ² is g2o's "
-             "(EdgeSE2). **bold**: liegraph_solve's default.", ""]
+             "(EdgeSE2). **bold**: liegraph_solve's default. The baseline runs liegraph's g2o residual, "
+             "[R_Zᵀ(R_iᵀ(t_j − t_i) − t_Z); θ]; Ceres' example writes R_iᵀ(t_j − t_i) − t_Z, the same "
+             "norm for isotropic translation information, otherwise a rotation of it.", ""]
     by_graph = {}
     for r in rows:
         by_graph.setdefault(r["dataset"], []).append(r)
@@ -280,7 +282,7 @@ def targets_section(matrix):
         b = next((c for c in cells if c.get("baseline")), None)
         best = min((c["g2o_chi2_final"] for c in cells if "error" not in c), default=float("nan"))
         if not d or not b or "error" in d or "error" in b:
-            lines.append(f"| {name} | | | | | | |")
+            lines.append(f"| {name} | | | | | | | | |")
             continue
         d_inner = d["init_seconds"] + d["solve_seconds"]
         b_inner = b["init_seconds"] + b["solve_seconds"]

@@ -32,6 +32,12 @@ function(liegraph_test name)
       LIEGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   liegraph_warnings(${name})
   string(REGEX REPLACE "_.*" "" layer "${name}")
+  # One target per layer's tests (liegraph_manifold_tests, …), so that a
+  # build of a layer's tests is one parallel build.
+  if(NOT TARGET liegraph_${layer}_tests)
+    add_custom_target(liegraph_${layer}_tests)
+  endif()
+  add_dependencies(liegraph_${layer}_tests ${name})
   if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.18)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${layer})

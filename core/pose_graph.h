@@ -101,7 +101,7 @@ class BasicPoseGraph {
   // How many vertices no vertex line gave, made by the builder from the
   // edges that name them (ImplyMissingVertices), at the identity: an
   // edge-only file has no initial guess.
-  int implied_vertices() const { return shared_->implied_vertices; }
+  int implied_vertices() const { return implied_vertices_; }
 
   const GraphTopology& topology() const { return shared_->topology; }
   int IndexOf(int64_t id) const { return shared_->topology.IndexOf(id); }
@@ -116,8 +116,10 @@ class BasicPoseGraph {
   }
   // The same graph with vertex k moved to poses[k] (vertices beyond
   // poses.size() keep theirs). Edges and topology are shared, not copied.
+  // Given a pose for every vertex, none counts as implied any more.
   BasicPoseGraph WithPoses(const std::vector<Group>& poses) const {
     BasicPoseGraph result = *this;
+    if (poses.size() >= vertices_.size()) result.implied_vertices_ = 0;
     for (size_t k = 0; k < result.vertices_.size() && k < poses.size(); ++k)
       result.vertices_[k].pose = poses[k];
     return result;
@@ -129,11 +131,11 @@ class BasicPoseGraph {
     std::vector<Edge> edges;
     std::vector<int> fixed;
     std::string source;
-    int implied_vertices = 0;
     GraphTopology topology;
   };
   std::shared_ptr<const Shared> shared_;
   std::vector<Vertex> vertices_;
+  int implied_vertices_ = 0;
 };
 
 using PoseGraph = BasicPoseGraph<SE3d>;

@@ -199,9 +199,10 @@ Status BasicPoseGraphBuilder<Group>::Build(Graph* graph) {
                         shared->fixed.end());
     shared->edges = std::move(edges_);
     shared->source = source_;
-    shared->implied_vertices = implied_vertices_;
+
     graph->shared_ = std::move(shared);
     graph->vertices_ = std::move(vertices_);
+    graph->implied_vertices_ = implied_vertices_;
   }
   *this = BasicPoseGraphBuilder(source_);
   return status;

@@ -124,10 +124,11 @@ class G2oParser {
       return Status::Ok();
     }
     if (dimension == dimension_) return Status::Ok();
-    return ErrorAt(
-        line, std::string(tag) + " in a " + std::to_string(dimension_) +
-                  "-D file (line " + std::to_string(dimension_line_) + " is " +
-                  dimension_tag_ + "): a file holds poses of one dimension");
+    return ErrorAt(line, std::string(tag) + " in a " +
+                             (dimension_ == 3 ? "3-D" : "planar") +
+                             " file (line " + std::to_string(dimension_line_) +
+                             " is " + dimension_tag_ +
+                             "): a file holds poses of one dimension");
   }
 
   std::string At(int line) const {

@@ -284,7 +284,8 @@ std::vector<EdgeSpec<Group>> ExactEdges(
   return edges;
 }
 
-// Noisy copies of the exact measurements, six Gaussians per edge in order.
+// Noisy copies of the exact measurements, one Gaussian per tangent
+// coordinate of each edge, in order.
 template <typename Group>
 std::vector<EdgeSpec<Group>> AddNoise(const GenerateOptions& options,
                                       std::vector<EdgeSpec<Group>> edges) {
@@ -401,7 +402,8 @@ Status Generate(const GenerateOptions& options, GeneratedGraph* out) {
     return InvalidArgumentError(
         "dimension " + std::to_string(dimension) + " (shape " +
         std::string(NameOf(options.shape)) +
-        "): a 3-D graph needs dimension 3 (GeneratePlanar makes planar ones)");
+        "): this makes 3-D graphs (dimension 3); planar ones are "
+        "GeneratePlanar's");
   return GenerateIn<SE3d>(options, out);
 }
 

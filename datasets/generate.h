@@ -111,8 +111,8 @@ int GeneratedDimension(const GenerateOptions& options);
 // must be > 0 (got 0)", or a planar dimension: GeneratePlanar) *out is
 // untouched.
 Status Generate(const GenerateOptions& options, GeneratedGraph* out);
-// The same for planar graphs (dimension 2 or the shape's: manhattan, city,
-// corridor).
+// The same for planar graphs: dimension 2 with manhattan, city or corridor,
+// or dimension 0 with manhattan or city (whose own dimension is 2).
 Status GeneratePlanar(const GenerateOptions& options, GeneratedGraph2D* out);
 
 // The ground truth as a file holds it: the true poses and only the true

@@ -37,6 +37,13 @@ DEFINE_int32(per_ring, 0,
 DEFINE_int32(dimension, 0,
              "2 (planar: manhattan, city, corridor) or 3; 0: the shape's own "
              "(2 for manhattan and city, 3 for the others)");
+static bool IsDimension(const char* flag, int value) {
+  if (value == 0 || value == 2 || value == 3) return true;
+  return liegraph::internal::RejectFlag(flag, "--" + std::string(flag) +
+                                                  " must be 0, 2 or 3 (got " +
+                                                  std::to_string(value) + ")");
+}
+DEFINE_validator(dimension, &IsDimension);
 DEFINE_uint64(seed, 1, "random seed (same seed, same bytes)");
 DEFINE_double(rotation_sigma, 0.01, "rotation noise per axis, rad");
 DEFINE_double(translation_sigma, 0.05, "translation noise per axis, m");

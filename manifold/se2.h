@@ -30,7 +30,7 @@ class SE2 {
   using Scalar = T;
   static constexpr int kDimension = 2;        // of the space it moves
   static constexpr int kDof = 3;              // tangent [v; ω]
-  static constexpr int kTranslationSize = 2;  // the first kDof coordinates
+  static constexpr int kTranslationSize = 2;  // the first 2 of the kDof
   static constexpr int kRotationDof = 1;      // the last one
 
   // The identity.

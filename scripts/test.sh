@@ -11,9 +11,9 @@ if [[ ${LIEGRAPH_SANITIZE:-0} == 1 ]]; then
   build="$root/build-sanitize"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIEGRAPH_SANITIZE=ON \
         -DLIEGRAPH_BUILD_BENCHMARKS=OFF >/dev/null
-  targets=$(cmake --build "$build" --target help | awk '/^\.\.\. (manifold|core|datasets)_/ {print $2}')
-  # shellcheck disable=SC2086
-  cmake --build "$build" -j"$jobs" --target $targets
+  # One build of the three layers' test targets (cmake --build with several
+  # targets builds them one after the other).
+  cmake --build "$build" -j"$jobs" --target liegraph_sanitized_tests
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   (cd "$build" && ctest --output-on-failure -j"$jobs" -L '^(manifold|core|datasets)$')
 else

@@ -52,7 +52,8 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {
-    problem->weights() = weights;
+    // Copied into the weights' own buffer, which the weight losses point at.
+    std::copy(weights.begin(), weights.end(), problem->weights().begin());
     if (problem->SetActiveEdges(ActiveEdges(graph, weights, trusted)))
       *setup = ChooseLinearSolverSetup(graph, anchors, options,
                                        problem->active_edges());

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "liegraph/core/graph_algorithms.h"
+#include "liegraph/solver/internal/anchors.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/metrics.h"
@@ -211,34 +212,6 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
     }
   }
   return Status::Ok();
-}
-
-// Checks the anchors and returns them sorted, without repeats.
-Status NormalizeAnchors(const PoseGraph& graph, const std::vector<int>& anchors,
-                        std::vector<int>* sorted) {
-  const int n = graph.num_vertices();
-  for (int a : anchors) {
-    if (a < 0 || a >= n) {
-      return InvalidInputError("anchor index " + std::to_string(a) +
-                               " is not a vertex index (graph has " +
-                               std::to_string(n) + " vertices)");
-    }
-  }
-  *sorted = anchors;
-  std::sort(sorted->begin(), sorted->end());
-  sorted->erase(std::unique(sorted->begin(), sorted->end()), sorted->end());
-  if (sorted->empty() && n > 0)
-    return InvalidInputError("no anchor vertex given");
-  return Status::Ok();
-}
-
-Status UnreachedError(const PoseGraph& graph, const SpanningForest& forest,
-                      const char* through) {
-  return InvalidInputError(
-      std::to_string(forest.unreached) + " vertices (e.g. id " +
-      std::to_string(graph.vertices()[forest.first_unreached].id) +
-      ") are not connected to an anchor" + through +
-      "; fix one vertex per connected component");
 }
 
 bool AllFinite(const std::vector<SE3d>& poses) {
@@ -845,20 +818,18 @@ Status InitializeOdometry(const PoseGraph& graph,
                           const std::vector<int>& anchors,
                           const EdgeMask& through, std::vector<SE3d>* poses) {
   if (poses == nullptr) return InvalidArgumentError("poses must not be null");
-  if (!through.empty() && static_cast<int>(through.size()) != graph.num_edges())
-    return InvalidArgumentError("the edge mask has " +
-                                std::to_string(through.size()) +
-                                " entries, not one per edge");
   std::vector<int> sorted_anchors;
-  const Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
+  Status status = internal::CheckEdgeMask(graph, through);
+  if (status.ok())
+    status = internal::NormalizeAnchors(graph, anchors, &sorted_anchors);
   if (!status.ok()) return status;
   const SpanningForest forest =
       through.empty()
           ? BreadthFirstForest(graph.topology(), sorted_anchors)
           : BreadthFirstForest(graph.topology(), sorted_anchors, through);
   if (forest.unreached > 0)
-    return UnreachedError(graph, forest,
-                          through.empty() ? "" : " through the trusted edges");
+    return internal::UnreachedError(
+        graph, forest, through.empty() ? "" : " through the trusted edges");
 
   std::vector<SE3d> result(graph.num_vertices());
   for (const int a : sorted_anchors) result[a] = graph.vertices()[a].pose;
@@ -887,15 +858,15 @@ Status InitializeChordal(const PoseGraph& graph,
   *report = ChordalReport();
   const int n = graph.num_vertices();
   std::vector<int> sorted_anchors;
-  Status status = NormalizeAnchors(graph, anchors, &sorted_anchors);
+  Status status = internal::NormalizeAnchors(graph, anchors, &sorted_anchors);
   if (!status.ok()) return status;
 
   const ChordalEdges edges = UsableChordalEdges(graph);
   const SpanningForest forest =
       BreadthFirstForest(graph.topology(), sorted_anchors, edges.usable);
   if (forest.unreached > 0) {
-    return UnreachedError(graph, forest,
-                          " through edges with positive-definite information");
+    return internal::UnreachedError(
+        graph, forest, " through edges with positive-definite information");
   }
   const FreeVertices free = NumberFreeVertices(n, sorted_anchors);
   std::vector<Eigen::Matrix3d> rotation(n);

@@ -107,9 +107,9 @@ DEFINE_string(robust, "none",
                   "outlier-robust solving by graduated non-convexity"));
 DEFINE_validator(robust, &lg::IsNameOf<lg::Robust>);
 DEFINE_double(inlier_threshold, lg::SolveOptions().inlier_threshold,
-              "robust: probability of the chi-squared distribution (6 dof) of "
-              "an edge's whitened squared residual below which it is an "
-              "inlier (0.9999: 27.86)");
+              "robust: probability of the chi-squared distribution (6 dof; 3 "
+              "for planar graphs) of an edge's whitened squared residual "
+              "below which it is an inlier (0.9999: 27.86; planar 21.11)");
 DEFINE_string(trusted_edges, "odometry",
               lg::ChoicesHelp<lg::TrustedEdges>(
                   "robust: edges held as known inliers (odometry: between "
@@ -292,6 +292,10 @@ Status ReadInputs(const SolveOptions& options,
                   const G2oReadOptions& read_options, ProgressPrinter* printer,
                   Inputs* inputs) {
   if (FLAGS_input.empty()) {
+    if (FLAGS_dimension != "auto")
+      return InvalidArgumentError(
+          "--dimension applies with --input (the embedded default is a 3-D "
+          "sphere)");
     GeneratedGraph generated;
     const Status status = Generate(GenerateOptions(), &generated);
     if (!status.ok()) return status;

@@ -17,6 +17,7 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/anchors.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
@@ -108,19 +109,17 @@ Status InitializePlanarOdometry(const PoseGraph2D& graph,
                                 const std::vector<int>& anchors,
                                 std::vector<SE2d>* poses,
                                 const EdgeMask& through) {
-  for (const int a : anchors)
-    if (a < 0 || a >= graph.num_vertices())
-      return InvalidInputError("odometry: anchor index " + std::to_string(a) +
-                               " is not a vertex index");
+  if (poses == nullptr) return InvalidArgumentError("poses must not be null");
+  std::vector<int> sorted_anchors;
+  Status status = internal::CheckEdgeMask(graph, through);
+  if (status.ok())
+    status = internal::NormalizeAnchors(graph, anchors, &sorted_anchors);
+  if (!status.ok()) return status;
   const SpanningForest forest =
-      BreadthFirstForest(graph.topology(), anchors, through);
+      BreadthFirstForest(graph.topology(), sorted_anchors, through);
   if (forest.unreached > 0)
-    return InvalidInputError(
-        graph.source() + ": vertex " +
-        std::to_string(graph.vertices()[forest.first_unreached].id) +
-        " is not connected to a held vertex" +
-        (through.empty() ? "" : " through the trusted edges") + " (" +
-        std::to_string(forest.unreached) + " such vertices)");
+    return internal::UnreachedError(
+        graph, forest, through.empty() ? "" : " through the trusted edges");
   std::vector<SE2d> result = graph.poses();
   for (const int v : forest.order) {
     const int e = forest.parent_edge[v];
@@ -139,6 +138,7 @@ namespace {
 // weighted per edge (GNC's weights; 1 without).
 class PlanarChordalStages {
  public:
+  // `anchors` must be valid (internal::NormalizeAnchors).
   PlanarChordalStages(const PoseGraph2D& graph, const std::vector<int>& anchors)
       : graph_(graph),
         free_(NumberFreeVertices(graph.num_vertices(), anchors)),
@@ -149,7 +149,8 @@ class PlanarChordalStages {
   // z_j = R̃ z_i (z = (cos θ, sin θ): z_i z̃ as complex numbers), each z
   // projected to the circle.
   Status Rotations(const std::vector<double>& scale) {
-    std::vector<Eigen::Vector2d> held(graph_.num_vertices());
+    std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
+                                      Eigen::Vector2d::Zero());
     for (const int a : anchors_) {
       const double angle = graph_.vertices()[a].pose.angle();
       held[a] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
@@ -177,7 +178,8 @@ class PlanarChordalStages {
 
   // t_j = t_i + R_i t̃ at the rotations found.
   Status Translations(const std::vector<double>& scale) {
-    std::vector<Eigen::Vector2d> held(graph_.num_vertices());
+    std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
+                                      Eigen::Vector2d::Zero());
     for (const int a : anchors_)
       held[a] = graph_.vertices()[a].pose.translation();
     PairwiseSystem system(free_, graph_.num_edges());
@@ -245,22 +247,23 @@ class PlanarChordalStages {
   const FreeVertices free_;
   EdgeMask usable_;
   const std::vector<ChordalWeights> weights_;
-  const std::vector<int>& anchors_;
+  const std::vector<int> anchors_;
   std::vector<double> angle_;
   std::vector<SE2d> poses_;
 };
 
-Status CheckReached(const PoseGraph2D& graph, const std::vector<int>& anchors,
-                    const EdgeMask& usable) {
+// The anchors, checked and sorted, or the error; and that every vertex is
+// reached through usable edges.
+Status CheckChordalAnchors(const PoseGraph2D& graph,
+                           const std::vector<int>& anchors,
+                           const EdgeMask& usable, std::vector<int>* sorted) {
+  const Status status = internal::NormalizeAnchors(graph, anchors, sorted);
+  if (!status.ok()) return status;
   const SpanningForest forest =
-      BreadthFirstForest(graph.topology(), anchors, usable);
+      BreadthFirstForest(graph.topology(), *sorted, usable);
   if (forest.unreached == 0) return Status::Ok();
-  return InvalidInputError(
-      graph.source() + ": vertex " +
-      std::to_string(graph.vertices()[forest.first_unreached].id) +
-      " is not connected to a held vertex through edges with usable "
-      "information (" +
-      std::to_string(forest.unreached) + " such vertices)");
+  return internal::UnreachedError(graph, forest,
+                                  " through edges with usable information");
 }
 
 }  // namespace
@@ -268,9 +271,13 @@ Status CheckReached(const PoseGraph2D& graph, const std::vector<int>& anchors,
 Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
                                std::vector<SE2d>* poses) {
-  PlanarChordalStages stages(graph, anchors);
-  Status status = CheckReached(graph, anchors, stages.usable());
-  if (status.ok()) status = stages.Rotations({});
+  EdgeMask usable;
+  UsableWeights(graph, &usable);
+  std::vector<int> sorted;
+  Status status = CheckChordalAnchors(graph, anchors, usable, &sorted);
+  if (!status.ok()) return status;
+  PlanarChordalStages stages(graph, sorted);
+  status = stages.Rotations({});
   if (status.ok()) status = stages.Translations({});
   if (!status.ok()) return status;
   *poses = stages.poses();
@@ -290,9 +297,13 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
                                      const SolveOptions& options,
                                      std::vector<SE2d>* poses,
                                      PlanarRobustStart* start) {
-  PlanarChordalStages stages(graph, anchors);
-  Status status = CheckReached(graph, anchors, stages.usable());
-  if (status.ok()) status = stages.Rotations({});
+  EdgeMask usable;
+  UsableWeights(graph, &usable);
+  std::vector<int> sorted;
+  Status status = CheckChordalAnchors(graph, anchors, usable, &sorted);
+  if (!status.ok()) return status;
+  PlanarChordalStages stages(graph, sorted);
+  status = stages.Rotations({});
   if (!status.ok()) return status;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   internal::GncSchedule schedule;
@@ -318,7 +329,7 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
     if (start->outliers[e]) kept[e] = 0;
   }
   // Translations: the rotation outliers left out (their residual counts as
-  // infinite, so their weight is 0).
+  // infinite, so their weight is 0, floored to 1e-9 in the system).
   status = stages.Translations(kept);
   if (!status.ok()) return status;
   const auto residuals = [&] {
@@ -390,18 +401,24 @@ Status CheckPlanarGraph(const PoseGraph2D& graph, const SolveOptions& options,
   information->clear();
   information->reserve(graph.num_edges());
   const bool full = options.objective != Objective::kChordal;
+  const Edge2D* first = nullptr;
+  int bad = 0;
   for (const Edge2D& edge : graph.edges()) {
     information->push_back(edge.information);
     if (!full || edge.information_positive_definite) continue;
-    if (options.information_fix == InformationFix::kRefuse)
-      return InvalidInputError(
-                 internal::EdgeLocation(graph, edge) +
-                 "information matrix is not positive definite; the chordal "
-                 "objective reads only its diagonal blocks")
-          .WithSuggestedOption("information_fix=clamp");
+    if (first == nullptr) first = &edge;
+    ++bad;
     information->back() = NearestPositiveDefinite(edge.information);
-    ++report->information_clamped;
   }
+  if (bad > 0 && options.information_fix == InformationFix::kRefuse)
+    return InvalidInputError(
+               internal::EdgeLocation(graph, *first) +
+               "information matrix is not positive definite (" +
+               std::to_string(bad) + " edge" + (bad == 1 ? "" : "s") +
+               " like this); the chordal objective reads only its diagonal "
+               "blocks")
+        .WithSuggestedOption("information_fix=clamp");
+  report->information_clamped = bad;
   return Status::Ok();
 }
 
@@ -538,7 +555,8 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   schedule.initial_mu = initial_mu;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   const auto solve = [&](const std::vector<double>& weights) {
-    problem->weights() = weights;
+    // Copied into the weights' own buffer, which the weight losses point at.
+    std::copy(weights.begin(), weights.end(), problem->weights().begin());
     const Status status = internal::RunCeres(
         options, setup, &problem->problem(), &report->summary);
     if (!status.ok()) return status;
@@ -633,6 +651,8 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
   if (!status.ok()) return status;
   result.check_seconds = Seconds(start);
   phase("check", true, result.check_seconds);
+  if (IsCancelled(options.cancel))
+    return CancelledError("interrupted during the check");
   const internal::OpenMpThreadCap cap(options.openmp_threads);
   const std::vector<int> anchors =
       GaugeVertices(graph, options.fix_each_component);

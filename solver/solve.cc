@@ -109,8 +109,8 @@ Status ValidateSolveOptions(const SolveOptions& o) {
   if (o.robust != Robust::kNone && o.objective == Objective::kChordal)
     return InvalidArgumentError(
         "robust " + std::string(NameOf(o.robust)) +
-        " needs whitened residuals: objective se3log, so3r3log or g2o, not "
-        "chordal");
+        " needs whitened residuals: objective se3log, so3r3log, se2log or "
+        "g2o, not chordal");
   if (internal::UsesTrustedTreeStart(o) && o.init == Initialization::kFile)
     return InvalidArgumentError(
         "gnc_start trusted_tree makes its own start from the trusted edges: "

@@ -168,8 +168,9 @@ struct SolveOptions {
   // Cauchy loss under it would move the inlier threshold.
   Robust robust = Robust::kNone;
   // The probability of the χ² distribution (of the edge's whitened squared
-  // residual, 6 degrees of freedom) below which an edge counts as an inlier,
-  // in (0, 1): c̄² = ChiSquareQuantile(inlier_threshold, 6).
+  // residual, 6 degrees of freedom; 3 for planar graphs) below which an edge
+  // counts as an inlier, in (0, 1): c̄² = ChiSquareQuantile(inlier_threshold,
+  // 6).
   double inlier_threshold = 0.9999;
   // Edges GNC holds as known inliers: the odometry (consecutive ids), or
   // none; plus those listed here (edge indices).
@@ -206,7 +207,7 @@ struct SolveOptions {
 Status ValidateSolveOptions(const SolveOptions& options);
 
 // What a solve found, for 3-D graphs (SolveReport) and planar ones
-// (PlanarSolveReport, planar_solve.h): the same fields, the poses of the
+// (PlanarSolveReport, planar.h): the same fields, the poses of the
 // graph's group.
 template <typename Group>
 struct BasicSolveReport {

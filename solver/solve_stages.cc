@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <thread>
 
 #include "liegraph/core/graph_algorithms.h"
@@ -16,7 +15,6 @@
 
 namespace liegraph {
 namespace internal {
-namespace {}  // namespace
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(Loss loss, double scale) {
   switch (loss) {

@@ -5,6 +5,10 @@ add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(solver)
 add_subdirectory(headers)
+# The layers scripts/test.sh runs under the sanitizers, as one target.
+add_custom_target(liegraph_sanitized_tests)
+add_dependencies(liegraph_sanitized_tests liegraph_manifold_tests
+                 liegraph_core_tests liegraph_datasets_tests)
 if(LIEGRAPH_BUILD_TOOLS)
   add_subdirectory(scripts)
 endif()

@@ -175,6 +175,22 @@ TEST(PoseGraphBuilderTest, ImpliesVerticesThatOnlyEdgesName) {
   EXPECT_EQ(graph.ends(1).from, 1);
 }
 
+// The implied vertices are counted, and once every vertex has been given a
+// pose (a solve's result) none counts as implied any more; a part of the
+// graph keeps the count.
+TEST(PoseGraphBuilderTest, CountsImpliedVerticesUntilPosesAreGiven) {
+  PoseGraph2DBuilder builder("edges");
+  builder.AddEdge(0, 1, SE2d(), Eigen::Matrix3d::Identity());
+  builder.AddEdge(1, 2, SE2d(), Eigen::Matrix3d::Identity());
+  builder.ImplyMissingVertices();
+  PoseGraph2D graph;
+  ASSERT_TRUE(builder.Build(&graph).ok());
+  EXPECT_EQ(graph.implied_vertices(), 3);
+  EXPECT_EQ(KeepEdges(graph, {1, 0}).implied_vertices(), 3);
+  EXPECT_EQ(graph.WithPoses({SE2d()}).implied_vertices(), 3);  // not all
+  EXPECT_EQ(graph.WithPoses(graph.poses()).implied_vertices(), 0);
+}
+
 TEST(PoseGraphTest, WithPosesMovesVerticesAndSharesTheRest) {
   const PoseGraph graph = GraphWithEdges(3, {{0, 1}, {1, 2}});
   const SE3d moved(Eigen::Quaterniond(0, 1, 0, 0), Eigen::Vector3d(1, 0, 0));

@@ -503,16 +503,17 @@ TEST(G2oPlanarRejectTest, MixedDimensionsEitherWay) {
   const std::string planar_first =
       "# comment\n" + Vertex2(0) + testing_util::VertexLine(1);
   ExpectRejected(planar_first, "in.g2o:3: ", "");
-  EXPECT_EQ(Parse2(planar_first, &planar).message(),
-            "in.g2o:3: VERTEX_SE3:QUAT in a 2-D file (line 2 is VERTEX_SE2): "
-            "a file holds poses of one dimension");
+  EXPECT_EQ(
+      Parse2(planar_first, &planar).message(),
+      "in.g2o:3: VERTEX_SE3:QUAT in a planar file (line 2 is VERTEX_SE2): "
+      "a file holds poses of one dimension");
   // An edge line sets the dimension as well as a vertex line, and the
   // message is the same whichever graph type is asked for.
   const std::string edge_first = Edge2(0, 1) + testing_util::EdgeLine(0, 1);
   PoseGraph spatial;
   std::istringstream in(edge_first);
   EXPECT_EQ(ParseG2o(in, "in.g2o", &spatial).message(),
-            "in.g2o:2: EDGE_SE3:QUAT in a 2-D file (line 1 is EDGE_SE2): a "
+            "in.g2o:2: EDGE_SE3:QUAT in a planar file (line 1 is EDGE_SE2): a "
             "file holds poses of one dimension");
 }
 

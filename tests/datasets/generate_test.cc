@@ -585,7 +585,7 @@ TEST(GeneratePlanarTest, PlanarShapesDefaultToTwoDimensions) {
   options.shape = GeneratorShape::kCity;
   options.poses = 100;
   EXPECT_THAT(Generate(options, &out).message(),
-              HasSubstr("GeneratePlanar makes planar ones"));
+              HasSubstr("planar ones are GeneratePlanar's"));
   options.dimension = 3;  // a flat 3-D graph
   ASSERT_TRUE(Generate(options, &out).ok());
   EXPECT_EQ(out.graph.num_vertices(), 100);

@@ -489,11 +489,26 @@ TEST(PlanarInitialize, RefusesVerticesNotReachedFromAnAnchor) {
   std::vector<SE2d> poses;
   Status status = InitializePlanarChordal(graph, {0}, &poses);
   EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
-  EXPECT_THAT(status.message(),
-              HasSubstr("split: vertex 2 is not connected to a held vertex"));
+  EXPECT_EQ(status.message(),
+            "2 vertices (e.g. id 2) are not connected to an anchor through "
+            "edges with usable information; fix one vertex per connected "
+            "component");
   status = InitializePlanarOdometry(graph, {0}, &poses);
-  EXPECT_THAT(status.message(),
-              HasSubstr("split: vertex 2 is not connected to a held vertex"));
+  EXPECT_EQ(status.message(),
+            "2 vertices (e.g. id 2) are not connected to an anchor; fix one "
+            "vertex per connected component");
+  EXPECT_TRUE(poses.empty());
+  // Anchors are checked, as in 3-D, before anything is indexed by them.
+  for (const std::vector<int>& anchors :
+       {std::vector<int>{}, std::vector<int>{7}, std::vector<int>{-1}}) {
+    EXPECT_EQ(InitializePlanarChordal(graph, anchors, &poses).code(),
+              StatusCode::kInvalidInput);
+    EXPECT_EQ(InitializePlanarOdometry(graph, anchors, &poses).code(),
+              StatusCode::kInvalidInput);
+  }
+  EXPECT_EQ(
+      InitializePlanarOdometry(graph, {0, 2}, &poses, EdgeMask{1}).message(),
+      "the edge mask has 1 entries, not one per edge");
   EXPECT_TRUE(poses.empty());
 }
 

@@ -209,7 +209,7 @@ TEST_F(PlanarSolveTool, MixedDimensionFileExitsWithTwoAtItsLine) {
                                  " --summary_json=" + Path("s.json"));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err, "liegraph_solve: " + Path("mixed.g2o") +
-                         ":3: VERTEX_SE3:QUAT in a 2-D file (line 2 is "
+                         ":3: VERTEX_SE3:QUAT in a planar file (line 2 is "
                          "VERTEX_SE2): a file holds poses of one dimension\n");
   EXPECT_EQ(Slurp(Path("previous.g2o")), "previous contents\n");
   EXPECT_FALSE(fs::exists(Path("s.json")));
