@@ -20,6 +20,18 @@ double WeightedCost(const std::vector<double>& weights,
 
 }  // namespace
 
+GncStep MakeGncStep(int iteration, double mu,
+                    const std::vector<double>& weights,
+                    const std::vector<double>& squared, int solves) {
+  GncStep step;
+  step.iteration = iteration;
+  step.mu = mu;
+  for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
+  step.solves = solves;
+  step.cost = WeightedCost(weights, squared);
+  return step;
+}
+
 void SolveTotals::Add(const ceres::Solver::Summary& s) {
   if (solves++ == 0) initial_cost = s.initial_cost;
   iterations += std::max(0, static_cast<int>(s.iterations.size()) - 1);
@@ -69,14 +81,9 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   const auto on_step = [&](int iteration, double mu,
                            const std::vector<double>& weights,
                            const std::vector<double>& step_squared) {
-    if (!options.on_gnc_step) return;
-    GncStep step;
-    step.iteration = iteration;
-    step.mu = mu;
-    for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
-    step.solves = totals->solves;
-    step.cost = WeightedCost(weights, step_squared);
-    options.on_gnc_step(step);
+    if (options.on_gnc_step)
+      options.on_gnc_step(
+          MakeGncStep(iteration, mu, weights, step_squared, totals->solves));
   };
   GncOutcome outcome;
   const Status status = RunGncSchedule(schedule, trusted, std::move(squared),

@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "liegraph/solver/internal/edge_sums.h"
+
 namespace liegraph {
 namespace {
 
@@ -24,20 +26,7 @@ double TraceOfInverse(const Eigen::Matrix3d& block) {
   return std::isfinite(trace) && trace > 0 ? trace : HUGE_VAL;
 }
 
-// Σ over the edges whose two ends have a pose of f(edge, g_i, g_j).
-template <typename EdgeTerm>
-double SumOverEdges(const PoseGraph& graph, const std::vector<SE3d>& poses,
-                    const EdgeTerm& term) {
-  const int n =
-      static_cast<int>(std::min(poses.size(), graph.vertices().size()));
-  double sum = 0;
-  for (int e = 0; e < graph.num_edges(); ++e) {
-    const EdgeEnds& ends = graph.ends(e);
-    if (ends.from >= n || ends.to >= n) continue;
-    sum += term(graph.edges()[e], poses[ends.from], poses[ends.to]);
-  }
-  return sum;
-}
+using internal::SumOverEdges;
 
 // A vertex of the estimate and the truth vertex with the same id.
 struct Match {

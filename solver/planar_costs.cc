@@ -11,6 +11,7 @@
 
 #include "liegraph/core/information.h"
 #include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/solver/internal/edge_sums.h"
 #include "liegraph/solver/internal/planar_residuals.h"
 #include "liegraph/solver/planar.h"
 
@@ -161,19 +162,7 @@ double TranslationTraceOfInverse(const Eigen::Matrix2d& block) {
   return std::isfinite(trace) && trace > 0 ? trace : HUGE_VAL;
 }
 
-template <typename EdgeTerm>
-double SumOverEdges(const PoseGraph2D& graph, const std::vector<SE2d>& poses,
-                    const EdgeTerm& term) {
-  const int n =
-      static_cast<int>(std::min(poses.size(), graph.vertices().size()));
-  double sum = 0;
-  for (int e = 0; e < graph.num_edges(); ++e) {
-    const EdgeEnds& ends = graph.ends(e);
-    if (ends.from >= n || ends.to >= n) continue;
-    sum += term(graph.edges()[e], poses[ends.from], poses[ends.to]);
-  }
-  return sum;
-}
+using internal::SumOverEdges;
 
 }  // namespace
 

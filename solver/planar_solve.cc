@@ -569,15 +569,9 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   const auto on_step = [&](int iteration, double mu,
                            const std::vector<double>& weights,
                            const std::vector<double>& squared) {
-    if (!options.on_gnc_step) return;
-    GncStep step;
-    step.iteration = iteration;
-    step.mu = mu;
-    for (const double w : weights) (w >= 0.5 ? step.inliers : step.outliers)++;
-    step.solves = totals->solves;
-    for (size_t e = 0; e < weights.size(); ++e)
-      step.cost += weights[e] * squared[e];
-    options.on_gnc_step(step);
+    if (options.on_gnc_step)
+      options.on_gnc_step(internal::MakeGncStep(iteration, mu, weights, squared,
+                                                totals->solves));
   };
   internal::GncOutcome outcome;
   const Status status =
@@ -598,34 +592,6 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   report->gnc_iterations += outcome.iterations;
   report->gnc_solves = totals->solves;
   return Status::Ok();
-}
-
-// Solve()'s RunRobustStages for planar graphs: from a classified start
-// (robust chordal, trusted tree), a Geman–McClure pass at μ = 1 before TLS
-// goes on where the start's schedule ended (or GM alone at μ = 1); from a
-// least-squares start, the published schedule.
-Status RunPlanarRobustStages(const PoseGraph2D& graph,
-                             const SolveOptions& options,
-                             const PlanarRobustStart& start,
-                             const internal::LinearSolverSetup& setup,
-                             PlanarProblem* problem,
-                             internal::SolveTotals* totals,
-                             PlanarSolveReport* report) {
-  constexpr double kWarmUpCostTolerance = 1e-3;
-  constexpr double kFinalCostTolerance = 1e-5;
-  if (start.outliers.empty())
-    return RunPlanarGnc(graph, options, options.robust, {}, kFinalCostTolerance,
-                        setup, problem, totals, report);
-  if (options.robust == Robust::kGncTls) {
-    const Status status =
-        RunPlanarGnc(graph, options, Robust::kGncGm, 1.0, kWarmUpCostTolerance,
-                     setup, problem, totals, report);
-    if (!status.ok() || report->interrupted) return status;
-  }
-  const double mu =
-      options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
-  return RunPlanarGnc(graph, options, options.robust, mu, kFinalCostTolerance,
-                      setup, problem, totals, report);
 }
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -706,16 +672,16 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    status = RunPlanarRobustStages(graph, options, robust_start, setup,
-                                   &problem, &totals, &result);
+    status = internal::RunRobustStages(
+        options, !robust_start.outliers.empty(), robust_start.mu, &result,
+        [&](Robust kind, std::optional<double> mu, double tolerance) {
+          return RunPlanarGnc(graph, options, kind, mu, tolerance, setup,
+                              &problem, &totals, &result);
+        });
     if (!status.ok()) return status;
   }
   phase("solve", true, Seconds(start));
-  result.initial_cost = totals.initial_cost;
-  result.iterations = totals.iterations;
-  result.solve_seconds = totals.solve_seconds;
-  result.evaluation_seconds = totals.evaluation_seconds;
-  result.linear_solver_seconds = totals.linear_solver_seconds;
+  internal::CopyTotals(totals, &result);
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
   *report = std::move(result);

@@ -31,39 +31,6 @@ Status Require(bool ok, const char* name, const char* what, double value) {
 
 bool NonNegativeFinite(double x) { return std::isfinite(x) && x >= 0; }
 
-// After the first solve of a robust solve, GNC on the nonlinear problem.
-// From a robust chordal start, whose schedule has classified the edges:
-// TLS goes on at the μ that schedule ended at, after a Geman–McClure pass at
-// μ = 1 (soft weights, which let wrongly rejected inliers pull the solution
-// back before the binary TLS weights settle: on a generated torus with 70 %
-// wrong closures this takes the ATE from up to 8× that of the outlier-free
-// solve back to 1×; bench/robust.md); GM goes on at μ = 1. From a
-// least-squares start: the published schedule.
-Status RunRobustStages(const PoseGraph& graph, const SolveOptions& options,
-                       const std::vector<int>& anchors,
-                       const internal::RobustStart& start,
-                       internal::PoseGraphProblem* problem,
-                       internal::LinearSolverSetup* setup,
-                       internal::SolveTotals* totals, SolveReport* report) {
-  constexpr double kWarmUpCostTolerance = 1e-3;
-  constexpr double kFinalCostTolerance = 1e-5;
-  if (start.outliers.empty())
-    return internal::RunGnc(graph, options, options.robust, anchors, {},
-                            kFinalCostTolerance, problem, setup,
-                            &report->summary, totals, report);
-  if (options.robust == Robust::kGncTls) {
-    const Status status = internal::RunGnc(
-        graph, options, Robust::kGncGm, anchors, 1.0, kWarmUpCostTolerance,
-        problem, setup, &report->summary, totals, report);
-    if (!status.ok() || report->interrupted) return status;
-  }
-  const double mu =
-      options.robust == Robust::kGncGm ? 1.0 : std::max(start.mu, 1.0);
-  return internal::RunGnc(graph, options, options.robust, anchors, mu,
-                          kFinalCostTolerance, problem, setup, &report->summary,
-                          totals, report);
-}
-
 }  // namespace
 
 Status ValidateSolveOptions(const SolveOptions& o) {
@@ -173,15 +140,6 @@ void LeaveOutStartOutliers(const PoseGraph& graph, const SolveOptions& options,
       graph, problem->weights(), internal::TrustedEdgeMask(graph, options)));
 }
 
-// What all of the optimiser's solves took together.
-void CopyTotals(const internal::SolveTotals& totals, SolveReport* report) {
-  report->initial_cost = totals.initial_cost;
-  report->iterations = totals.iterations;
-  report->solve_seconds = totals.solve_seconds;
-  report->evaluation_seconds = totals.evaluation_seconds;
-  report->linear_solver_seconds = totals.linear_solver_seconds;
-}
-
 Status Cancelled(const char* phase) {
   return CancelledError(std::string("interrupted during the ") + phase);
 }
@@ -239,14 +197,19 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    status = RunRobustStages(graph, options, anchors, start, &problem, &setup,
-                             &totals, &result);
+    status = internal::RunRobustStages(
+        options, !start.outliers.empty(), start.mu, &result,
+        [&](Robust kind, std::optional<double> mu, double tolerance) {
+          return internal::RunGnc(graph, options, kind, anchors, mu, tolerance,
+                                  &problem, &setup, &result.summary, &totals,
+                                  &result);
+        });
     if (!status.ok()) return status;
   }
   clock.End();
   internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
                        &result);
-  CopyTotals(totals, &result);
+  internal::CopyTotals(totals, &result);
   *report = std::move(result);
   return Status::Ok();
 }

@@ -11,6 +11,7 @@
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <optional>
@@ -203,6 +204,50 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
               double cost_tolerance, PoseGraphProblem* problem,
               LinearSolverSetup* setup, ceres::Solver::Summary* summary,
               SolveTotals* totals, SolveReport* report);
+
+// The progress report of one GNC step (SolveOptions::on_gnc_step): the
+// schedule's iteration and μ, the inlier count of its weights, Σ w r² with
+// r² at the step's solution, and the Ceres solves so far.
+GncStep MakeGncStep(int iteration, double mu,
+                    const std::vector<double>& weights,
+                    const std::vector<double>& squared, int solves);
+
+// What all of the optimiser's solves took together, into the report.
+template <typename Report>
+void CopyTotals(const SolveTotals& totals, Report* report) {
+  report->initial_cost = totals.initial_cost;
+  report->iterations = totals.iterations;
+  report->solve_seconds = totals.solve_seconds;
+  report->evaluation_seconds = totals.evaluation_seconds;
+  report->linear_solver_seconds = totals.linear_solver_seconds;
+}
+
+// After the first solve of a robust solve (3-D or planar), GNC on the
+// nonlinear problem; `run(kind, initial_mu, cost_tolerance)` runs one
+// schedule (RunGnc's). From a start whose schedule has classified the edges
+// (robust chordal, trusted tree): TLS goes on at the μ that schedule ended
+// at (`start_mu`), after a Geman–McClure pass at μ = 1 (soft weights, which
+// let wrongly rejected inliers pull the solution back before the binary
+// TLS weights settle: on a generated torus with 70 % wrong closures this
+// takes the ATE from up to 8× that of the outlier-free solve back to 1×;
+// bench/robust.md); GM goes on at μ = 1. From a least-squares start: the
+// published schedule.
+template <typename Report, typename RunSchedule>
+Status RunRobustStages(const SolveOptions& options, bool classified,
+                       double start_mu, const Report* report,
+                       const RunSchedule& run) {
+  constexpr double kWarmUpCostTolerance = 1e-3;
+  constexpr double kFinalCostTolerance = 1e-5;
+  if (!classified)
+    return run(options.robust, std::nullopt, kFinalCostTolerance);
+  if (options.robust == Robust::kGncTls) {
+    const Status status = run(Robust::kGncGm, 1.0, kWarmUpCostTolerance);
+    if (!status.ok() || report->interrupted) return status;
+  }
+  const double mu =
+      options.robust == Robust::kGncGm ? 1.0 : std::max(start_mu, 1.0);
+  return run(options.robust, mu, kFinalCostTolerance);
+}
 
 // Which edges GNC holds at weight 1: the trusted ones of the options.
 template <typename Graph>
