@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libceres-dev libsuitesparse-dev
+  libspectra-dev               # the certificate's Lanczos eigensolver (--certify)
   libopenblas0-serial          # the BLAS CHOLMOD calls (see README, Dependencies)
   libgflags-dev libgoogle-glog-dev
   libgtest-dev libgmock-dev libbenchmark-dev

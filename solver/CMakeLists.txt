@@ -23,11 +23,16 @@ liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
           parametrization.cc robust.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
           linear_solver_choice.cc planar_costs.cc planar_solve.cc
+          certificate.cc certificate_matrices.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres
        ${CMAKE_DL_LIBS})
 # The chordal initialisation factors its large systems with CHOLMOD directly
 # (Eigen's CholmodSupport), the SuiteSparse library Ceres is built with.
 target_link_libraries(liegraph_solver PRIVATE SuiteSparse::CHOLMOD)
+# The certificate's eigenvalue search when it fails: Spectra's shift-and-invert
+# Lanczos (header-only, Debian's libspectra-dev; its headers are needed only to
+# build liegraph, not by projects that link it).
+target_link_libraries(liegraph_solver PRIVATE $<BUILD_INTERFACE:Spectra::Spectra>)
 
 if(LIEGRAPH_BUILD_TOOLS)
   add_executable(liegraph_solve liegraph_solve.cc liegraph_solve_output.cc

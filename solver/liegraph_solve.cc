@@ -128,6 +128,12 @@ DEFINE_double(gnc_mu_step, lg::SolveOptions().gnc_mu_step,
               "robust: factor by which GNC moves mu after each reweighting");
 DEFINE_int32(gnc_max_iterations, lg::SolveOptions().gnc_max_iterations,
              "robust: GNC reweightings, at most");
+DEFINE_bool(certify, false,
+            "certify global optimality for the SE-Sync objective (with "
+            "another objective: of the chordal optimum the final solve starts "
+            "from)");
+DEFINE_double(certify_tolerance, lg::SolveOptions().certify_tolerance,
+              "certify: the suboptimality to prove, relative to the objective");
 DEFINE_string(information_fix, "refuse",
               lg::ChoicesHelp<lg::InformationFix>(
                   "edges whose 6x6 information is not positive definite"));
@@ -224,6 +230,8 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   options->num_threads = FLAGS_num_threads;
   options->openmp_threads = FLAGS_openmp_threads;
   options->cg_tolerance = FLAGS_cg_tolerance;
+  options->certify = FLAGS_certify;
+  options->certify_tolerance = FLAGS_certify_tolerance;
   options->max_cg_iterations = FLAGS_max_cg_iterations;
   return ValidateSolveOptions(*options);
 }

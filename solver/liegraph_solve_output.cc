@@ -62,6 +62,62 @@ void AddPhaseSeconds(const BasicSolveToolRun<Group>& run, JsonObject* json) {
   json->Add("linear_solver_seconds", report.linear_solver_seconds);
 }
 
+// SolveOptions::certify: the certificate (certificate.h) and what it is of.
+template <typename Group>
+void AddCertificate(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+  const auto& report = run.report;
+  json->Add("certify_tolerance", run.options.certify_tolerance);
+  json->Add("certificate_of", report.certificate_of);
+  json->Add("chordal_stage_iterations", report.chordal_stage_iterations);
+  json->Add("chordal_stage_seconds", report.chordal_stage_seconds);
+  json->Add("certificate_polish_iterations",
+            report.certificate_polish_iterations);
+  json->Add("certified", report.certificate && report.certificate->certified);
+  if (!report.certificate) return;  // interrupted before it
+  const Certificate& c = *report.certificate;
+  json->Add("certificate_objective", c.objective);
+  json->Add("certificate_dual_value", c.dual_value);
+  json->Add("certificate_lower_bound", c.lower_bound);
+  json->Add("suboptimality_bound", c.suboptimality_bound);
+  json->Add("relative_suboptimality_bound", c.relative_suboptimality_bound);
+  json->Add("certificate_eta", c.eta);
+  json->Add("min_eigenvalue", c.min_eigenvalue);
+  json->Add("min_eigenvalue_exact", c.min_eigenvalue_exact);
+  json->Add("certificate_factorizations", c.factorizations);
+  json->Add("lanczos_iterations", c.lanczos_iterations);
+  json->Add("certify_seconds", c.seconds);
+}
+
+// The certificate's line of the text summary.
+template <typename Group>
+void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
+  const auto& report = run.report;
+  const char* of = report.certificate_of == "solution"
+                       ? "the solution"
+                       : "the chordal stage's optimum (the final solve "
+                         "started from it)";
+  if (!report.certificate) {
+    std::fprintf(out, "certificate      none (interrupted)\n");
+    return;
+  }
+  const Certificate& c = *report.certificate;
+  if (c.certified) {
+    std::fprintf(out,
+                 "certificate      %s is the global optimum of the SE-Sync "
+                 "objective within %.2e (%.2e relative; lambda_min >= "
+                 "%.2e), %.3f s\n",
+                 of, c.suboptimality_bound, c.relative_suboptimality_bound,
+                 c.min_eigenvalue, c.seconds);
+    return;
+  }
+  std::fprintf(out,
+               "certificate      NOT certified: %s may be a local minimum of "
+               "the SE-Sync objective (lambda_min %s %.3e; f* >= %.9e, "
+               "%.2e relative below), %.3f s\n",
+               of, c.min_eigenvalue_exact ? "=" : ">=", c.min_eigenvalue,
+               c.lower_bound, c.relative_suboptimality_bound, c.seconds);
+}
+
 }  // namespace
 
 template <typename Group>
@@ -109,6 +165,8 @@ std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
   json.Add("fixed_vertices", report.fixed_vertices);
   json.Add("information_clamped", report.information_clamped);
   if (options.robust != Robust::kNone) AddRobust(run, &json);
+  json.Add("certify", options.certify);
+  if (options.certify) AddCertificate(run, &json);
   json.Add("peak_rss_mb", PeakResidentMegabytes());
   // One row per Ceres iteration (of the last solve): iteration, cost,
   // |gradient|_max, |step|, cumulative seconds, step accepted.
@@ -201,6 +259,7 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                report.g2o_chi2_final);
   std::fprintf(out, "chordal (SE-Sync) %.9e -> %.9e\n", report.chordal_initial,
                report.chordal_final);
+  if (options.certify) PrintCertificate(run, out);
   if (run.errors) {
     std::fprintf(out,
                  "vs ground truth  ATE %.6f m, rotation %.6f deg, RPE %.6f m "

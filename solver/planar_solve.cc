@@ -18,6 +18,7 @@
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/anchors.h"
+#include "liegraph/solver/internal/certified_solve.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
@@ -599,10 +600,9 @@ double Seconds(std::chrono::steady_clock::time_point since) {
       .count();
 }
 
-}  // namespace
-
-Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
-                   PlanarSolveReport* report) {
+Status SolvePlanarUncertified(const PoseGraph2D& graph,
+                              const SolveOptions& given,
+                              PlanarSolveReport* report) {
   Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
   const SolveOptions options = PlanarOptions(given);
@@ -686,6 +686,14 @@ Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& given,
                        &result);
   *report = std::move(result);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status SolvePlanar(const PoseGraph2D& graph, const SolveOptions& options,
+                   PlanarSolveReport* report) {
+  return internal::SolveAndCertify(graph, PlanarOptions(options), report,
+                                   &SolvePlanarUncertified);
 }
 
 }  // namespace liegraph

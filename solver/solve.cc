@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/certified_solve.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
 
@@ -66,6 +67,8 @@ Status ValidateSolveOptions(const SolveOptions& o) {
               "finite and > 1", o.gnc_mu_step),
       Require(o.gnc_max_iterations >= 1, "gnc_max_iterations", ">= 1",
               o.gnc_max_iterations),
+      Require(o.certify_tolerance > 0 && o.certify_tolerance < 1,
+              "certify_tolerance", "in (0, 1)", o.certify_tolerance),
   };
   for (const Status& status : checks)
     if (!status.ok()) return status;
@@ -78,6 +81,10 @@ Status ValidateSolveOptions(const SolveOptions& o) {
         "robust " + std::string(NameOf(o.robust)) +
         " needs whitened residuals: objective se3log, so3r3log, se2log or "
         "g2o, not chordal");
+  if (o.certify && o.robust != Robust::kNone)
+    return InvalidArgumentError(
+        "certify needs robust none: the certificate is for the least-squares "
+        "SE-Sync objective over every edge");
   if (internal::UsesTrustedTreeStart(o) && o.init == Initialization::kFile)
     return InvalidArgumentError(
         "gnc_start trusted_tree makes its own start from the trusted edges: "
@@ -148,6 +155,14 @@ Status Cancelled(const char* phase) {
 
 Status Solve(const PoseGraph& graph, const SolveOptions& options,
              SolveReport* report) {
+  return internal::SolveAndCertify(graph, options, report,
+                                   &internal::SolveUncertified);
+}
+
+namespace internal {
+
+Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
+                        SolveReport* report) {
   Status status = ValidateSolveOptions(options);
   if (!status.ok()) return status;
   PhaseClock clock(options);
@@ -214,4 +229,5 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
   return Status::Ok();
 }
 
+}  // namespace internal
 }  // namespace liegraph

@@ -21,6 +21,7 @@
 #include "liegraph/core/enum_names.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
+#include "liegraph/solver/certificate.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/objectives.h"
@@ -184,6 +185,18 @@ struct SolveOptions {
   // init GNC starts from a least-squares solve from it.
   GncStart gnc_start = GncStart::kChordal;
 
+  // Certify global optimality (certificate.h) for the SE-Sync objective.
+  // With objective chordal the solution is certified. With another
+  // objective Solve() first solves the chordal objective from the
+  // initialisation, certifies that optimum and starts the final solve from
+  // it (the certificate is for the SE-Sync objective, not the final one).
+  // Needs robust none: the certificate is for the least-squares objective
+  // over every edge.
+  bool certify = false;
+  // The suboptimality to prove, relative to the objective, in (0, 1)
+  // (CertifyOptions::relative_tolerance).
+  double certify_tolerance = 1e-6;
+
   // Called after every iteration (e.g. to print progress).
   std::function<void(const ceres::IterationSummary&)> on_iteration;
   // Called after every GNC step (robust != none).
@@ -256,6 +269,21 @@ struct BasicSolveReport {
   // GNC steps on the robust chordal start's rotation and translation
   // stages (each one linear solve), 0 without it.
   int start_gnc_iterations = 0;
+
+  // With SolveOptions::certify: the certificate (of the chordal solve
+  // polished with every tolerance at its floor when the first certificate
+  // failed), and what it is of: the
+  // solution ("solution", objective chordal), or the chordal stage's
+  // optimum the final solve started from ("chordal_stage"), whose solve's
+  // iterations and seconds (check to solve) are given here and counted in
+  // none of the fields above.
+  std::optional<Certificate> certificate;
+  std::string certificate_of;
+  int chordal_stage_iterations = 0;
+  double chordal_stage_seconds = 0;
+  // Iterations of the chordal solve's polish, when its first certificate
+  // failed (counted in `iterations` or chordal_stage_iterations).
+  int certificate_polish_iterations = 0;
 };
 using SolveReport = BasicSolveReport<SE3d>;
 
@@ -268,6 +296,12 @@ using SolveReport = BasicSolveReport<SE3d>;
 // there is one. A solver failure is not an error: see report->usable.
 Status Solve(const PoseGraph& graph, const SolveOptions& options,
              SolveReport* report);
+
+namespace internal {
+// Solve() without SolveOptions::certify's chordal stage and certificate.
+Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
+                        SolveReport* report);
+}  // namespace internal
 
 }  // namespace liegraph
 

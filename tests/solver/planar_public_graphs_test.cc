@@ -67,15 +67,19 @@ double IndependentPlanarChordal(const PoseGraph2D& graph,
   return sum;
 }
 
-// The chordal solve from the chordal start, checked and returned.
+// The chordal solve from the chordal start, checked (and certified the
+// global optimum) and returned.
 PlanarSolveReport SolveChordal(const PoseGraph2D& graph) {
   SolveOptions options;
   options.objective = Objective::kChordal;
   options.max_iterations = 500;
+  options.certify = true;
   PlanarSolveReport report;
   const Status status = SolvePlanar(graph, options, &report);
   EXPECT_TRUE(status.ok()) << status.message();
   EXPECT_TRUE(report.usable) << report.message;
+  EXPECT_TRUE(report.certificate && report.certificate->certified)
+      << graph.source() << ": not certified";
   EXPECT_NEAR(IndependentPlanarChordal(graph, report.poses),
               report.chordal_final, 1e-9 * report.chordal_final);
   return report;
@@ -114,9 +118,9 @@ INSTANTIATE_TEST_SUITE_P(
 // kitti_00's published f* is 125.6982, but liegraph's chordal solve ends at
 // 125.693515, 3.7e-5 relative BELOW it: an independent numpy evaluation of
 // the formula at liegraph's solution gives the same 125.693515 (and so does
-// IndependentPlanarChordal here). A value below a certified minimum means
-// the README's number is not the minimum of this objective as liegraph
-// reads the file (the cause is not known); so the test asserts only that
+// IndependentPlanarChordal here), and the certificate proves it the global
+// optimum. So the README's number is not the minimum of this objective as
+// liegraph reads the file (the cause is not known); the test asserts that
 // the solve gets no higher than the published value, and pins what it
 // reaches.
 TEST(PlanarPublicGraphs, Kitti00ChordalGetsNoHigherThanThePublishedOptimum) {

@@ -56,6 +56,7 @@ TEST_P(SeSyncOptimum, ChordalObjectiveReachesTheCertifiedOptimum) {
   SolveOptions options;
   options.objective = Objective::kChordal;
   options.max_iterations = 500;
+  options.certify = true;
   SolveReport report;
   const Status status = Solve(graph, options, &report);
   ASSERT_TRUE(status.ok()) << status.message();
@@ -63,13 +64,20 @@ TEST_P(SeSyncOptimum, ChordalObjectiveReachesTheCertifiedOptimum) {
   EXPECT_EQ(FourDigits(report.chordal_final), GetParam().value)
       << "SE-Sync objective " << report.chordal_final << " after "
       << report.iterations << " iterations";
+  // And it is proved the global optimum.
+  ASSERT_TRUE(report.certificate.has_value());
+  EXPECT_TRUE(report.certificate->certified)
+      << "lambda_min " << report.certificate->min_eigenvalue;
+  EXPECT_LE(report.certificate->relative_suboptimality_bound, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     PublicGraphs, SeSyncOptimum,
     ::testing::Values(PublishedValue{"sphere2500.g2o", 1.687e3},
                       PublishedValue{"torus3D.g2o", 2.423e4},
-                      PublishedValue{"parking-garage.g2o", 1.263e0}),
+                      PublishedValue{"parking-garage.g2o", 1.263e0},
+                      PublishedValue{"smallGrid3D.g2o", 1.025e3},
+                      PublishedValue{"tinyGrid3D.g2o", 1.852e1}),
     [](const auto& info) {
       std::string name = info.param.file.substr(0, info.param.file.find('.'));
       for (char& c : name)

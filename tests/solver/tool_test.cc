@@ -110,6 +110,52 @@ TEST_F(SolveTool, MaxIterationsZeroReportsTheStart) {
   EXPECT_EQ(value("g2o_chi2_initial"), value("g2o_chi2_final"));
 }
 
+// --certify: the certificate's verdict and figures in the JSON and one line
+// of the summary, of the chordal stage with the default objective and of
+// the solution with objective chordal; a planar graph too.
+TEST_F(SolveTool, CertifyReportsTheCertificate) {
+  ASSERT_EQ(RunGenerate("--shape=grid --poses=300 --output=" + Path("g.g2o"))
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      RunGenerate("--shape=manhattan --poses=300 --output=" + Path("p.g2o"))
+          .exit_code,
+      0);
+  struct Case {
+    std::string arguments;
+    std::string of;
+  };
+  for (const Case& c :
+       {Case{"--input=" + Path("g.g2o"), "chordal_stage"},
+        Case{"--input=" + Path("g.g2o") + " --objective=chordal", "solution"},
+        Case{"--input=" + Path("p.g2o"), "chordal_stage"}}) {
+    const RunResult run = RunSolve(c.arguments + " --quiet --certify " +
+                                   "--summary_json=" + Path("s.json"));
+    ASSERT_EQ(run.exit_code, 0) << c.arguments << ": " << run.err;
+    EXPECT_THAT(run.out, HasSubstr("is the global optimum of the SE-Sync "
+                                   "objective within"))
+        << run.out;
+    const std::string json = Slurp(Path("s.json"));
+    EXPECT_THAT(json, HasSubstr("\"certify\": true"));
+    EXPECT_THAT(json, HasSubstr("\"certified\": true"));
+    EXPECT_EQ(testing::JsonString(json, "certificate_of"), c.of);
+    EXPECT_LE(testing::JsonNumber(json, "relative_suboptimality_bound"), 1e-6);
+    EXPECT_LE(testing::JsonNumber(json, "certificate_lower_bound"),
+              testing::JsonNumber(json, "certificate_objective"));
+    EXPECT_GT(testing::JsonNumber(json, "certify_seconds"), 0);
+    if (c.of == "solution")
+      EXPECT_DOUBLE_EQ(testing::JsonNumber(json, "certificate_objective"),
+                       testing::JsonNumber(json, "chordal_final"));
+    else
+      EXPECT_GT(testing::JsonNumber(json, "chordal_stage_iterations"), 0);
+  }
+  const RunResult robust =
+      RunSolve("--input=" + Path("g.g2o") + " --certify --robust=gnc_tls");
+  EXPECT_EQ(robust.exit_code, 2);
+  EXPECT_EQ(Lines(robust.err), 1) << robust.err;
+  EXPECT_THAT(robust.err, HasSubstr("certify needs robust none"));
+}
+
 TEST_F(SolveTool, BadFlagsExitWithTwoAndOneLine) {
   for (const std::string& arguments :
        {std::string("--iterations=3"), std::string("--objective=se3"),

@@ -1,0 +1,238 @@
+// CertifyChordal(): SE-Sync's verification on the translation-explicit
+// certificate matrix (certificate.h, docs/math.md §13).
+#include "liegraph/solver/certificate.h"
+
+#include <Spectra/SymEigsShiftSolver.h>
+
+#include <Eigen/CholmodSupport>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "liegraph/solver/internal/certificate_matrices.h"
+
+namespace liegraph {
+namespace {
+
+using internal::CertificateMatrix;
+using internal::ChordalProblem;
+using Factor = Eigen::CholmodSupernodalLLT<CertificateMatrix, Eigen::Lower>;
+
+// The first vertex of every connected component of the terms with τ > 0:
+// their translations are held, which makes the translation block of S
+// definite without changing Q − Λ (S's form does not change when a
+// component's translations move together).
+std::vector<char> TranslationAnchors(const ChordalProblem& problem) {
+  std::vector<int> parent(problem.num_poses);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&parent](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const internal::ChordalTerm& term : problem.terms)
+    if (term.tau > 0) parent[root(term.i)] = root(term.j);
+  std::vector<char> anchor(problem.num_poses, 0);
+  std::vector<char> seen(problem.num_poses, 0);
+  for (int v = 0; v < problem.num_poses; ++v) {
+    const int r = root(v);
+    if (!seen[r]) anchor[v] = 1;
+    seen[r] = 1;
+  }
+  return anchor;
+}
+
+// S without the anchored translations' rows and columns: the free
+// translations first, then the d n rotation unknowns. `rotation_diagonal`
+// is the identity on the rotation unknowns (so that S + μ D keeps one
+// pattern for every shift μ).
+struct ReducedCertificate {
+  CertificateMatrix S;
+  CertificateMatrix rotation_diagonal;
+  int translations = 0;  // free translation unknowns
+  int rotations = 0;     // d n
+};
+
+ReducedCertificate Reduce(const CertificateMatrix& S,
+                          const std::vector<char>& anchor, int dimension) {
+  const int n = static_cast<int>(anchor.size());
+  ReducedCertificate reduced;
+  std::vector<int> index(S.rows(), -1);
+  int next = 0;
+  for (int v = 0; v < n; ++v)
+    if (!anchor[v]) index[v] = next++;
+  reduced.translations = next;
+  for (int k = n; k < S.rows(); ++k) index[k] = next++;
+  reduced.rotations = dimension * n;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(S.nonZeros());
+  for (int col = 0; col < S.outerSize(); ++col)
+    for (CertificateMatrix::InnerIterator it(S, col); it; ++it)
+      if (index[it.row()] >= 0 && index[col] >= 0)
+        triplets.emplace_back(index[it.row()], index[col], it.value());
+  reduced.S.resize(next, next);
+  reduced.S.setFromTriplets(triplets.begin(), triplets.end());
+  triplets.clear();
+  for (int k = reduced.translations; k < next; ++k)
+    triplets.emplace_back(k, k, 1.0);
+  reduced.rotation_diagonal.resize(next, next);
+  reduced.rotation_diagonal.setFromTriplets(triplets.begin(), triplets.end());
+  return reduced;
+}
+
+// (Q − Λ + μ I)⁻¹ on the rotation unknowns, through the factor of
+// K = S + μ D: the bottom-right block of K⁻¹ is the inverse of K's Schur
+// complement, Q − Λ + μ I. Spectra's shift-and-invert operator for the
+// shift σ = −μ the factor was made with.
+class ShiftedSchurInverse {
+ public:
+  using Scalar = double;
+  ShiftedSchurInverse(const Factor& factor, const ReducedCertificate& reduced)
+      : factor_(factor), reduced_(reduced) {}
+  Eigen::Index rows() const { return reduced_.rotations; }
+  Eigen::Index cols() const { return reduced_.rotations; }
+  void set_shift(double) {}  // fixed by the factor
+  void perform_op(const double* x, double* y) const {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(reduced_.S.rows());
+    rhs.tail(reduced_.rotations) =
+        Eigen::Map<const Eigen::VectorXd>(x, reduced_.rotations);
+    const Eigen::VectorXd z = factor_.solve(rhs);
+    Eigen::Map<Eigen::VectorXd>{y, reduced_.rotations} =
+        z.tail(reduced_.rotations);
+  }
+
+ private:
+  const Factor& factor_;
+  const ReducedCertificate& reduced_;
+};
+
+// Whether S + μ D has a Cholesky factor (CHOLMOD stops at the first
+// non-positive pivot).
+bool Factorize(const ReducedCertificate& reduced, double mu, Factor* factor) {
+  const CertificateMatrix K = reduced.S + mu * reduced.rotation_diagonal;
+  factor->factorize(K);
+  return factor->info() == Eigen::Success;
+}
+
+// Without a factor at η: the shift μ = 4ᵏ η that first gives one brackets
+// λ_min(Q − Λ) in (−μ, −μ/4]; shift-and-invert Lanczos at σ = −μ then
+// converges to it (the eigenvalue nearest σ) and its eigenvector.
+void FindNegativeCurvature(const ReducedCertificate& reduced, double eta,
+                           const CertifyOptions& options, Factor* factor,
+                           Certificate* out) {
+  double mu = eta;
+  bool factored = false;
+  // Gershgorin: S + μ D is definite once μ exceeds S's largest absolute
+  // row sum, about 4⁻⁶⁰ η away at worst.
+  for (int k = 0; k < 60 && !factored; ++k) {
+    mu *= 4;
+    ++out->factorizations;
+    factored = Factorize(reduced, mu, factor);
+  }
+  out->min_eigenvalue = -mu;  // a lower bound, until Lanczos improves it
+  out->min_eigenvalue_exact = false;
+  if (!factored || reduced.rotations < 3) return;
+  ShiftedSchurInverse op(*factor, reduced);
+  const Eigen::Index ncv = std::min<Eigen::Index>(reduced.rotations, 20);
+  Spectra::SymEigsShiftSolver<ShiftedSchurInverse> eigs(op, 1, ncv, -mu);
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, options.max_lanczos_iterations,
+               1e-10);
+  out->lanczos_iterations = static_cast<int>(eigs.num_iterations());
+  if (eigs.info() != Spectra::CompInfo::Successful) return;
+  out->min_eigenvalue = eigs.eigenvalues()(0);
+  out->min_eigenvalue_exact = true;
+  const Eigen::VectorXd v = eigs.eigenvectors().col(0);
+  out->negative_curvature_direction.assign(v.data(), v.data() + v.size());
+}
+
+Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
+               const CertifyOptions& options, Certificate* out) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = problem.num_poses;
+  const int d = problem.dimension;
+  const CertificateMatrix M = internal::DataMatrix(problem);
+  const Eigen::MatrixXd lambda = internal::LagrangeMultipliers(M, X, d);
+  // Summed over the residuals, not as tr(X M Xᵀ), whose rounding is of the
+  // size of the terms it cancels.
+  out->objective = internal::ObjectiveOfStack(problem, X);
+  out->dual_value = 0;
+  for (int i = 0; i < n; ++i)
+    out->dual_value += lambda.middleCols(d * i, d).trace();
+  const double f = out->objective;
+  // Below this the factorisation cannot tell a shift from rounding, nor can
+  // tr(Λ) be told from f: an absolute resolution, for objectives at the
+  // level of rounding (noise-free graphs).
+  double largest_diagonal = 0;
+  for (int k = 0; k < M.outerSize(); ++k)
+    largest_diagonal = std::max(largest_diagonal, M.coeff(k, k));
+  const double eta_floor = 1e-12 * largest_diagonal;
+  const bool rounding_level = f <= n * d * eta_floor;
+  out->eta = rounding_level ? eta_floor
+                            : options.relative_tolerance * f / (2.0 * n * d);
+  bool factored = true;
+  if (f > 0) {
+    const ReducedCertificate reduced =
+        Reduce(internal::CertificateMatrixOf(M, lambda, n, d),
+               TranslationAnchors(problem), d);
+    Factor factor;
+    // A failed factorisation is an answer here, not a warning to print.
+    factor.cholmod().print = 0;
+    factor.analyzePattern(reduced.S + reduced.rotation_diagonal);
+    out->factorizations = 1;
+    factored = Factorize(reduced, out->eta, &factor);
+    if (factored) {
+      out->min_eigenvalue = -out->eta;
+    } else {
+      FindNegativeCurvature(reduced, out->eta, options, &factor, out);
+    }
+  }
+  // f* ≥ 0 (a sum of squares) and f* ≤ f (the poses are feasible).
+  const double shift = factored ? -out->eta : out->min_eigenvalue;
+  out->lower_bound =
+      std::clamp(out->dual_value + n * d * shift, 0.0, std::max(f, 0.0));
+  out->suboptimality_bound = f - out->lower_bound;
+  out->relative_suboptimality_bound = f > 0 ? out->suboptimality_bound / f : 0;
+  out->certified = factored && (out->relative_suboptimality_bound <=
+                                    options.relative_tolerance ||
+                                rounding_level);
+  out->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  return Status::Ok();
+}
+
+template <typename Graph, typename Group>
+Status CertifyGraph(const Graph& graph, const std::vector<Group>& poses,
+                    const CertifyOptions& options, Certificate* certificate) {
+  if (certificate == nullptr)
+    return InvalidArgumentError("certificate must not be null");
+  if (!(options.relative_tolerance > 0 && options.relative_tolerance < 1))
+    return InvalidArgumentError("relative_tolerance must be in (0, 1) (got " +
+                                std::to_string(options.relative_tolerance) +
+                                ")");
+  if (options.max_lanczos_iterations < 1)
+    return InvalidArgumentError("max_lanczos_iterations must be >= 1");
+  if (static_cast<int>(poses.size()) != graph.num_vertices())
+    return InvalidArgumentError(
+        "certify: " + std::to_string(poses.size()) + " poses for a graph of " +
+        std::to_string(graph.num_vertices()) + " vertices");
+  *certificate = Certificate();
+  return Certify(internal::ChordalProblemOf(graph), internal::StackPoses(poses),
+                 options, certificate);
+}
+
+}  // namespace
+
+Status CertifyChordal(const PoseGraph& graph, const std::vector<SE3d>& poses,
+                      const CertifyOptions& options, Certificate* certificate) {
+  return CertifyGraph(graph, poses, options, certificate);
+}
+
+Status CertifyChordal(const PoseGraph2D& graph, const std::vector<SE2d>& poses,
+                      const CertifyOptions& options, Certificate* certificate) {
+  return CertifyGraph(graph, poses, options, certificate);
+}
+
+}  // namespace liegraph

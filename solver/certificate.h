@@ -1,0 +1,72 @@
+// Certified global optimality for the SE-Sync objective
+// Σ κ‖R_j − R_i R̃_ij‖²_F + τ‖t_j − t_i − R_i t̃_ij‖² (ChordalObjective):
+// SE-Sync's verification (Rosen, Carlone, Bandeira, Leonard, IJRR 2019) on
+// the translation-explicit certificate matrix S = M − Λ. If S (one
+// translation per component held, so that its translation block is
+// definite) plus η on its rotation diagonal has a Cholesky factor, then
+// λ_min(Q − Λ) ≥ −η for the translation-reduced Q, and weak duality gives
+// f* ≥ tr(Λ) − η n d: the poses are within objective − that of the global
+// optimum. The derivation is in docs/math.md §13.
+#ifndef LIEGRAPH_SOLVER_CERTIFICATE_H_
+#define LIEGRAPH_SOLVER_CERTIFICATE_H_
+
+#include <vector>
+
+#include "liegraph/core/pose_graph.h"
+#include "liegraph/core/status.h"
+
+namespace liegraph {
+
+struct CertifyOptions {
+  // The suboptimality to prove, relative to the objective, in (0, 1): half
+  // of it is spent on η = relative_tolerance · f / (2 n d), the rest is left
+  // for the poses being not exactly critical (f − tr Λ).
+  double relative_tolerance = 1e-6;
+  // When the Cholesky factorisation fails: the shift-and-invert Lanczos
+  // iterations (Spectra) that find λ_min(Q − Λ) and its eigenvector.
+  int max_lanczos_iterations = 300;
+};
+
+struct Certificate {
+  // The suboptimality bound is proved and within relative_tolerance of the
+  // objective; or the objective is itself at the level of rounding (below
+  // n d · 1e-12 · M's largest diagonal entry, as on noise-free graphs) and
+  // S + η D is definite at that η.
+  bool certified = false;
+  double objective = 0;   // f at the poses, the SE-Sync objective (no ½)
+  double dual_value = 0;  // tr(Λ)
+  // f* ≥ lower_bound: tr(Λ) − η n d when the factorisation succeeded,
+  // tr(Λ) + n d λ_min otherwise; within [0, objective].
+  double lower_bound = 0;
+  double suboptimality_bound = 0;           // objective − lower_bound
+  double relative_suboptimality_bound = 0;  // the same over the objective
+  // The shift the factorisation was tried with: relative_tolerance · f /
+  // (2 n d), or 1e-12 · M's largest diagonal entry for an objective at the
+  // level of rounding.
+  double eta = 0;
+  // λ_min(Q − Λ): with a factor, −eta is a lower bound of it
+  // (min_eigenvalue_exact false); without one, the Lanczos estimate (exact
+  // true), or the bracketing shift when Lanczos did not converge.
+  double min_eigenvalue = 0;
+  bool min_eigenvalue_exact = false;
+  // Without a factor: the unit eigenvector of λ_min, the rotations' part
+  // (d × d n, blocks side by side), a direction of negative curvature.
+  std::vector<double> negative_curvature_direction;
+  int factorizations = 0;  // Cholesky factorisations tried
+  int lanczos_iterations = 0;
+  double seconds = 0;
+};
+
+// Certifies `poses` (indexed like graph.vertices()) for the SE-Sync objective
+// of `graph`. The bound is for the objective with the poses free (the gauge
+// aside): fixed vertices beyond one per component are not constraints it
+// knows. Invalid argument for options out of range or a pose count other
+// than the graph's.
+Status CertifyChordal(const PoseGraph& graph, const std::vector<SE3d>& poses,
+                      const CertifyOptions& options, Certificate* certificate);
+Status CertifyChordal(const PoseGraph2D& graph, const std::vector<SE2d>& poses,
+                      const CertifyOptions& options, Certificate* certificate);
+
+}  // namespace liegraph
+
+#endif  // LIEGRAPH_SOLVER_CERTIFICATE_H_
