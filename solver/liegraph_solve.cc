@@ -128,6 +128,11 @@ DEFINE_double(gnc_mu_step, lg::SolveOptions().gnc_mu_step,
               "robust: factor by which GNC moves mu after each reweighting");
 DEFINE_int32(gnc_max_iterations, lg::SolveOptions().gnc_max_iterations,
              "robust: GNC reweightings, at most");
+DEFINE_string(chordal_solver, "auto",
+              lg::ChoicesHelp<lg::ChordalSolver>(
+                  "objective chordal: Ceres' LM or Newton's method with the "
+                  "exact Hessian (auto: newton on 3-D graphs with loss none)"));
+DEFINE_validator(chordal_solver, &lg::IsNameOf<lg::ChordalSolver>);
 DEFINE_bool(certify, false,
             "certify global optimality for the SE-Sync objective (with "
             "another objective: of the chordal optimum the final solve starts "
@@ -230,6 +235,7 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   options->num_threads = FLAGS_num_threads;
   options->openmp_threads = FLAGS_openmp_threads;
   options->cg_tolerance = FLAGS_cg_tolerance;
+  ParseName(FLAGS_chordal_solver, &options->chordal_solver);
   options->certify = FLAGS_certify;
   options->certify_tolerance = FLAGS_certify_tolerance;
   options->max_cg_iterations = FLAGS_max_cg_iterations;

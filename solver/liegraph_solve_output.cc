@@ -138,6 +138,7 @@ std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
   json.Add("loss_scale", options.loss_scale);
   json.Add("robust", NameOf(options.robust));
   json.Add("trust_region", NameOf(options.trust_region));
+  json.Add("chordal_solver", NameOf(options.chordal_solver));
   json.Add("linear_solver", NameOf(report.linear_solver));
   json.Add("linear_solver_reason", report.linear_solver_reason);
   json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);

@@ -9,10 +9,12 @@
 #include <sstream>
 #include <utility>
 
+#include "liegraph/solver/chordal_newton.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/certified_solve.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
+#include "liegraph/solver/metrics.h"
 
 namespace liegraph {
 namespace {
@@ -81,6 +83,16 @@ Status ValidateSolveOptions(const SolveOptions& o) {
         "robust " + std::string(NameOf(o.robust)) +
         " needs whitened residuals: objective se3log, so3r3log, se2log or "
         "g2o, not chordal");
+  if (o.chordal_solver == ChordalSolver::kNewton) {
+    if (o.objective != Objective::kChordal)
+      return InvalidArgumentError(
+          "chordal_solver newton needs objective chordal (got " +
+          std::string(NameOf(o.objective)) + ")");
+    if (o.loss != Loss::kNone)
+      return InvalidArgumentError(
+          "chordal_solver newton needs loss none (it minimises the "
+          "least-squares objective)");
+  }
   if (o.certify && o.robust != Robust::kNone)
     return InvalidArgumentError(
         "certify needs robust none: the certificate is for the least-squares "
@@ -147,6 +159,60 @@ void LeaveOutStartOutliers(const PoseGraph& graph, const SolveOptions& options,
       graph, problem->weights(), internal::TrustedEdgeMask(graph, options)));
 }
 
+// Objective chordal by Newton's method (chordal_newton.h) instead of the
+// Ceres problem: the report's solve fields from its summary, its
+// iterations as Ceres-style iteration summaries (cost ½f) for the trace and
+// the progress callback.
+Status SolveByChordalNewton(const PoseGraph& graph, const SolveOptions& options,
+                            const std::vector<int>& anchors,
+                            std::vector<SE3d> poses, SolveReport* result) {
+  ChordalNewtonOptions newton;
+  newton.max_iterations = options.max_iterations;
+  newton.function_tolerance =
+      options.function_tolerance.value_or(newton.function_tolerance);
+  newton.gradient_tolerance = options.gradient_tolerance;
+  newton.cancel = options.cancel;
+  std::vector<ceres::IterationSummary>& trace = result->summary.iterations;
+  newton.on_iteration = [&](const ChordalNewtonIteration& it) {
+    ceres::IterationSummary summary;
+    summary.iteration = it.iteration;
+    summary.cost = 0.5 * it.objective;
+    summary.gradient_max_norm = it.gradient_max_norm;
+    summary.step_norm = it.step_norm;
+    summary.cumulative_time_in_seconds = it.cumulative_seconds;
+    summary.step_is_successful = it.accepted;
+    trace.push_back(summary);
+    if (options.on_iteration) options.on_iteration(summary);
+  };
+  std::vector<SE3d> initial_poses = poses;
+  ChordalNewtonSummary summary;
+  const Status status =
+      SolveChordalNewton(graph, anchors, newton, &poses, &summary);
+  if (!status.ok()) return status;
+  result->iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result->termination = summary.termination;
+  result->message = summary.message;
+  result->interrupted = summary.termination == "INTERRUPTED";
+  result->usable = summary.termination != "FAILURE";
+  result->solve_seconds = summary.seconds;
+  result->linear_solver_seconds = summary.linear_solver_seconds;
+  result->evaluation_seconds = summary.seconds - summary.linear_solver_seconds;
+  result->initial_cost = 0.5 * summary.initial_objective;
+  result->final_cost = 0.5 * summary.final_objective;
+  result->linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
+  result->sparse_library = ceres::SUITE_SPARSE;
+  result->linear_solver_reason =
+      "chordal_solver newton: CHOLMOD on the exact Hessian";
+  result->function_tolerance = newton.function_tolerance;
+  result->g2o_chi2_initial = G2oChi2(graph, initial_poses);
+  result->g2o_chi2_final = G2oChi2(graph, poses);
+  result->chordal_initial = summary.initial_objective;
+  result->chordal_final = summary.final_objective;
+  result->initial_poses = std::move(initial_poses);
+  result->poses = std::move(poses);
+  return Status::Ok();
+}
+
 Status Cancelled(const char* phase) {
   return CancelledError(std::string("interrupted during the ") + phase);
 }
@@ -189,6 +255,16 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
   status = internal::InitialPoses(graph, anchors, options, &poses, &start);
   if (!status.ok()) return status;
   result.init_seconds = clock.End();
+  if (internal::UsesChordalNewton(options)) {
+    if (IsCancelled(options.cancel)) return Cancelled("init");
+    clock.Begin("solve");
+    status = SolveByChordalNewton(graph, options, anchors, std::move(poses),
+                                  &result);
+    if (!status.ok()) return status;
+    clock.End();
+    *report = std::move(result);
+    return Status::Ok();
+  }
 
   clock.Begin("build");
   internal::PoseGraphProblem problem;

@@ -37,6 +37,12 @@ enum class Loss { kNone, kHuber, kCauchy };
 // replace each by its nearest positive-definite matrix
 // (NearestPositiveDefinite, core/information.h).
 enum class InformationFix { kRefuse, kClamp };
+// How objective chordal is minimised on 3-D graphs: Ceres (LM on the
+// chordal residuals, with the chosen parametrization and Jacobians), or
+// Newton's method with the exact Riemannian Hessian (chordal_newton.h),
+// which converges in a handful of iterations where LM crawls. auto: newton
+// for objective chordal with loss none on 3-D graphs, ceres otherwise.
+enum class ChordalSolver { kAuto, kCeres, kNewton };
 
 template <>
 struct EnumNames<Initialization> {
@@ -52,6 +58,13 @@ struct EnumNames<Loss> {
       {{Loss::kNone, "none"},
        {Loss::kHuber, "huber"},
        {Loss::kCauchy, "cauchy"}}};
+};
+template <>
+struct EnumNames<ChordalSolver> {
+  static constexpr std::array<EnumName<ChordalSolver>, 3> kTable{
+      {{ChordalSolver::kAuto, "auto"},
+       {ChordalSolver::kCeres, "ceres"},
+       {ChordalSolver::kNewton, "newton"}}};
 };
 template <>
 struct EnumNames<InformationFix> {
@@ -184,6 +197,12 @@ struct SolveOptions {
   // Where GNC starts (robust.h). kChordal needs init chordal; with another
   // init GNC starts from a least-squares solve from it.
   GncStart gnc_start = GncStart::kChordal;
+
+  // Objective chordal: Ceres or Newton (ChordalSolver). Newton uses
+  // max_iterations, function_tolerance (default 1e-15), gradient_tolerance,
+  // cancel, on_iteration (cost ½f, as Ceres') and the gauge; the Ceres
+  // options do not apply to it.
+  ChordalSolver chordal_solver = ChordalSolver::kAuto;
 
   // Certify global optimality (certificate.h) for the SE-Sync objective.
   // With objective chordal the solution is certified. With another

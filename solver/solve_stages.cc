@@ -63,6 +63,10 @@ Status CheckDimensionOfOptions(int dimension, const SolveOptions& options) {
         " is for " + (dimension == 3 ? "planar" : "3-D") + " graphs; " +
         (dimension == 3 ? "3-D graphs take se3, se3_left, so3xr3 or quaternion"
                         : "planar graphs take se2, se2_left or angle_r2"));
+  if (dimension == 2 && options.chordal_solver == ChordalSolver::kNewton)
+    return InvalidArgumentError(
+        "chordal_solver newton is for 3-D graphs; planar graphs take ceres "
+        "(or auto)");
   return Status::Ok();
 }
 

@@ -100,6 +100,15 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
 // edge) marks the edges it judged outliers, and mu is where its schedule
 // ended (RobustStart); otherwise start->outliers is left empty.
 // A robust solve from the trusted edges' spanning tree (GncStart).
+// Whether objective chordal runs on Newton's method (ChordalSolver) for a
+// 3-D graph.
+inline bool UsesChordalNewton(const SolveOptions& options) {
+  if (options.objective != Objective::kChordal) return false;
+  if (options.chordal_solver == ChordalSolver::kAuto)
+    return options.loss == Loss::kNone && options.robust == Robust::kNone;
+  return options.chordal_solver == ChordalSolver::kNewton;
+}
+
 inline bool UsesTrustedTreeStart(const SolveOptions& options) {
   return options.robust != Robust::kNone &&
          options.gnc_start == GncStart::kTrustedTree;

@@ -88,6 +88,9 @@ TEST(Solve, EveryParametrizationAndDerivativeReachesTheSameMinimum) {
         SolveOptions options = reference_options;
         options.parametrization = p;
         options.jacobians = j;
+        // Ceres with each parametrization (the chordal reference is
+        // Newton's, which uses none of them).
+        options.chordal_solver = ChordalSolver::kCeres;
         const SolveReport report = SolveOrDie(g.graph, options);
         SCOPED_TRACE(std::string(NameOf(objective)) + " " +
                      std::string(NameOf(p)) + " " + std::string(NameOf(j)));
