@@ -3,11 +3,14 @@
 SE-Sync objective; writes bench/certify.md.
 
 For every public graph (3-D and planar, from ../shared/datasets when
-present) and generated graph up to high noise, two cells, median wall time
-of --runs runs each:
-  chordal            liegraph_solve --objective=chordal (the baseline)
+present) and generated graph up to high noise, median wall time of --runs
+runs each:
+  chordal            liegraph_solve --objective=chordal (Newton's method on
+                     3-D graphs, Ceres on planar ones: chordal_solver auto)
   chordal --certify  the same with the certificate (polished and certified
                      again when the first certificate fails)
+  chordal, ceres     --objective=chordal --chordal_solver=ceres: Ceres' LM,
+                     the baseline for the time to a certified optimum
 and, for the default objective, the cost of --certify's chordal stage:
   default            liegraph_solve (se3log / g2o)
   default --certify  chordal stage, certificate, then the default objective
@@ -71,6 +74,7 @@ def run(tools, datasets, args):
     for name, path in datasets:
         cells = {}
         for label, flags in [("chordal", ["--objective=chordal"]),
+                             ("chordal_ceres", ["--objective=chordal", "--chordal_solver=ceres"]),
                              ("chordal_certify", ["--objective=chordal", "--certify"]),
                              ("default", []), ("default_certify", ["--certify"])]:
             cells[label] = B.slim(B.cell(tools, path, flags + args.extra, args.runs,
@@ -115,20 +119,24 @@ def write_report(results, path):
              "they are the single-threaded times recorded in ../shared/datasets/README.md and "
              "issue 13.", "",
              "## Time to a certified optimum of the SE-Sync objective", "",
-             "`--objective=chordal --certify` against `--objective=chordal` (no certificate). "
-             "f is the certified value; \"vs recorded\" is its relative difference from the f* "
-             "recorded for the file. Iterations: the solve's (+ the polish's, when the first "
-             "certificate failed).", "",
+             "`--objective=chordal --certify` (Newton's method on 3-D graphs, Ceres on planar "
+             "ones) against `--objective=chordal` without the certificate (\"plain\") and "
+             "against Ceres' LM on the same objective, `--chordal_solver=ceres` (\"LM\", "
+             "no certificate). f is the certified value; \"vs recorded\" is its relative "
+             "difference from the f* recorded for the file. Iterations: the solve's (+ the "
+             "polish's, when the first certificate failed); LM's in the next column.", "",
              "| graph | poses | f | vs recorded | certified | bound (rel.) | λ_min(Q − Λ) | "
-             "iterations | solve s | verify s | wall certify s | wall plain s | ratio | "
-             "SE-Sync s (recorded) |",
-             "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "iterations | solve s | verify s | wall certify s | wall plain s | certify / plain | "
+             "LM iterations | wall LM s | certify / LM | SE-Sync s (recorded) |",
+             "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in results["rows"]:
         name = row["dataset"]
         c = row["cells"]["chordal_certify"]
         p = row["cells"]["chordal"]
-        if "error" in c or "error" in p:
-            lines.append(f"| {name} | {c.get('error') or p.get('error')} |" + " |" * 12)
+        lm = row["cells"]["chordal_ceres"]
+        if "error" in c or "error" in p or "error" in lm:
+            lines.append(f"| {name} | {c.get('error') or p.get('error') or lm.get('error')} |"
+                         + " |" * 15)
             continue
         recorded = RECORDED.get(name)
         versus = f"{(c['chordal_final'] - recorded) / recorded:+.1e}" if recorded else "—"
@@ -136,6 +144,7 @@ def write_report(results, path):
         lines.append("| " + " | ".join(
             [name, str(c["poses"]), g(c["chordal_final"]), versus] + certificate_cells(c) +
             [f"{c['wall']:.3f}", f"{p['wall']:.3f}", f"{c['wall'] / p['wall']:.2f}",
+             str(lm["iterations"]), f"{lm['wall']:.3f}", f"{c['wall'] / lm['wall']:.2f}",
              f"{sesync:.2f}" if sesync else "—"]) + " |")
     lines += ["", "## What `--certify` costs the default objective", "",
               "`--certify` with the default objective first solves the chordal objective, "
