@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -117,22 +118,26 @@ bool Factorize(const ReducedCertificate& reduced, double mu, Factor* factor) {
 
 // Without a factor at η: the shift μ = 4ᵏ η that first gives one brackets
 // λ_min(Q − Λ) in (−μ, −μ/4]; shift-and-invert Lanczos at σ = −μ then
-// converges to it (the eigenvalue nearest σ) and its eigenvector.
-void FindNegativeCurvature(const ReducedCertificate& reduced, double eta,
-                           const CertifyOptions& options, Factor* factor,
-                           Certificate* out) {
+// converges to it (the eigenvalue nearest σ) and its eigenvector. *bracket
+// is that μ, or +∞ if no shift up to 4⁶⁰ η could be factored (S + μ D is
+// definite once μ > −λ_min(Q − Λ), which is finite: only non-finite data
+// gets there).
+Status FindNegativeCurvature(const ReducedCertificate& reduced, double eta,
+                             const CertifyOptions& options, Factor* factor,
+                             Certificate* out, double* bracket) {
   double mu = eta;
   bool factored = false;
-  // Gershgorin: S + μ D is definite once μ exceeds S's largest absolute
-  // row sum, about 4⁻⁶⁰ η away at worst.
   for (int k = 0; k < 60 && !factored; ++k) {
+    if (IsCancelled(options.cancel))
+      return CancelledError("interrupted during the certificate");
     mu *= 4;
     ++out->factorizations;
     factored = Factorize(reduced, mu, factor);
   }
-  out->min_eigenvalue = -mu;  // a lower bound, until Lanczos improves it
+  *bracket = factored ? mu : std::numeric_limits<double>::infinity();
+  out->min_eigenvalue = -mu;  // until Lanczos improves it
   out->min_eigenvalue_exact = false;
-  if (!factored || reduced.rotations < 3) return;
+  if (!factored || reduced.rotations < 3) return Status::Ok();
   ShiftedSchurInverse op(*factor, reduced);
   const Eigen::Index ncv = std::min<Eigen::Index>(reduced.rotations, 20);
   Spectra::SymEigsShiftSolver<ShiftedSchurInverse> eigs(op, 1, ncv, -mu);
@@ -140,11 +145,17 @@ void FindNegativeCurvature(const ReducedCertificate& reduced, double eta,
   eigs.compute(Spectra::SortRule::LargestMagn, options.max_lanczos_iterations,
                1e-10);
   out->lanczos_iterations = static_cast<int>(eigs.num_iterations());
-  if (eigs.info() != Spectra::CompInfo::Successful) return;
+  if (eigs.info() != Spectra::CompInfo::Successful) return Status::Ok();
   out->min_eigenvalue = eigs.eigenvalues()(0);
   out->min_eigenvalue_exact = true;
   const Eigen::VectorXd v = eigs.eigenvectors().col(0);
   out->negative_curvature_direction.assign(v.data(), v.data() + v.size());
+  return Status::Ok();
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
@@ -152,18 +163,24 @@ Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
   const auto start = std::chrono::steady_clock::now();
   const int n = problem.num_poses;
   const int d = problem.dimension;
-  const CertificateMatrix M = internal::DataMatrix(problem);
-  const Eigen::MatrixXd lambda = internal::LagrangeMultipliers(M, X, d);
   // Summed over the residuals, not as tr(X M Xᵀ), whose rounding is of the
   // size of the terms it cancels.
   out->objective = internal::ObjectiveOfStack(problem, X);
+  const double f = out->objective;
+  if (!std::isfinite(f) || !X.allFinite()) {
+    out->seconds = SecondsSince(start);
+    return Status::Ok();  // not certified: nothing to bound
+  }
+  const CertificateMatrix M = internal::DataMatrix(problem);
+  const Eigen::MatrixXd lambda = internal::LagrangeMultipliers(M, X, d);
   out->dual_value = 0;
   for (int i = 0; i < n; ++i)
     out->dual_value += lambda.middleCols(d * i, d).trace();
-  const double f = out->objective;
-  // Below this the factorisation cannot tell a shift from rounding, nor can
-  // tr(Λ) be told from f: an absolute resolution, for objectives at the
-  // level of rounding (noise-free graphs).
+  // Below eta_floor the factorisation cannot tell a shift from rounding, nor
+  // can tr(Λ) be told from f: an absolute resolution, for objectives at the
+  // level of rounding (noise-free graphs). (A floor on η for the others
+  // would only trade a failed factorisation for a bound above the
+  // tolerance: kitti_00 factors at η = 7e-9, 5e-15 of M's largest entry.)
   double largest_diagonal = 0;
   for (int k = 0; k < M.outerSize(); ++k)
     largest_diagonal = std::max(largest_diagonal, M.coeff(k, k));
@@ -171,7 +188,9 @@ Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
   const bool rounding_level = f <= n * d * eta_floor;
   out->eta = rounding_level ? eta_floor
                             : options.relative_tolerance * f / (2.0 * n * d);
+  out->min_eigenvalue = -out->eta;
   bool factored = true;
+  double bracket = out->eta;  // S + bracket·D has a factor
   if (f > 0) {
     const ReducedCertificate reduced =
         Reduce(internal::CertificateMatrixOf(M, lambda, n, d),
@@ -182,24 +201,23 @@ Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
     factor.analyzePattern(reduced.S + reduced.rotation_diagonal);
     out->factorizations = 1;
     factored = Factorize(reduced, out->eta, &factor);
-    if (factored) {
-      out->min_eigenvalue = -out->eta;
-    } else {
-      FindNegativeCurvature(reduced, out->eta, options, &factor, out);
+    if (!factored) {
+      const Status status = FindNegativeCurvature(reduced, out->eta, options,
+                                                  &factor, out, &bracket);
+      if (!status.ok()) return status;
     }
   }
-  // f* ≥ 0 (a sum of squares) and f* ≤ f (the poses are feasible).
-  const double shift = factored ? -out->eta : out->min_eigenvalue;
-  out->lower_bound =
-      std::clamp(out->dual_value + n * d * shift, 0.0, std::max(f, 0.0));
+  // Weak duality with the smallest shift proved: f* ≥ tr(Λ) − bracket·n d;
+  // and f* ≥ 0 (a sum of squares), f* ≤ f (the poses are feasible).
+  out->lower_bound = std::isfinite(bracket)
+                         ? std::clamp(out->dual_value - n * d * bracket, 0.0, f)
+                         : 0.0;
   out->suboptimality_bound = f - out->lower_bound;
   out->relative_suboptimality_bound = f > 0 ? out->suboptimality_bound / f : 0;
   out->certified = factored && (out->relative_suboptimality_bound <=
                                     options.relative_tolerance ||
                                 rounding_level);
-  out->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+  out->seconds = SecondsSince(start);
   return Status::Ok();
 }
 

@@ -25,6 +25,9 @@ struct CertifyOptions {
   // When the Cholesky factorisation fails: the shift-and-invert Lanczos
   // iterations (Spectra) that find λ_min(Q − Λ) and its eigenvector.
   int max_lanczos_iterations = 300;
+  // Checked between factorisations and Lanczos solves: once it reads true,
+  // CertifyChordal returns a cancelled error.
+  const CancelFlag* cancel = nullptr;
 };
 
 struct Certificate {
@@ -35,8 +38,11 @@ struct Certificate {
   bool certified = false;
   double objective = 0;   // f at the poses, the SE-Sync objective (no ½)
   double dual_value = 0;  // tr(Λ)
-  // f* ≥ lower_bound: tr(Λ) − η n d when the factorisation succeeded,
-  // tr(Λ) + n d λ_min otherwise; within [0, objective].
+  // f* ≥ lower_bound = tr(Λ) − μ n d, μ the smallest shift S + μ D was
+  // factored at (η when certified, 4ᵏ η otherwise); within [0, objective];
+  // 0 when no shift could be factored. Not certified, it is a proved bound
+  // no lower than the one the Lanczos λ_min suggests by more than the
+  // bracket (−μ, −μ/4].
   double lower_bound = 0;
   double suboptimality_bound = 0;           // objective − lower_bound
   double relative_suboptimality_bound = 0;  // the same over the objective
@@ -44,13 +50,13 @@ struct Certificate {
   // (2 n d), or 1e-12 · M's largest diagonal entry for an objective at the
   // level of rounding.
   double eta = 0;
-  // λ_min(Q − Λ): with a factor, −eta is a lower bound of it
-  // (min_eigenvalue_exact false); without one, the Lanczos estimate (exact
-  // true), or the bracketing shift when Lanczos did not converge.
+  // λ_min(Q − Λ): certified, −eta, a lower bound of it
+  // (min_eigenvalue_exact false); not certified, the Lanczos estimate
+  // (exact true), or −μ of the bracket when Lanczos did not converge.
   double min_eigenvalue = 0;
   bool min_eigenvalue_exact = false;
-  // Without a factor: the unit eigenvector of λ_min, the rotations' part
-  // (d × d n, blocks side by side), a direction of negative curvature.
+  // Not certified: the unit eigenvector of λ_min over the d n rotation
+  // unknowns (R_1's d columns first), a direction of negative curvature.
   std::vector<double> negative_curvature_direction;
   int factorizations = 0;  // Cholesky factorisations tried
   int lanczos_iterations = 0;
@@ -60,8 +66,9 @@ struct Certificate {
 // Certifies `poses` (indexed like graph.vertices()) for the SE-Sync objective
 // of `graph`. The bound is for the objective with the poses free (the gauge
 // aside): fixed vertices beyond one per component are not constraints it
-// knows. Invalid argument for options out of range or a pose count other
-// than the graph's.
+// knows. Poses whose objective is not finite are not certified. Invalid
+// argument for options out of range or a pose count other than the
+// graph's; cancelled when options.cancel is set during it.
 Status CertifyChordal(const PoseGraph& graph, const std::vector<SE3d>& poses,
                       const CertifyOptions& options, Certificate* certificate);
 Status CertifyChordal(const PoseGraph2D& graph, const std::vector<SE2d>& poses,

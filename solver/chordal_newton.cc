@@ -45,8 +45,9 @@ Unknowns NumberUnknowns(int num_vertices, const std::vector<int>& held) {
 // The gradient and the exact Hessian of f ∘ Retract at 0, Retract(δ) moving
 // vertex v by t_v + δt_v, R_v Exp(ω_v):
 //   g = [2 (X M)_t; −2 tr(G_v E_k)],  G_v = R_vᵀ (X M)_v,
-//   H = 2 Σ_edges Jᵀ W J + 2 blkdiag(Λ_v − tr(Λ_v) I) on the ω blocks,
-// with J the edge residuals' derivative in the unknowns and Λ_v = sym(G_v).
+//   H = 2 Σ_edges Jᵀ K J + 2 blkdiag(Λ_v − tr(Λ_v) I) on the ω blocks,
+// with J the edge residuals' derivative in the unknowns, K = diag(κ I₉, τ I₃)
+// and Λ_v = sym(G_v).
 void Assemble(const ChordalProblem& problem,
               const internal::CertificateMatrix& M,
               const std::vector<SE3d>& poses, const Unknowns& unknowns,

@@ -1,6 +1,6 @@
-// A Riemannian Newton trust-region solve of the 3-D SE-Sync objective
-// f = Σ κ‖R_j − R_i R̃_ij‖²_F + τ‖t_j − t_i − R_i t̃_ij‖² on (R³ × SO(3))ⁿ,
-// with the exact Hessian. Gauss–Newton (Ceres' LM on the chordal residuals)
+// Newton's method with the exact Riemannian Hessian on the 3-D SE-Sync
+// objective f = Σ κ‖R_j − R_i R̃_ij‖²_F + τ‖t_j − t_i − R_i t̃_ij‖² on
+// (R³ × SO(3))ⁿ. Gauss–Newton (Ceres' LM on the chordal residuals)
 // drops the curvature of the rotation constraint, which at the optimum of a
 // noisy graph is large (−(tr Λ_i I − Λ_i) per rotation); with it the steps
 // are Newton's, and the solve converges quadratically where LM crawls

@@ -97,7 +97,8 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                        : "the chordal stage's optimum (the final solve "
                          "started from it)";
   if (!report.certificate) {
-    std::fprintf(out, "certificate      none (interrupted)\n");
+    std::fprintf(out, "certificate      none (%s)\n",
+                 report.interrupted ? "interrupted" : "no usable solution");
     return;
   }
   const Certificate& c = *report.certificate;
@@ -113,7 +114,7 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
   std::fprintf(out,
                "certificate      NOT certified: %s may be a local minimum of "
                "the SE-Sync objective (lambda_min %s %.3e; f* >= %.9e, "
-               "%.2e relative below), %.3f s\n",
+               "at most %.2e relative below), %.3f s\n",
                of, c.min_eigenvalue_exact ? "=" : ">=", c.min_eigenvalue,
                c.lower_bound, c.relative_suboptimality_bound, c.seconds);
 }
@@ -138,7 +139,11 @@ std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
   json.Add("loss_scale", options.loss_scale);
   json.Add("robust", NameOf(options.robust));
   json.Add("trust_region", NameOf(options.trust_region));
-  json.Add("chordal_solver", NameOf(options.chordal_solver));
+  // The one that ran with objective chordal, else the option.
+  json.Add("chordal_solver",
+           options.objective != Objective::kChordal
+               ? NameOf(options.chordal_solver)
+               : std::string_view(report.chordal_newton ? "newton" : "ceres"));
   json.Add("linear_solver", NameOf(report.linear_solver));
   json.Add("linear_solver_reason", report.linear_solver_reason);
   json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);

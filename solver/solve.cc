@@ -93,6 +93,10 @@ Status ValidateSolveOptions(const SolveOptions& o) {
           "chordal_solver newton needs loss none (it minimises the "
           "least-squares objective)");
   }
+  if (o.certify && o.objective == Objective::kChordal && o.loss != Loss::kNone)
+    return InvalidArgumentError(
+        "certify needs loss none with objective chordal: the certificate is "
+        "for the least-squares SE-Sync objective");
   if (o.certify && o.robust != Robust::kNone)
     return InvalidArgumentError(
         "certify needs robust none: the certificate is for the least-squares "
@@ -159,6 +163,30 @@ void LeaveOutStartOutliers(const PoseGraph& graph, const SolveOptions& options,
       graph, problem->weights(), internal::TrustedEdgeMask(graph, options)));
 }
 
+// Newton needs a factorisation of the 6n × 6n Hessian: with auto, only
+// where the linear solver choice would factor (not CGNR's large graphs).
+bool UsesChordalNewton(const PoseGraph& graph, const std::vector<int>& anchors,
+                       const SolveOptions& options) {
+  if (!internal::MayUseChordalNewton(options)) return false;
+  if (options.chordal_solver == ChordalSolver::kNewton) return true;
+  return internal::ChooseLinearSolverSetup(graph, anchors, options).type ==
+         ceres::SPARSE_NORMAL_CHOLESKY;
+}
+
+// The chordal objective's weights of every edge, refused as
+// PoseGraphProblem::Build refuses them for Ceres.
+Status CheckChordalWeights(const PoseGraph& graph) {
+  for (const Edge& edge : graph.edges()) {
+    const ChordalWeights w = ChordalWeightsOf(edge.information);
+    if (!(w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa) &&
+          std::isfinite(w.tau)))
+      return InvalidInputError(internal::EdgeLocation(graph, edge) +
+                               "information cannot weight the chordal "
+                               "objective");
+  }
+  return Status::Ok();
+}
+
 // Objective chordal by Newton's method (chordal_newton.h) instead of the
 // Ceres problem: the report's solve fields from its summary, its
 // iterations as Ceres-style iteration summaries (cost ½f) for the trace and
@@ -166,18 +194,21 @@ void LeaveOutStartOutliers(const PoseGraph& graph, const SolveOptions& options,
 Status SolveByChordalNewton(const PoseGraph& graph, const SolveOptions& options,
                             const std::vector<int>& anchors,
                             std::vector<SE3d> poses, SolveReport* result) {
+  Status status = CheckChordalWeights(graph);
+  if (!status.ok()) return status;
   ChordalNewtonOptions newton;
   newton.max_iterations = options.max_iterations;
   newton.function_tolerance =
       options.function_tolerance.value_or(newton.function_tolerance);
-  newton.gradient_tolerance = options.gradient_tolerance;
+  // Newton measures ∇f, Ceres the gradient of its cost ½f.
+  newton.gradient_tolerance = 2 * options.gradient_tolerance;
   newton.cancel = options.cancel;
   std::vector<ceres::IterationSummary>& trace = result->summary.iterations;
   newton.on_iteration = [&](const ChordalNewtonIteration& it) {
     ceres::IterationSummary summary;
     summary.iteration = it.iteration;
     summary.cost = 0.5 * it.objective;
-    summary.gradient_max_norm = it.gradient_max_norm;
+    summary.gradient_max_norm = 0.5 * it.gradient_max_norm;
     summary.step_norm = it.step_norm;
     summary.cumulative_time_in_seconds = it.cumulative_seconds;
     summary.step_is_successful = it.accepted;
@@ -186,9 +217,13 @@ Status SolveByChordalNewton(const PoseGraph& graph, const SolveOptions& options,
   };
   std::vector<SE3d> initial_poses = poses;
   ChordalNewtonSummary summary;
-  const Status status =
-      SolveChordalNewton(graph, anchors, newton, &poses, &summary);
+  status = SolveChordalNewton(graph, anchors, newton, &poses, &summary);
   if (!status.ok()) return status;
+  result->chordal_newton = true;
+  result->summary.num_threads_used = 1;
+  result->summary.termination_type =
+      summary.termination == "FAILURE" ? ceres::FAILURE : ceres::CONVERGENCE;
+  result->summary.message = "chordal_solver newton: " + summary.message;
   result->iterations = static_cast<int>(summary.iterations.size()) - 1;
   result->termination = summary.termination;
   result->message = summary.message;
@@ -255,7 +290,7 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
   status = internal::InitialPoses(graph, anchors, options, &poses, &start);
   if (!status.ok()) return status;
   result.init_seconds = clock.End();
-  if (internal::UsesChordalNewton(options)) {
+  if (UsesChordalNewton(graph, anchors, options)) {
     if (IsCancelled(options.cancel)) return Cancelled("init");
     clock.Begin("solve");
     status = SolveByChordalNewton(graph, options, anchors, std::move(poses),

@@ -116,7 +116,9 @@ struct GncStep {
 // A phase of Solve() begins (finished false) or ends (finished true, with
 // its seconds), for progress reports. Phases, in order: "check" (the
 // graph's rules and information), "init" (the initial poses), "build" (the
-// Ceres problem), "solve" (the optimiser, GNC's solves included).
+// Ceres problem), "solve" (the optimiser, GNC's solves included), and with
+// SolveOptions::certify "certify" (after the chordal solve's "solve"; with
+// another objective the phases of the final solve follow).
 struct PhaseProgress {
   std::string phase;
   bool finished = false;
@@ -201,7 +203,8 @@ struct SolveOptions {
   // Objective chordal: Ceres or Newton (ChordalSolver). Newton uses
   // max_iterations, function_tolerance (default 1e-15), gradient_tolerance,
   // cancel, on_iteration (cost ½f, as Ceres') and the gauge; the Ceres
-  // options do not apply to it.
+  // options do not apply to it, and auto keeps Ceres when linear_solver or
+  // sparse_library is given.
   ChordalSolver chordal_solver = ChordalSolver::kAuto;
 
   // Certify global optimality (certificate.h) for the SE-Sync objective.
@@ -298,6 +301,8 @@ struct BasicSolveReport {
   // none of the fields above.
   std::optional<Certificate> certificate;
   std::string certificate_of;
+  // Objective chordal ran on Newton's method (chordal_solver), not Ceres.
+  bool chordal_newton = false;
   int chordal_stage_iterations = 0;
   double chordal_stage_seconds = 0;
   // Iterations of the chordal solve's polish, when its first certificate
@@ -315,12 +320,6 @@ using SolveReport = BasicSolveReport<SE3d>;
 // there is one. A solver failure is not an error: see report->usable.
 Status Solve(const PoseGraph& graph, const SolveOptions& options,
              SolveReport* report);
-
-namespace internal {
-// Solve() without SolveOptions::certify's chordal stage and certificate.
-Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
-                        SolveReport* report);
-}  // namespace internal
 
 }  // namespace liegraph
 

@@ -4,30 +4,49 @@
 #ifndef LIEGRAPH_SOLVER_INTERNAL_CERTIFIED_SOLVE_H_
 #define LIEGRAPH_SOLVER_INTERNAL_CERTIFIED_SOLVE_H_
 
+#include <ceres/iteration_callback.h>
+
 #include <chrono>
 #include <utility>
+#include <vector>
 
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/solver/certificate.h"
+#include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/solve.h"
 
 namespace liegraph {
 namespace internal {
 
-// Certifies report->poses; phase "certify".
+// Solve() without SolveOptions::certify's chordal stage and certificate.
+Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
+                        SolveReport* report);
+
+// Certifies report->poses (phase "certify"); an unusable solve gets no
+// certificate. Interrupted during it, the report is marked interrupted and
+// keeps its poses, without a certificate.
 template <typename Graph, typename Report>
 Status CertifyReport(const Graph& graph, const SolveOptions& options,
                      Report* report) {
+  report->certificate.reset();
+  if (!report->usable) return Status::Ok();
   if (options.on_phase) options.on_phase({"certify", false, 0});
+  const OpenMpThreadCap cap(options.openmp_threads);
   CertifyOptions certify;
   certify.relative_tolerance = options.certify_tolerance;
+  certify.cancel = options.cancel;
   Certificate certificate;
   const Status status =
       CertifyChordal(graph, report->poses, certify, &certificate);
-  if (!status.ok()) return status;
   if (options.on_phase)
     options.on_phase({"certify", true, certificate.seconds});
+  if (status.code() == StatusCode::kCancelled) {
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return Status::Ok();
+  }
+  if (!status.ok()) return status;
   report->certificate = std::move(certificate);
   return Status::Ok();
 }
@@ -48,7 +67,12 @@ void AppendContinuation(Report&& more, Report* into) {
   into->final_cost = more.final_cost;
   into->g2o_chi2_final = more.g2o_chi2_final;
   into->chordal_final = more.chordal_final;
+  std::vector<ceres::IterationSummary> trace =
+      std::move(into->summary.iterations);
+  trace.insert(trace.end(), more.summary.iterations.begin(),
+               more.summary.iterations.end());
   into->summary = std::move(more.summary);
+  into->summary.iterations = std::move(trace);  // both solves' iterations
 }
 
 // Within this factor of −η a failed certificate is taken for a solve that
@@ -68,9 +92,18 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
                             SolveOnce solve_once, Report* report) {
   if (report->interrupted) return Status::Ok();  // no certificate
   Status status = CertifyReport(graph, options, report);
-  if (!status.ok() || report->certificate->certified) return status;
+  if (!status.ok() || !report->certificate || report->certificate->certified)
+    return status;
   const Certificate& first = *report->certificate;
   if (!(first.min_eigenvalue > -kPolishWithin * first.eta)) return status;
+  // Vertices held beyond the gauge are constraints the certificate does not
+  // know: no polish makes such poses critical for the free problem.
+  if (report->fixed_vertices > report->components) return status;
+  if (IsCancelled(options.cancel)) {
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return status;
+  }
   SolveOptions polish = options;
   polish.objective = Objective::kChordal;
   polish.init = Initialization::kFile;
@@ -81,11 +114,13 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
   status = solve_once(graph.WithPoses(report->poses), polish, &polished);
   if (!status.ok()) return status;
   report->certificate_polish_iterations = polished.iterations;
+  const double first_seconds = report->certificate->seconds;
+  report->certificate.reset();  // of poses the polish moved
   AppendContinuation(std::move(polished), report);
   if (report->interrupted) return Status::Ok();
-  const double first_seconds = report->certificate->seconds;
   status = CertifyReport(graph, options, report);
-  if (status.ok()) report->certificate->seconds += first_seconds;
+  if (status.ok() && report->certificate)
+    report->certificate->seconds += first_seconds;
   return status;
 }
 
@@ -108,8 +143,11 @@ Status SolveAndCertify(const Graph& graph, const SolveOptions& options,
     *report = std::move(result);
     return Status::Ok();
   }
+  // The certificate is for least squares: the stage runs without the loss
+  // the final solve may use.
   SolveOptions stage_options = options;
   stage_options.objective = Objective::kChordal;
+  stage_options.loss = Loss::kNone;
   const auto start = std::chrono::steady_clock::now();
   Report stage;
   status = solve_once(graph, stage_options, &stage);
@@ -121,6 +159,13 @@ Status SolveAndCertify(const Graph& graph, const SolveOptions& options,
           .count();
   if (stage.interrupted) {
     // The chordal stage's iterate, reported as what it is.
+    stage.certificate_of = "chordal_stage";
+    *report = std::move(stage);
+    return Status::Ok();
+  }
+  if (IsCancelled(options.cancel)) {
+    stage.interrupted = true;
+    stage.termination = "INTERRUPTED";
     stage.certificate_of = "chordal_stage";
     *report = std::move(stage);
     return Status::Ok();

@@ -99,16 +99,19 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
 // starts from the robust chordal initialisation, *outliers (one entry per
 // edge) marks the edges it judged outliers, and mu is where its schedule
 // ended (RobustStart); otherwise start->outliers is left empty.
-// A robust solve from the trusted edges' spanning tree (GncStart).
-// Whether objective chordal runs on Newton's method (ChordalSolver) for a
-// 3-D graph.
-inline bool UsesChordalNewton(const SolveOptions& options) {
+// Whether objective chordal may run on Newton's method (ChordalSolver) for
+// a 3-D graph: newton, or auto with loss none and no linear solver or
+// sparse library asked for (Solve() also keeps Ceres where the linear
+// solver choice rules a factorisation out).
+inline bool MayUseChordalNewton(const SolveOptions& options) {
   if (options.objective != Objective::kChordal) return false;
   if (options.chordal_solver == ChordalSolver::kAuto)
-    return options.loss == Loss::kNone && options.robust == Robust::kNone;
+    return options.loss == Loss::kNone && options.robust == Robust::kNone &&
+           !options.linear_solver && !options.sparse_library;
   return options.chordal_solver == ChordalSolver::kNewton;
 }
 
+// A robust solve from the trusted edges' spanning tree (GncStart).
 inline bool UsesTrustedTreeStart(const SolveOptions& options) {
   return options.robust != Robust::kNone &&
          options.gnc_start == GncStart::kTrustedTree;

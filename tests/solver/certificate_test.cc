@@ -186,7 +186,14 @@ TEST(CertifyChordal, CertifiesTheOptimumOfAGeneratedSphere) {
     EXPECT_TRUE(certificate.certified) << "sigma " << sigma;
     EXPECT_NEAR(certificate.objective, report.chordal_final,
                 1e-12 * report.chordal_final);
-    EXPECT_LE(certificate.lower_bound, certificate.objective);
+    // The bound is weak duality's, tr Λ − η n d, with tr Λ = f at the
+    // optimum.
+    const double nd = 3.0 * graph.num_vertices();
+    EXPECT_NEAR(certificate.lower_bound,
+                certificate.dual_value - nd * certificate.eta,
+                1e-12 * certificate.objective);
+    EXPECT_NEAR(certificate.dual_value, certificate.objective,
+                1e-8 * certificate.objective);
     EXPECT_LE(certificate.relative_suboptimality_bound, 1e-6);
     EXPECT_EQ(certificate.factorizations, 1);
     // The dense reduced certificate agrees: λ_min ≥ −η.
@@ -320,6 +327,30 @@ TEST(CertifyChordal, RefusesASaddle) {
                                    StackPoses(graph.poses()), certificate);
 }
 
+TEST(CertifyChordal, DoesNotCertifyPosesThatAreNotFinite) {
+  const PoseGraph graph = WindingCycle(5);
+  std::vector<SE3d> poses = graph.poses();
+  poses[2] =
+      SE3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(std::nan(""), 0, 0));
+  Certificate certificate;
+  ASSERT_TRUE(
+      CertifyChordal(graph, poses, CertifyOptions(), &certificate).ok());
+  EXPECT_FALSE(certificate.certified);
+  EXPECT_EQ(certificate.lower_bound, 0);
+}
+
+TEST(CertifyChordal, StopsWhenCancelled) {
+  const PoseGraph graph = WindingCycle(8);
+  CancelFlag cancel(true);
+  CertifyOptions options;
+  options.cancel = &cancel;
+  Certificate certificate;
+  // The first factorisation fails (a critical point, not the minimum); the
+  // search for the negative eigenvalue is where it stops.
+  EXPECT_EQ(CertifyChordal(graph, graph.poses(), options, &certificate).code(),
+            StatusCode::kCancelled);
+}
+
 TEST(CertifyChordal, RefusesBadArguments) {
   const PoseGraph graph = WindingCycle(5);
   Certificate certificate;
@@ -383,6 +414,18 @@ TEST(SolveCertify, RefusesRobustSolvesAndBadTolerances) {
   options.certify_tolerance = 1;
   EXPECT_EQ(Solve(graph, options, &report).message(),
             "certify_tolerance must be in (0, 1) (got 1)");
+  options.certify_tolerance = 1e-6;
+  options.objective = Objective::kChordal;
+  options.loss = Loss::kHuber;
+  EXPECT_EQ(Solve(graph, options, &report).message(),
+            "certify needs loss none with objective chordal: the certificate "
+            "is for the least-squares SE-Sync objective");
+  // With another objective the loss is the final solve's; the chordal stage
+  // runs without it, and is certified.
+  options.objective = Objective::kSe3Log;
+  ASSERT_TRUE(Solve(graph, options, &report).ok());
+  ASSERT_TRUE(report.certificate.has_value());
+  EXPECT_TRUE(report.certificate->certified);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/generate.h"
 #include "liegraph/manifold/so3.h"
 #include "liegraph/solver/certificate.h"
@@ -145,6 +146,26 @@ TEST(ChordalNewton, IsRefusedWhereItDoesNotApply) {
   EXPECT_EQ(Solve(graph, options, &report).message(),
             "chordal_solver newton needs loss none (it minimises the "
             "least-squares objective)");
+  // An edge that cannot weight the objective is refused as Ceres' path
+  // refuses it.
+  Matrix6d degenerate = Matrix6d::Identity();
+  degenerate.bottomRightCorner<3, 3>().setZero();
+  PoseGraphBuilder builder("degenerate");
+  builder.AddVertex(0, SE3d());
+  builder.AddVertex(1, SE3d());
+  builder.AddEdge(0, 1, SE3d(), degenerate, 7);
+  PoseGraph bad;
+  if (builder.Build(&bad).ok()) {
+    options.loss = Loss::kNone;
+    for (ChordalSolver solver :
+         {ChordalSolver::kNewton, ChordalSolver::kCeres}) {
+      options.chordal_solver = solver;
+      EXPECT_EQ(
+          Solve(bad, options, &report).message(),
+          "degenerate:7: information cannot weight the chordal objective");
+    }
+    options.chordal_solver = ChordalSolver::kNewton;
+  }
   // Planar graphs have no Newton solver; auto gives them Ceres.
   GenerateOptions planar_options;
   planar_options.shape = GeneratorShape::kManhattan;

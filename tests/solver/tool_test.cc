@@ -140,8 +140,8 @@ TEST_F(SolveTool, CertifyReportsTheCertificate) {
     EXPECT_THAT(json, HasSubstr("\"certified\": true"));
     EXPECT_EQ(testing::JsonString(json, "certificate_of"), c.of);
     EXPECT_LE(testing::JsonNumber(json, "relative_suboptimality_bound"), 1e-6);
-    EXPECT_LE(testing::JsonNumber(json, "certificate_lower_bound"),
-              testing::JsonNumber(json, "certificate_objective"));
+    EXPECT_GE(testing::JsonNumber(json, "certificate_lower_bound"),
+              (1 - 1e-6) * testing::JsonNumber(json, "certificate_objective"));
     EXPECT_GT(testing::JsonNumber(json, "certify_seconds"), 0);
     if (c.of == "solution")
       EXPECT_DOUBLE_EQ(testing::JsonNumber(json, "certificate_objective"),
