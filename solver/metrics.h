@@ -5,6 +5,7 @@
 #ifndef LIEGRAPH_SOLVER_METRICS_H_
 #define LIEGRAPH_SOLVER_METRICS_H_
 
+#include <cmath>
 #include <vector>
 
 #include "liegraph/core/pose_graph.h"
@@ -26,6 +27,13 @@ struct ChordalWeights {
 // definite (or not finite) gives the weight 0: that part of the edge carries
 // no information.
 ChordalWeights ChordalWeightsOf(const Matrix6d& information);
+
+// Whether both weights are positive and finite, so that the edge can weight
+// the 3-D chordal objective.
+inline bool CanWeightChordal(const ChordalWeights& w) {
+  return w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa) &&
+         std::isfinite(w.tau);
+}
 
 // g2o's EdgeSE3 χ²: Σ eᵀ Ω e with e = [t(E); vec(q(E))],
 // E = Z_ij⁻¹ g_i⁻¹ g_j and q(E) taken with w ≥ 0 (no ½). `poses` is indexed

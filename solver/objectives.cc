@@ -51,9 +51,7 @@ std::unique_ptr<ceres::CostFunction> MakeEdgeCost(Objective objective,
   EdgeWeights weights;
   if (objective == Objective::kChordal) {
     const ChordalWeights w = ChordalWeightsOf(information);
-    if (!(w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa) &&
-          std::isfinite(w.tau)))
-      return nullptr;
+    if (!CanWeightChordal(w)) return nullptr;
     weights.sqrt_kappa = std::sqrt(w.kappa);
     weights.sqrt_tau = std::sqrt(w.tau);
   } else {

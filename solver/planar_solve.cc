@@ -253,15 +253,17 @@ class PlanarChordalStages {
   std::vector<SE2d> poses_;
 };
 
-// The anchors, checked and sorted, or the error; and that every vertex is
-// reached through usable edges.
-Status CheckChordalAnchors(const PoseGraph2D& graph,
-                           const std::vector<int>& anchors,
-                           const EdgeMask& usable, std::vector<int>* sorted) {
-  const Status status = internal::NormalizeAnchors(graph, anchors, sorted);
+// The chordal stages from the anchors, checked and sorted, or the error;
+// and that every vertex is reached through the edges the stages can use.
+Status MakePlanarChordalStages(const PoseGraph2D& graph,
+                               const std::vector<int>& anchors,
+                               std::unique_ptr<PlanarChordalStages>* stages) {
+  std::vector<int> sorted;
+  const Status status = internal::NormalizeAnchors(graph, anchors, &sorted);
   if (!status.ok()) return status;
+  *stages = std::make_unique<PlanarChordalStages>(graph, sorted);
   const SpanningForest forest =
-      BreadthFirstForest(graph.topology(), *sorted, usable);
+      BreadthFirstForest(graph.topology(), sorted, (*stages)->usable());
   if (forest.unreached == 0) return Status::Ok();
   return internal::UnreachedError(graph, forest,
                                   " through edges with usable information");
@@ -272,16 +274,12 @@ Status CheckChordalAnchors(const PoseGraph2D& graph,
 Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
                                std::vector<SE2d>* poses) {
-  EdgeMask usable;
-  UsableWeights(graph, &usable);
-  std::vector<int> sorted;
-  Status status = CheckChordalAnchors(graph, anchors, usable, &sorted);
+  std::unique_ptr<PlanarChordalStages> stages;
+  Status status = MakePlanarChordalStages(graph, anchors, &stages);
+  if (status.ok()) status = stages->Rotations({});
+  if (status.ok()) status = stages->Translations({});
   if (!status.ok()) return status;
-  PlanarChordalStages stages(graph, sorted);
-  status = stages.Rotations({});
-  if (status.ok()) status = stages.Translations({});
-  if (!status.ok()) return status;
-  *poses = stages.poses();
+  *poses = stages->poses();
   return Status::Ok();
 }
 
@@ -298,14 +296,11 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
                                      const SolveOptions& options,
                                      std::vector<SE2d>* poses,
                                      PlanarRobustStart* start) {
-  EdgeMask usable;
-  UsableWeights(graph, &usable);
-  std::vector<int> sorted;
-  Status status = CheckChordalAnchors(graph, anchors, usable, &sorted);
+  std::unique_ptr<PlanarChordalStages> stages_owner;
+  Status status = MakePlanarChordalStages(graph, anchors, &stages_owner);
+  if (status.ok()) status = stages_owner->Rotations({});
   if (!status.ok()) return status;
-  PlanarChordalStages stages(graph, sorted);
-  status = stages.Rotations({});
-  if (!status.ok()) return status;
+  PlanarChordalStages& stages = *stages_owner;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   internal::GncSchedule schedule;
   schedule.kind = options.robust;

@@ -177,9 +177,7 @@ bool UsesChordalNewton(const PoseGraph& graph, const std::vector<int>& anchors,
 // PoseGraphProblem::Build refuses them for Ceres.
 Status CheckChordalWeights(const PoseGraph& graph) {
   for (const Edge& edge : graph.edges()) {
-    const ChordalWeights w = ChordalWeightsOf(edge.information);
-    if (!(w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa) &&
-          std::isfinite(w.tau)))
+    if (!CanWeightChordal(ChordalWeightsOf(edge.information)))
       return InvalidInputError(internal::EdgeLocation(graph, edge) +
                                "information cannot weight the chordal "
                                "objective");

@@ -157,15 +157,10 @@ Status SolveAndCertify(const Graph& graph, const SolveOptions& options,
   const double stage_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
-  if (stage.interrupted) {
+  if (stage.interrupted || IsCancelled(options.cancel)) {
     // The chordal stage's iterate, reported as what it is.
-    stage.certificate_of = "chordal_stage";
-    *report = std::move(stage);
-    return Status::Ok();
-  }
-  if (IsCancelled(options.cancel)) {
+    if (!stage.interrupted) stage.termination = "INTERRUPTED";
     stage.interrupted = true;
-    stage.termination = "INTERRUPTED";
     stage.certificate_of = "chordal_stage";
     *report = std::move(stage);
     return Status::Ok();
