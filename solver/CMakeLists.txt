@@ -34,10 +34,17 @@ target_link_libraries(liegraph_solver PRIVATE SuiteSparse::CHOLMOD)
 # build liegraph, not by projects that link it).
 target_link_libraries(liegraph_solver PRIVATE $<BUILD_INTERFACE:Spectra::Spectra>)
 
+# The solve's summary fields, JSON and outputs (internal/liegraph_solve_output.h),
+# shared by liegraph_solve and the Python module (python/), not installed.
+if(LIEGRAPH_BUILD_TOOLS OR LIEGRAPH_BUILD_PYTHON)
+  add_library(liegraph_solve_report STATIC liegraph_solve_output.cc)
+  set_target_properties(liegraph_solve_report PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(liegraph_solve_report PUBLIC liegraph::solver liegraph::datasets)
+  liegraph_warnings(liegraph_solve_report)
+endif()
 if(LIEGRAPH_BUILD_TOOLS)
-  add_executable(liegraph_solve liegraph_solve.cc liegraph_solve_output.cc
-                 progress_printer.cc)
-  target_link_libraries(liegraph_solve PRIVATE liegraph::solver liegraph::datasets
+  add_executable(liegraph_solve liegraph_solve.cc progress_printer.cc)
+  target_link_libraries(liegraph_solve PRIVATE liegraph_solve_report
                         liegraph_command_line gflags glog::glog)
   liegraph_warnings(liegraph_solve)
 endif()

@@ -22,7 +22,7 @@ double PeakResidentMegabytes() {
 }
 
 template <typename Group>
-void AddRobust(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+void AddRobust(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   const auto& report = run.report;
   json->Add("inlier_threshold", run.options.inlier_threshold);
   json->Add("inlier_threshold_squared", report.inlier_threshold_squared);
@@ -51,7 +51,7 @@ void AddRobust(const BasicSolveToolRun<Group>& run, JsonObject* json) {
 // Each phase's time: reading, check, initialisation, building the problem,
 // the optimiser (and its split).
 template <typename Group>
-void AddPhaseSeconds(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+void AddPhaseSeconds(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   const auto& report = run.report;
   json->Add("read_seconds", run.read_seconds);
   json->Add("check_seconds", report.check_seconds);
@@ -64,7 +64,7 @@ void AddPhaseSeconds(const BasicSolveToolRun<Group>& run, JsonObject* json) {
 
 // SolveOptions::certify: the certificate (certificate.h) and what it is of.
 template <typename Group>
-void AddCertificate(const BasicSolveToolRun<Group>& run, JsonObject* json) {
+void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   const auto& report = run.report;
   json->Add("certify_tolerance", run.options.certify_tolerance);
   json->Add("certificate_of", report.certificate_of);
@@ -119,13 +119,46 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                c.lower_bound, c.relative_suboptimality_bound, c.seconds);
 }
 
+// SummaryFields as JSON text.
+class JsonFields : public SummaryFields {
+ public:
+  std::string str() const { return json_.str(); }
+
+ private:
+  void AddString(std::string_view key, std::string_view value) override {
+    json_.Add(key, value);
+  }
+  void AddNumber(std::string_view key, double value) override {
+    json_.Add(key, value);
+  }
+  void AddInteger(std::string_view key, int value) override {
+    json_.Add(key, value);
+  }
+  void AddBool(std::string_view key, bool value) override {
+    json_.Add(key, value);
+  }
+  void AddTable(std::string_view key,
+                const std::vector<std::vector<double>>& rows) override {
+    json_.AddRows(key, rows);
+  }
+  JsonObject json_;
+};
+
 }  // namespace
 
 template <typename Group>
 std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
+  JsonFields json;
+  AddSummaryFields(run, &json);
+  return json.str();
+}
+
+template <typename Group>
+void AddSummaryFields(const BasicSolveToolRun<Group>& run,
+                      SummaryFields* fields) {
   const SolveOptions& options = run.options;
   const auto& report = run.report;
-  JsonObject json;
+  SummaryFields& json = *fields;
   json.Add("dataset", run.dataset);
   json.Add("dimension", Group::kDimension);
   json.Add("implied_vertices", run.graph->implied_vertices());
@@ -189,7 +222,6 @@ std::string SummaryJson(const BasicSolveToolRun<Group>& run) {
     json.Add("rotation_rmse_deg", run.errors->rotation_rmse_deg);
     json.Add("rpe_rmse_m", run.errors->rpe_rmse_m);
   }
-  return json.str();
 }
 
 template <typename Group>
@@ -275,6 +307,8 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
   }
 }
 
+template void AddSummaryFields(const SolveToolRun&, SummaryFields*);
+template void AddSummaryFields(const PlanarSolveToolRun&, SummaryFields*);
 template std::string SummaryJson(const SolveToolRun&);
 template std::string SummaryJson(const PlanarSolveToolRun&);
 template Status WriteOutputs(const SolveToolRun&, const OutputPaths&);

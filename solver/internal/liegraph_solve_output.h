@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
@@ -40,8 +42,44 @@ struct OutputPaths {
   std::string summary_json;
 };
 
-// The JSON summary (every figure of the run, the per-iteration trace, the
-// outlier edges of a robust solve, peak memory).
+// Where the summary's fields go: the JSON text (SummaryJson), or another
+// front end's own record (the Python module's dict), so that every front end
+// reports the same fields by the same names. Rows are tables of numbers
+// (the per-iteration trace, the outlier edges).
+class SummaryFields {
+ public:
+  virtual ~SummaryFields() = default;
+  void Add(std::string_view key, std::string_view value) {
+    AddString(key, value);
+  }
+  void Add(std::string_view key, const char* value) { AddString(key, value); }
+  void Add(std::string_view key, const std::string& value) {
+    AddString(key, value);
+  }
+  void Add(std::string_view key, double value) { AddNumber(key, value); }
+  void Add(std::string_view key, int value) { AddInteger(key, value); }
+  void Add(std::string_view key, bool value) { AddBool(key, value); }
+  void AddRows(std::string_view key,
+               const std::vector<std::vector<double>>& rows) {
+    AddTable(key, rows);
+  }
+
+ private:
+  virtual void AddString(std::string_view key, std::string_view value) = 0;
+  virtual void AddNumber(std::string_view key, double value) = 0;
+  virtual void AddInteger(std::string_view key, int value) = 0;
+  virtual void AddBool(std::string_view key, bool value) = 0;
+  virtual void AddTable(std::string_view key,
+                        const std::vector<std::vector<double>>& rows) = 0;
+};
+
+// Every figure of the run, the per-iteration trace, the outlier edges of a
+// robust solve, peak memory: the summary's fields, in order.
+template <typename Group>
+void AddSummaryFields(const BasicSolveToolRun<Group>& run,
+                      SummaryFields* fields);
+
+// The summary as JSON (--summary_json).
 template <typename Group>
 std::string SummaryJson(const BasicSolveToolRun<Group>& run);
 
