@@ -17,6 +17,13 @@ option(LIEGRAPH_BUILD_TOOLS "Build liegraph_solve and liegraph_generate" ON)
 option(LIEGRAPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIEGRAPH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(LIEGRAPH_INSTALL "Generate the install rules" ${LIEGRAPH_IS_TOP_LEVEL})
+# The Python module (python/): built when pybind11 and Python's headers are
+# found (Debian: pybind11-dev, python3-dev), skipped with a message otherwise.
+option(LIEGRAPH_BUILD_PYTHON "Build the liegraph Python module" ON)
+
+if(LIEGRAPH_BUILD_TESTS)
+  enable_testing()  # before any folder adds tests (python/ does)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(LieGraphHelpers)
@@ -79,13 +86,15 @@ add_subdirectory(manifold)
 add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(solver)
+if(LIEGRAPH_BUILD_PYTHON AND NOT LIEGRAPH_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(LIEGRAPH_INSTALL)
   include(LieGraphInstall)
 endif()
 
 if(LIEGRAPH_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(LIEGRAPH_BUILD_BENCHMARKS)

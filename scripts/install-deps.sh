@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-dev        # libFuzzer and sanitizer runtimes (scripts/fuzz.sh)
   python3-matplotlib python3-numpy  # plots (scripts/plot_*.py through /usr/bin/python3)
+  pybind11-dev python3-dev     # the Python module (python/)
+  python3-pytest python3-scipy # its tests; scipy is their independent reference
 )
 
 missing=()

@@ -2,7 +2,9 @@
 # package must be relocatable), then configures, builds and runs the
 # out-of-tree consumer in examples/consumer against it. With
 # -DMODE=subdirectory it builds the consumer from the source tree instead.
-# Arguments: BUILD_DIR SOURCE_DIR WORK_DIR MODE [CXX_COMPILER]
+# With PYTHON and PYTHON_DIR (the Python module is built), the installed
+# package must import from <prefix>/PYTHON_DIR and solve.
+# Arguments: BUILD_DIR SOURCE_DIR WORK_DIR MODE [CXX_COMPILER] [PYTHON PYTHON_DIR]
 cmake_minimum_required(VERSION 3.16)
 
 function(run)
@@ -46,6 +48,14 @@ if(MODE STREQUAL "install")
       endif()
     endforeach()
   endforeach()
+  if(PYTHON)
+    run(${CMAKE_COMMAND} -E env "PYTHONPATH=${prefix}/${PYTHON_DIR}" ${PYTHON} -c
+        "import liegraph\ng, t = liegraph.generate(poses=100)\nprint(liegraph.__file__, liegraph.solve(g).termination)")
+    message(STATUS "python: ${last_output}")
+    if(NOT last_output MATCHES "${prefix}/.*CONVERGENCE")
+      message(FATAL_ERROR "the installed Python package did not solve: ${last_output}")
+    endif()
+  endif()
   list(APPEND consumer_args "-DCMAKE_PREFIX_PATH=${prefix}")
 else()
   list(APPEND consumer_args "-DLIEGRAPH_SOURCE_DIR=${SOURCE_DIR}")

@@ -1,0 +1,435 @@
+// liegraph.PoseGraph and PoseGraph2D (vertices and edges as numpy arrays, a
+// graph built from arrays), g2o and TUM files, and generated graphs.
+#include <pybind11/stl.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/datasets/g2o.h"
+#include "liegraph/datasets/generate.h"
+#include "liegraph/python/bindings.h"
+#include "liegraph/python/graph_arrays.h"
+
+namespace liegraph {
+namespace python {
+namespace {
+
+// Reads `object` as int64 ids of shape `shape` (a TypeError unless it holds
+// integers; a ValueError for another shape).
+py::array_t<int64_t> ReadIds(py::handle object, const char* function,
+                             const char* argument,
+                             const std::vector<py::ssize_t>& shape) {
+  py::array array = py::array::ensure(object);
+  if (!array || (array.dtype().kind() != 'i' && array.dtype().kind() != 'u' &&
+                 !(array.size() == 0 && array.dtype().kind() == 'f'))) {
+    PyErr_Clear();
+    throw py::type_error(std::string(function) + ": " + argument +
+                         " must be an array of integer ids");
+  }
+  py::array_t<int64_t> ids =
+      py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(
+          array);
+  if (ids.size() == 0 && shape.size() == 2)  // [] for no edges
+    return py::array_t<int64_t>(std::vector<py::ssize_t>{0, shape[1]});
+  bool matches = ids.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (size_t k = 0; matches && k < shape.size(); ++k)
+    matches = shape[k] < 0 || ids.shape(k) == shape[k];
+  if (!matches) {
+    std::vector<py::ssize_t> got(ids.shape(), ids.shape() + ids.ndim());
+    std::vector<py::ssize_t> item(shape.begin() + 1, shape.end());
+    throw py::value_error(std::string(function) + ": " + argument +
+                          " must have shape " + ShapeText(item, true) +
+                          " (got " + ShapeText(got, false) + ")");
+  }
+  return ids;
+}
+
+// Rows of `array` (an (N, *item) float array), checked to number `count`.
+py::array_t<double> ReadRows(py::handle object, const char* function,
+                             const char* argument,
+                             const std::vector<py::ssize_t>& item,
+                             py::ssize_t count) {
+  py::array_t<double> array = ReadDoubles(object, function, argument);
+  if (array.size() == 0 && count == 0) {
+    std::vector<py::ssize_t> shape = item;
+    shape.insert(shape.begin(), 0);
+    return py::array_t<double>(shape);
+  }
+  bool single = false;
+  const py::ssize_t n =
+      CheckItemShape(array, item, function, argument, &single);
+  if (single || n != count) {
+    std::ostringstream message;
+    message << function << ": " << argument << " must have " << count
+            << " rows of shape " << ShapeText(item, false) << " (got "
+            << (single ? 0 : n) << ")";
+    throw py::value_error(message.str());
+  }
+  return array;
+}
+
+template <typename Group>
+BasicPoseGraph<Group> GraphFromArrays(py::handle poses, py::handle edges,
+                                      py::handle measurements,
+                                      py::handle information, py::handle ids,
+                                      py::handle fixed,
+                                      const std::string& source) {
+  constexpr int kPose = GraphArrays<Group>::kPoseSize;
+  constexpr int kDof = Group::kDof;
+  const char* function = GraphArrays<Group>::kClassName;
+  const py::array_t<double> pose_rows = ReadDoubles(poses, function, "poses");
+  bool single = false;
+  const py::ssize_t n =
+      pose_rows.size() == 0
+          ? 0
+          : CheckItemShape(pose_rows, {kPose}, function, "poses", &single);
+  if (single)
+    throw py::value_error(std::string(function) +
+                          ": poses must have shape (N, " +
+                          std::to_string(kPose) + ")");
+  py::array_t<int64_t> vertex_ids = ids.is_none()
+                                        ? py::array_t<int64_t>(n)
+                                        : ReadIds(ids, function, "ids", {n});
+  if (ids.is_none())
+    for (py::ssize_t k = 0; k < n; ++k) vertex_ids.mutable_data()[k] = k;
+  const py::array_t<int64_t> ends = ReadIds(edges, function, "edges", {-1, 2});
+  const py::ssize_t m = ends.shape(0);
+  const py::array_t<double> z =
+      ReadRows(measurements, function, "measurements", {kPose}, m);
+  py::array_t<double> omega;
+  if (!information.is_none())
+    omega = ReadRows(information, function, "information", {kDof, kDof}, m);
+  BasicPoseGraphBuilder<Group> builder(source.empty() ? "arrays" : source);
+  builder.Reserve(n, m);
+  for (py::ssize_t k = 0; k < n; ++k)
+    builder.AddVertex(vertex_ids.data()[k],
+                      GraphArrays<Group>::PoseOf(pose_rows.data() + k * kPose));
+  for (py::ssize_t e = 0; e < m; ++e) {
+    InformationOf<Group> info = InformationOf<Group>::Identity();
+    if (!information.is_none())
+      info =
+          Eigen::Map<const InformationOf<Group>>(omega.data() + e * kDof * kDof)
+              .transpose();
+    builder.AddEdge(ends.data()[2 * e], ends.data()[2 * e + 1],
+                    GraphArrays<Group>::PoseOf(z.data() + e * kPose), info);
+  }
+  if (!fixed.is_none()) {
+    const py::array_t<int64_t> fixed_ids =
+        ReadIds(fixed, function, "fixed", {-1});
+    for (py::ssize_t k = 0; k < fixed_ids.size(); ++k)
+      builder.Fix(fixed_ids.data()[k]);
+  }
+  BasicPoseGraph<Group> graph;
+  ThrowIfError(builder.Build(&graph));
+  return graph;
+}
+
+template <typename Group>
+void BindGraph(py::module_& m, const char* doc) {
+  using Graph = BasicPoseGraph<Group>;
+  using Arrays = GraphArrays<Group>;
+  constexpr int kPose = Arrays::kPoseSize;
+  constexpr int kDof = Group::kDof;
+  py::class_<Graph>(m, Arrays::kClassName, doc)
+      .def(py::init(&GraphFromArrays<Group>), py::arg("poses"),
+           py::arg("edges"), py::arg("measurements"),
+           py::arg("information") = py::none(), py::arg("ids") = py::none(),
+           py::arg("fixed") = py::none(), py::arg("source") = "",
+           "A graph from arrays: poses (N, P), edges (M, 2) of vertex ids, "
+           "measurements (M, P), information (M, D, D) (None: identity), ids "
+           "(N,) (None: 0 .. N-1), fixed ids; checked by the same rules as a "
+           "file (InvalidInputError naming the element).")
+      .def_property_readonly("dimension",
+                             [](const Graph&) { return Group::kDimension; })
+      .def_property_readonly("source", &Graph::source)
+      .def_property_readonly("num_vertices", &Graph::num_vertices)
+      .def_property_readonly("num_edges", &Graph::num_edges)
+      .def_property_readonly(
+          "implied_vertices", &Graph::implied_vertices,
+          "Vertices made from the edges (files that list only edges).")
+      .def_property_readonly(
+          "ids",
+          [](const Graph& g) {
+            py::array_t<int64_t> ids(g.num_vertices());
+            for (int k = 0; k < g.num_vertices(); ++k)
+              ids.mutable_data()[k] = g.vertices()[k].id;
+            return ids;
+          },
+          "Vertex ids (N,), in vertex order.")
+      .def_property_readonly(
+          "poses", [](const Graph& g) { return Arrays::Poses(g.poses()); },
+          Arrays::kPosesDoc)
+      .def_property_readonly(
+          "edges",
+          [](const Graph& g) {
+            py::array_t<int64_t> ends({g.num_edges(), 2});
+            for (int e = 0; e < g.num_edges(); ++e) {
+              ends.mutable_data()[2 * e] = g.edges()[e].from;
+              ends.mutable_data()[2 * e + 1] = g.edges()[e].to;
+            }
+            return ends;
+          },
+          "Edge endpoints (M, 2) as vertex ids [from, to].")
+      .def_property_readonly(
+          "edge_indices",
+          [](const Graph& g) {
+            py::array_t<int64_t> ends({g.num_edges(), 2});
+            for (int e = 0; e < g.num_edges(); ++e) {
+              ends.mutable_data()[2 * e] = g.ends(e).from;
+              ends.mutable_data()[2 * e + 1] = g.ends(e).to;
+            }
+            return ends;
+          },
+          "Edge endpoints (M, 2) as vertex indices (rows of poses).")
+      .def_property_readonly(
+          "measurements",
+          [](const Graph& g) {
+            std::vector<Group> z;
+            z.reserve(g.num_edges());
+            for (const auto& edge : g.edges()) z.push_back(edge.measurement);
+            return Arrays::Poses(z);
+          },
+          "Measurements Z_ij ~ g_i^-1 g_j (M, P), stored like poses.")
+      .def_property_readonly(
+          "information",
+          [](const Graph& g) {
+            py::array_t<double> info({g.num_edges(), kDof, kDof});
+            for (int e = 0; e < g.num_edges(); ++e)
+              Eigen::Map<InformationOf<Group>>{info.mutable_data() +
+                                               e* kDof* kDof} =
+                  g.edges()[e].information;  // symmetric: order irrelevant
+            return info;
+          },
+          "Information matrices (M, D, D), over g2o's coordinates.")
+      .def_property_readonly(
+          "edge_lines",
+          [](const Graph& g) {
+            py::array_t<int64_t> lines(g.num_edges());
+            for (int e = 0; e < g.num_edges(); ++e)
+              lines.mutable_data()[e] = g.edges()[e].line;
+            return lines;
+          },
+          "The 1-based file line of each edge (0 for edges made in code).")
+      .def_property_readonly(
+          "fixed",
+          [](const Graph& g) {
+            py::array_t<int64_t> ids(
+                static_cast<py::ssize_t>(g.fixed().size()));
+            for (size_t k = 0; k < g.fixed().size(); ++k)
+              ids.mutable_data()[k] = g.vertices()[g.fixed()[k]].id;
+            return ids;
+          },
+          "Ids of the vertices held fixed.")
+      .def(
+          "with_poses",
+          [](const Graph& g, py::handle poses) {
+            const py::array_t<double> rows = ReadRows(
+                poses, "with_poses", "poses", {kPose}, g.num_vertices());
+            std::vector<Group> list;
+            list.reserve(g.num_vertices());
+            for (int k = 0; k < g.num_vertices(); ++k) {
+              list.push_back(Arrays::PoseOf(rows.data() + k * kPose));
+              if (!list.back().IsFinite())
+                throw py::value_error("with_poses: pose " + std::to_string(k) +
+                                      " is not finite");
+            }
+            return g.WithPoses(list);
+          },
+          py::arg("poses"),
+          "The same graph (edges, fixed vertices) with other poses (N, P).")
+      .def("__repr__", [](const Graph& g) {
+        return std::string(Arrays::kClassName) + "(" +
+               std::to_string(g.num_vertices()) + " poses, " +
+               std::to_string(g.num_edges()) + " edges, source='" + g.source() +
+               "')";
+      });
+}
+
+// `graph` as the Python object of its dimension, after warning about what
+// the reader flagged.
+py::object GraphObject(AnyPoseGraph&& graph, const G2oReadReport& report,
+                       const std::string& name, py::handle dimension) {
+  if (!dimension.is_none()) {
+    const int wanted = dimension.cast<int>();
+    if (wanted != 2 && wanted != 3)
+      ThrowIfError(InvalidArgumentError("dimension must be 2, 3 or None (got " +
+                                        std::to_string(wanted) + ")"));
+    if (wanted != graph.dimension)
+      ThrowIfError(InvalidInputError(
+          name + ": a " + (graph.dimension == 2 ? "planar" : "3-D") +
+          " graph, but dimension=" + std::to_string(wanted) + " asks for " +
+          (wanted == 2 ? "planar" : "3-D")));
+  }
+  for (const std::string& warning : report.warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 2) != 0)
+      throw py::error_already_set();
+  if (graph.dimension == 2) return py::cast(std::move(graph.graph2d));
+  return py::cast(std::move(graph.graph3d));
+}
+
+py::object ReadGraph(const std::string& path, py::handle dimension) {
+  AnyPoseGraph graph;
+  G2oReadReport report;
+  Status status;
+  {
+    CancelFlag cancel{false};
+    InterruptScope interrupts(&cancel);
+    G2oReadOptions options;
+    options.cancel = &cancel;
+    py::gil_scoped_release release;
+    status = ReadAnyG2o(path, &graph, &report, options);
+    if (status.ok() && interrupts.interrupted())
+      status = CancelledError("interrupted while reading " + path);
+  }
+  ThrowIfError(status);
+  return GraphObject(std::move(graph), report, path, dimension);
+}
+
+py::object ParseGraph(const std::string& text, const std::string& name,
+                      py::handle dimension) {
+  AnyPoseGraph graph;
+  G2oReadReport report;
+  std::istringstream in(text);
+  ThrowIfError(ParseAnyG2o(in, name, &graph, &report));
+  return GraphObject(std::move(graph), report, name, dimension);
+}
+
+template <typename Graph>
+void BindFiles(py::module_& m) {
+  m.def(
+      "write_g2o",
+      [](const Graph& g, const std::string& path) {
+        ThrowIfError(WriteG2o(g, path));
+      },
+      py::arg("graph"), py::arg("path"),
+      "Writes the graph as g2o (every double round-trips), atomically: a "
+      "temporary file renamed over path.");
+  m.def(
+      "write_tum",
+      [](const Graph& g, const std::string& path) {
+        ThrowIfError(WriteTum(g, path));
+      },
+      py::arg("graph"), py::arg("path"),
+      "Writes the trajectory as TUM lines 'id tx ty tz qx qy qz qw', "
+      "atomically.");
+  m.def(
+      "format_g2o", [](const Graph& g) { return FormatG2o(g); },
+      py::arg("graph"), "The g2o text write_g2o writes.");
+}
+
+// Per-edge flags as a bool array.
+py::array_t<bool> Flags(const std::vector<bool>& flags) {
+  py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
+  for (size_t k = 0; k < flags.size(); ++k) out.mutable_data()[k] = flags[k];
+  return out;
+}
+
+template <typename Generated>
+py::tuple GeneratedTuple(const Generated& generated, bool labels) {
+  if (!labels) return py::make_tuple(generated.graph, TrueGraph(generated));
+  py::dict flags;
+  flags["outlier"] = Flags(generated.edge_is_outlier);
+  flags["odometry"] = Flags(generated.edge_is_odometry);
+  return py::make_tuple(generated.graph, TrueGraph(generated), flags);
+}
+
+py::tuple GenerateGraph(const std::string& shape, int poses, int dimension,
+                        int rings, int per_ring, uint64_t seed,
+                        double rotation_sigma, double translation_sigma,
+                        double outlier_ratio, bool labels) {
+  GenerateOptions options;
+  ThrowIfError(ParseOption("shape", shape, &options.shape));
+  options.poses = poses;
+  options.dimension = dimension;
+  options.rings = rings;
+  options.per_ring = per_ring;
+  options.seed = seed;
+  options.rotation_sigma = rotation_sigma;
+  options.translation_sigma = translation_sigma;
+  options.outlier_ratio = outlier_ratio;
+  if (GeneratedDimension(options) == 2) {
+    GeneratedGraph2D generated;
+    Status status;
+    {
+      py::gil_scoped_release release;
+      status = GeneratePlanar(options, &generated);
+    }
+    ThrowIfError(status);
+    return GeneratedTuple(generated, labels);
+  }
+  GeneratedGraph generated;
+  Status status;
+  {
+    py::gil_scoped_release release;
+    status = Generate(options, &generated);
+  }
+  ThrowIfError(status);
+  return GeneratedTuple(generated, labels);
+}
+
+template <typename Graph>
+void BindAddOutliers(py::module_& m) {
+  m.def(
+      "add_outliers",
+      [](const Graph& graph, int count, uint64_t seed) {
+        Graph out;
+        std::vector<bool> is_outlier;
+        ThrowIfError(AddOutliers(graph, count, seed, &out, &is_outlier));
+        return py::make_tuple(out, Flags(is_outlier));
+      },
+      py::arg("graph"), py::arg("count"), py::arg("seed") = 1,
+      "The robust-SLAM protocol (liegraph_generate --add_outliers): the graph "
+      "with `count` wrong loop closures appended (random vertices, random "
+      "relative poses, the information of a typical edge). Returns (graph, "
+      "is_outlier per edge).");
+}
+
+}  // namespace
+
+void BindGraphs(py::module_& m) {
+  BindGraph<SE3d>(
+      m,
+      "A 3-D pose graph: vertices with poses [tx ty tz qx qy qz qw] "
+      "(T_world_vertex) and edges i -> j measuring Z_ij ~ g_i^-1 "
+      "g_j with a 6x6 information over g2o's [t; vec(q)]. "
+      "Immutable; arrays are copies.");
+  BindGraph<SE2d>(m,
+                  "A planar pose graph: poses [x y theta], edges with a 3x3 "
+                  "information over g2o's [x y theta]. Immutable; arrays are "
+                  "copies.");
+  m.def("read_g2o", &ReadGraph, py::arg("path"),
+        py::arg("dimension") = py::none(),
+        "Reads a g2o file (VERTEX_SE3:QUAT/EDGE_SE3:QUAT or VERTEX_SE2/"
+        "EDGE_SE2, FIX; edge-only files too) as PoseGraph or PoseGraph2D; "
+        "dimension=2 or 3 requires that dimension. Errors are "
+        "InvalidInputError('file:line: reason'); the reader's warnings are "
+        "UserWarnings. Ctrl-C stops it (KeyboardInterrupt).");
+  m.def("parse_g2o", &ParseGraph, py::arg("text"), py::arg("name") = "<string>",
+        py::arg("dimension") = py::none(),
+        "read_g2o on text; messages name it `name`.");
+  BindFiles<PoseGraph>(m);
+  BindFiles<PoseGraph2D>(m);
+  BindAddOutliers<PoseGraph>(m);
+  BindAddOutliers<PoseGraph2D>(m);
+  const GenerateOptions defaults;
+  m.def("generate", &GenerateGraph,
+        py::arg("shape") = std::string(NameOf(defaults.shape)),
+        py::arg("poses") = defaults.poses,
+        py::arg("dimension") = defaults.dimension,
+        py::arg("rings") = defaults.rings,
+        py::arg("per_ring") = defaults.per_ring,
+        py::arg("seed") = defaults.seed,
+        py::arg("rotation_sigma") = defaults.rotation_sigma,
+        py::arg("translation_sigma") = defaults.translation_sigma,
+        py::arg("outlier_ratio") = defaults.outlier_ratio,
+        py::arg("labels") = false,
+        "A synthetic graph and its ground truth, as liegraph_generate makes "
+        "them (same options, same seed, same graph): returns (graph, truth), "
+        "truth with the true poses and only the true edges; labels=True adds "
+        "a dict of per-edge bool arrays 'outlier' and 'odometry'.");
+}
+
+}  // namespace python
+}  // namespace liegraph

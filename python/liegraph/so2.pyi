@@ -1,0 +1,6 @@
+"""SO(2): angles (a scalar or an (N,) array) and 2x2 matrices."""
+from numpy.typing import ArrayLike, NDArray
+import numpy as np
+
+def exp(theta: ArrayLike) -> NDArray[np.float64]: ...
+def log(R: ArrayLike) -> NDArray[np.float64]: ...

@@ -1,0 +1,460 @@
+// liegraph._solve (solve()'s C++ half: keywords → SolveOptions, the solve
+// without the GIL, the summary fields as a dict) and the metrics.
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "liegraph/datasets/g2o.h"
+#include "liegraph/python/bindings.h"
+#include "liegraph/python/graph_arrays.h"
+#include "liegraph/solver/internal/liegraph_solve_output.h"
+#include "liegraph/solver/metrics.h"
+#include "liegraph/solver/planar.h"
+#include "liegraph/solver/solve.h"
+
+namespace liegraph {
+namespace python {
+namespace {
+
+// A Python callback's exception, kept until the solve returns (the callback
+// also stops the solve through the cancel flag).
+struct CallbackState {
+  CancelFlag cancel{false};
+  std::optional<py::error_already_set> error;
+};
+
+// One keyword of solve(): its default (as the command line spells it) and
+// how it sets SolveOptions.
+struct Keyword {
+  std::string name;
+  std::function<py::object()> default_value;
+  std::function<void(py::handle, SolveOptions*, CallbackState*)> set;
+};
+
+[[noreturn]] void WrongType(const std::string& name, const char* expected,
+                            py::handle value) {
+  throw py::type_error(
+      "solve(): " + name + " must be " + expected + " (got " +
+      std::string(py::str(py::type::of(value).attr("__name__"))) + ")");
+}
+
+template <typename Enum>
+Keyword EnumKeyword(const char* name, Enum SolveOptions::*field) {
+  return {
+      name,
+      [field] { return py::str(std::string(NameOf(SolveOptions().*field))); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (!py::isinstance<py::str>(value))
+          WrongType(name, ("a str (" + NameList<Enum>() + ")").c_str(), value);
+        ThrowIfError(
+            ParseOption(name, value.cast<std::string>(), &(options->*field)));
+      }};
+}
+
+// Values that may also be "auto" (liegraph chooses).
+template <typename Enum>
+Keyword AutoEnumKeyword(const char* name,
+                        std::optional<Enum> SolveOptions::*field) {
+  return {
+      name, [] { return py::str("auto"); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (!py::isinstance<py::str>(value))
+          WrongType(name, ("a str (auto, " + NameList<Enum>() + ")").c_str(),
+                    value);
+        const std::string text = value.cast<std::string>();
+        if (text == "auto") {
+          (options->*field).reset();
+          return;
+        }
+        Enum parsed{};
+        if (!ParseName(text, &parsed))
+          ThrowIfError(InvalidArgumentError(
+              "unknown value '" + text + "' for " + name + " (expected auto, " +
+              NameList<Enum>() + ")"));
+        options->*field = parsed;
+      }};
+}
+
+bool IsNumber(py::handle value) {
+  return !py::isinstance<py::bool_>(value) &&
+         (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value));
+}
+
+Keyword DoubleKeyword(const char* name, double SolveOptions::*field) {
+  return {
+      name, [field] { return py::float_(SolveOptions().*field); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (!IsNumber(value)) WrongType(name, "a number", value);
+        options->*field = value.cast<double>();
+      }};
+}
+
+// Not given (None): chosen per solve (see SolveOptions).
+Keyword OptionalDoubleKeyword(const char* name,
+                              std::optional<double> SolveOptions::*field) {
+  return {
+      name, [] { return py::none(); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (value.is_none()) {
+          (options->*field).reset();
+          return;
+        }
+        if (!IsNumber(value)) WrongType(name, "a number or None", value);
+        options->*field = value.cast<double>();
+      }};
+}
+
+Keyword IntKeyword(const char* name, int SolveOptions::*field) {
+  return {
+      name, [field] { return py::int_(SolveOptions().*field); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (py::isinstance<py::bool_>(value) ||
+            !py::isinstance<py::int_>(value))
+          WrongType(name, "an int", value);
+        options->*field = value.cast<int>();
+      }};
+}
+
+Keyword BoolKeyword(const char* name, bool SolveOptions::*field) {
+  return {
+      name, [field] { return py::bool_(SolveOptions().*field); },
+      [name, field](py::handle value, SolveOptions* options, CallbackState*) {
+        if (!py::isinstance<py::bool_>(value)) WrongType(name, "a bool", value);
+        options->*field = value.cast<bool>();
+      }};
+}
+
+// A callback keyword: `make` turns the Python callable into the option's
+// std::function (which takes the GIL, and on an exception keeps it and
+// stops the solve).
+template <typename Arg>
+Keyword CallbackKeyword(const char* name,
+                        std::function<void(const Arg&)> SolveOptions::*field,
+                        std::function<py::dict(const Arg&)> to_dict) {
+  return {name, [] { return py::none(); },
+          [name, field, to_dict](py::handle value, SolveOptions* options,
+                                 CallbackState* state) {
+            if (value.is_none()) return;
+            if (!PyCallable_Check(value.ptr()))
+              WrongType(name, "callable or None", value);
+            py::function callback = py::reinterpret_borrow<py::function>(value);
+            options->*field = [callback, to_dict, state](const Arg& arg) {
+              py::gil_scoped_acquire acquire;
+              if (state->error) return;
+              try {
+                callback(to_dict(arg));
+              } catch (py::error_already_set& error) {
+                state->error = std::move(error);
+                state->cancel.store(true);
+              }
+            };
+          }};
+}
+
+const std::vector<Keyword>& Keywords() {
+  static const std::vector<Keyword> keywords = [] {
+    std::vector<Keyword> k;
+    k.push_back(EnumKeyword("objective", &SolveOptions::objective));
+    k.push_back(EnumKeyword("parametrization", &SolveOptions::parametrization));
+    k.push_back(EnumKeyword("jacobians", &SolveOptions::jacobians));
+    k.push_back(EnumKeyword("init", &SolveOptions::init));
+    k.push_back(EnumKeyword("loss", &SolveOptions::loss));
+    k.push_back(DoubleKeyword("loss_scale", &SolveOptions::loss_scale));
+    k.push_back(EnumKeyword("robust", &SolveOptions::robust));
+    k.push_back(
+        DoubleKeyword("inlier_threshold", &SolveOptions::inlier_threshold));
+    k.push_back(EnumKeyword("trusted_edges", &SolveOptions::trusted_edges));
+    k.push_back({"trusted_edge_indices", [] { return py::tuple(); },
+                 [](py::handle value, SolveOptions* options, CallbackState*) {
+                   try {
+                     options->trusted_edge_indices =
+                         value.cast<std::vector<int>>();
+                   } catch (const py::cast_error&) {
+                     WrongType("trusted_edge_indices",
+                               "a sequence of edge indices (int)", value);
+                   }
+                 }});
+    k.push_back(EnumKeyword("gnc_start", &SolveOptions::gnc_start));
+    k.push_back(DoubleKeyword("gnc_mu_step", &SolveOptions::gnc_mu_step));
+    k.push_back(
+        IntKeyword("gnc_max_iterations", &SolveOptions::gnc_max_iterations));
+    k.push_back(EnumKeyword("chordal_solver", &SolveOptions::chordal_solver));
+    k.push_back(BoolKeyword("certify", &SolveOptions::certify));
+    k.push_back(
+        DoubleKeyword("certify_tolerance", &SolveOptions::certify_tolerance));
+    k.push_back(EnumKeyword("information_fix", &SolveOptions::information_fix));
+    k.push_back(
+        BoolKeyword("fix_each_component", &SolveOptions::fix_each_component));
+    k.push_back(IntKeyword("max_iterations", &SolveOptions::max_iterations));
+    k.push_back(IntKeyword("num_threads", &SolveOptions::num_threads));
+    k.push_back(IntKeyword("openmp_threads", &SolveOptions::openmp_threads));
+    k.push_back(EnumKeyword("trust_region", &SolveOptions::trust_region));
+    k.push_back(AutoEnumKeyword("linear_solver", &SolveOptions::linear_solver));
+    k.push_back(
+        AutoEnumKeyword("sparse_library", &SolveOptions::sparse_library));
+    k.push_back(DoubleKeyword("cg_tolerance", &SolveOptions::cg_tolerance));
+    k.push_back(
+        IntKeyword("max_cg_iterations", &SolveOptions::max_cg_iterations));
+    k.push_back(OptionalDoubleKeyword("function_tolerance",
+                                      &SolveOptions::function_tolerance));
+    k.push_back(
+        DoubleKeyword("gradient_tolerance", &SolveOptions::gradient_tolerance));
+    k.push_back(DoubleKeyword("parameter_tolerance",
+                              &SolveOptions::parameter_tolerance));
+    k.push_back(DoubleKeyword("initial_trust_region_radius",
+                              &SolveOptions::initial_trust_region_radius));
+    k.push_back(DoubleKeyword("max_trust_region_radius",
+                              &SolveOptions::max_trust_region_radius));
+    k.push_back(CallbackKeyword<ceres::IterationSummary>(
+        "on_iteration", &SolveOptions::on_iteration,
+        [](const ceres::IterationSummary& it) {
+          py::dict d;
+          d["iteration"] = it.iteration;
+          d["cost"] = it.cost;
+          d["cost_change"] = it.cost_change;
+          d["gradient_max_norm"] = it.gradient_max_norm;
+          d["step_norm"] = it.step_norm;
+          d["step_is_successful"] = it.step_is_successful;
+          d["trust_region_radius"] = it.trust_region_radius;
+          d["linear_solver_iterations"] = it.linear_solver_iterations;
+          d["cumulative_seconds"] = it.cumulative_time_in_seconds;
+          return d;
+        }));
+    k.push_back(CallbackKeyword<PhaseProgress>(
+        "on_phase", &SolveOptions::on_phase, [](const PhaseProgress& p) {
+          py::dict d;
+          d["phase"] = p.phase;
+          d["finished"] = p.finished;
+          d["seconds"] = p.seconds;
+          return d;
+        }));
+    k.push_back(CallbackKeyword<GncStep>(
+        "on_gnc_step", &SolveOptions::on_gnc_step, [](const GncStep& s) {
+          py::dict d;
+          d["iteration"] = s.iteration;
+          d["mu"] = s.mu;
+          d["inliers"] = s.inliers;
+          d["outliers"] = s.outliers;
+          d["solves"] = s.solves;
+          d["cost"] = s.cost;
+          return d;
+        }));
+    k.push_back(CallbackKeyword<ChordalStageProgress>(
+        "on_init_stage", &SolveOptions::on_init_stage,
+        [](const ChordalStageProgress& s) {
+          py::dict d;
+          d["stage"] = std::string(s.stage);
+          d["solve"] = s.solve;
+          d["used_cg"] = s.used_cg;
+          d["cg_iterations"] = s.cg_iterations;
+          d["seconds"] = s.seconds;
+          return d;
+        }));
+    return k;
+  }();
+  return keywords;
+}
+
+SolveOptions OptionsOf(const py::dict& keywords, CallbackState* state) {
+  SolveOptions options;
+  for (const auto& [key, value] : keywords) {
+    const std::string name = py::str(key);
+    const Keyword* keyword = nullptr;
+    for (const Keyword& k : Keywords())
+      if (k.name == name) keyword = &k;
+    if (keyword == nullptr)
+      throw py::type_error("solve() got an unexpected keyword argument '" +
+                           name + "'");
+    keyword->set(value, &options, state);
+  }
+  ThrowIfError(ValidateSolveOptions(options));
+  return options;
+}
+
+// The summary's fields as a Python dict (tables as float64 arrays).
+class DictFields : public SummaryFields {
+ public:
+  py::dict dict;
+
+ private:
+  void AddString(std::string_view key, std::string_view value) override {
+    dict[py::str(std::string(key))] = py::str(std::string(value));
+  }
+  void AddNumber(std::string_view key, double value) override {
+    dict[py::str(std::string(key))] = py::float_(value);
+  }
+  void AddInteger(std::string_view key, int value) override {
+    dict[py::str(std::string(key))] = py::int_(value);
+  }
+  void AddBool(std::string_view key, bool value) override {
+    dict[py::str(std::string(key))] = py::bool_(value);
+  }
+  void AddTable(std::string_view key,
+                const std::vector<std::vector<double>>& rows) override {
+    const py::ssize_t columns =
+        rows.empty() ? 0 : static_cast<py::ssize_t>(rows[0].size());
+    py::array_t<double> table({static_cast<py::ssize_t>(rows.size()), columns});
+    for (size_t r = 0; r < rows.size(); ++r)
+      for (py::ssize_t c = 0; c < columns; ++c)
+        table.mutable_data()[r * columns + c] = rows[r][c];
+    dict[py::str(std::string(key))] = table;
+  }
+};
+
+Status SolveAny(const PoseGraph& graph, const SolveOptions& options,
+                SolveReport* report) {
+  return Solve(graph, options, report);
+}
+Status SolveAny(const PoseGraph2D& graph, const SolveOptions& options,
+                PlanarSolveReport* report) {
+  return SolvePlanar(graph, options, report);
+}
+SolveOptions OptionsFor(const PoseGraph&, const SolveOptions& options) {
+  return options;
+}
+SolveOptions OptionsFor(const PoseGraph2D&, const SolveOptions& options) {
+  return PlanarOptions(options);
+}
+
+// The ground truth: None, a graph of the same dimension, or a g2o path.
+template <typename Group>
+std::optional<BasicPoseGraph<Group>> TruthOf(py::handle truth) {
+  using Graph = BasicPoseGraph<Group>;
+  if (truth.is_none()) return std::nullopt;
+  if (py::isinstance<Graph>(truth)) return truth.cast<Graph>();
+  if (py::isinstance<py::str>(truth)) {
+    Graph graph;
+    ThrowIfError(ReadG2o(truth.cast<std::string>(), &graph));
+    return graph;
+  }
+  throw py::type_error(std::string("solve(): ground_truth must be None, a ") +
+                       GraphArrays<Group>::kClassName + " or a g2o path");
+}
+
+template <typename Group>
+py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
+                     const py::dict& keywords, py::handle ground_truth) {
+  CallbackState state;
+  BasicSolveToolRun<Group> run;
+  run.options = OptionsFor(graph, OptionsOf(keywords, &state));
+  const std::optional<BasicPoseGraph<Group>> truth =
+      TruthOf<Group>(ground_truth);
+  run.dataset = graph.source();
+  run.graph = &graph;
+  run.heap = "python";
+  run.options.cancel = &state.cancel;
+  Status status;
+  {
+    InterruptScope interrupts(&state.cancel);
+    py::gil_scoped_release release;
+    status = SolveAny(graph, run.options, &run.report);
+  }
+  run.options.cancel = nullptr;
+  if (state.error) throw std::move(*state.error);
+  ThrowIfError(status);
+  if (truth) {
+    TrajectoryErrors errors;
+    ThrowIfError(
+        CompareToGroundTruth(graph.WithPoses(run.report.poses), *truth, &errors)
+            .WithPrefix("ground truth: "));
+    run.errors = errors;
+    if (run.options.robust != Robust::kNone)
+      run.classification =
+          ClassifyOutliers(graph, run.report.outlier_edges, *truth);
+  }
+  DictFields fields;
+  AddSummaryFields(run, &fields);
+  // What the JSON summary has no room for (its "poses" is their number).
+  py::dict arrays;
+  arrays["poses"] = GraphArrays<Group>::Poses(run.report.poses);
+  arrays["initial_poses"] = GraphArrays<Group>::Poses(run.report.initial_poses);
+  arrays["edge_weights"] = py::array_t<double>(
+      static_cast<py::ssize_t>(run.report.edge_weights.size()),
+      run.report.edge_weights.data());
+  py::array_t<int64_t> indices(
+      static_cast<py::ssize_t>(run.report.outlier_edges.size()));
+  for (size_t k = 0; k < run.report.outlier_edges.size(); ++k)
+    indices.mutable_data()[k] = run.report.outlier_edges[k];
+  arrays["outlier_edge_indices"] = indices;
+  arrays["message"] = run.report.message;
+  return py::make_tuple(fields.dict, arrays);
+}
+
+// The poses to evaluate: `poses` (N, P), checked as with_poses checks
+// them, or the graph's own.
+template <typename Group>
+std::vector<Group> PosesOf(const BasicPoseGraph<Group>& graph,
+                           py::handle poses) {
+  if (poses.is_none()) return graph.poses();
+  return py::cast(graph)
+      .attr("with_poses")(poses)
+      .template cast<BasicPoseGraph<Group>>()
+      .poses();
+}
+
+py::dict ErrorsDict(const TrajectoryErrors& errors) {
+  py::dict d;
+  d["ate_rmse_m"] = errors.ate_rmse_m;
+  d["rotation_rmse_deg"] = errors.rotation_rmse_deg;
+  d["rpe_rmse_m"] = errors.rpe_rmse_m;
+  d["matched"] = errors.matched;
+  return d;
+}
+
+template <typename Group>
+void BindSolveFor(py::module_& m) {
+  using Graph = BasicPoseGraph<Group>;
+  m.def("_solve", &SolveGraph<Group>, py::arg("graph"), py::arg("options"),
+        py::arg("ground_truth") = py::none());
+  m.def(
+      "g2o_chi2",
+      [](const Graph& graph, py::handle poses) {
+        return G2oChi2(graph, PosesOf(graph, poses));
+      },
+      py::arg("graph"), py::arg("poses") = py::none(),
+      "g2o's chi2, sum of e^T Omega e (EdgeSE3 / EdgeSE2 error), at `poses` "
+      "(N, P) or the graph's own.");
+  m.def(
+      "chordal_objective",
+      [](const Graph& graph, py::handle poses) {
+        return ChordalObjective(graph, PosesOf(graph, poses));
+      },
+      py::arg("graph"), py::arg("poses") = py::none(),
+      "The SE-Sync objective sum kappa |R_j - R_i R_ij|_F^2 + tau |t_j - t_i - "
+      "R_i t_ij|^2 (no 1/2), at `poses` (N, P) or the graph's own.");
+  m.def(
+      "trajectory_errors",
+      [](const Graph& estimate, const Graph& truth) {
+        TrajectoryErrors errors;
+        ThrowIfError(CompareToGroundTruth(estimate, truth, &errors));
+        return ErrorsDict(errors);
+      },
+      py::arg("estimate"), py::arg("truth"),
+      "ATE (after the best rigid alignment), rotation RMSE and RPE against a "
+      "ground truth, vertices matched by id: a dict with the summary's names "
+      "ate_rmse_m, rotation_rmse_deg, rpe_rmse_m, matched.");
+}
+
+}  // namespace
+
+void BindSolve(py::module_& m) {
+  BindSolveFor<SE3d>(m);
+  BindSolveFor<SE2d>(m);
+  m.def(
+      "_solve_option_defaults",
+      [] {
+        py::dict d;
+        for (const Keyword& k : Keywords())
+          d[py::str(k.name)] = k.default_value();
+        return d;
+      },
+      "solve()'s keywords and their defaults, in order.");
+}
+
+}  // namespace python
+}  // namespace liegraph
