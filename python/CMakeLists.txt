@@ -35,7 +35,7 @@ pybind11_add_module(liegraph_python MODULE
 set_target_properties(liegraph_python PROPERTIES
   OUTPUT_NAME _liegraph
   LIBRARY_OUTPUT_DIRECTORY "${package_dir}")
-target_link_libraries(liegraph_python PRIVATE liegraph_solve_report)
+target_link_libraries(liegraph_python PRIVATE liegraph_solve_report Threads::Threads)
 liegraph_warnings(liegraph_python)
 foreach(file __init__.py __init__.pyi so3.pyi se3.pyi so2.pyi se2.pyi py.typed)
   configure_file(liegraph/${file} "${package_dir}/${file}" COPYONLY)

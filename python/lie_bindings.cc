@@ -3,8 +3,10 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "liegraph/manifold/se2.h"
@@ -31,6 +33,34 @@ std::vector<py::ssize_t> ItemShape(int rows, int cols) {
   return {rows, cols};
 }
 
+// Threads the vectorised functions use: 0 means one per hardware thread.
+int vectorized_threads = 0;
+
+// Below this many elements per thread, starting a thread costs more than it
+// saves.
+constexpr py::ssize_t kElementsPerThread = 1 << 14;
+
+// Runs body(begin, end) over [0, count) in contiguous chunks, one per
+// thread, on up to vectorized_threads threads.
+template <typename Body>
+void ParallelFor(py::ssize_t count, const Body& body) {
+  const int hardware = static_cast<int>(std::thread::hardware_concurrency());
+  const int wanted =
+      vectorized_threads > 0 ? vectorized_threads : std::max(hardware, 1);
+  const py::ssize_t threads = std::max<py::ssize_t>(
+      1, std::min<py::ssize_t>(wanted, count / kElementsPerThread));
+  if (threads == 1) {
+    body(0, count);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const py::ssize_t chunk = (count + threads - 1) / threads;
+  for (py::ssize_t t = 1; t < threads; ++t)
+    pool.emplace_back(body, t * chunk, std::min(count, (t + 1) * chunk));
+  body(0, std::min(count, chunk));
+  for (std::thread& thread : pool) thread.join();
+}
+
 // Applies f to every element of `x` (an element or an (N, …) array of
 // In×InC elements) and returns the Out×OutC results with the same batch
 // dimension.
@@ -48,10 +78,13 @@ py::array Vectorized(py::handle x, const char* function, const char* argument,
   double* out = output.mutable_data();
   {
     py::gil_scoped_release release;
-    for (py::ssize_t k = 0; k < count; ++k) {
-      const Eigen::Map<const RowMajor<In, InC>> element(in + k * In * InC);
-      Eigen::Map<RowMajor<Out, OutC>>{out + k* Out* OutC} = f(element);
-    }
+    ParallelFor(count, [&](py::ssize_t begin, py::ssize_t end) {
+      for (py::ssize_t k = begin; k < end; ++k) {
+        const Eigen::Map<const RowMajor<In, InC>> element(in + k * In * InC);
+        double* result = out + k * Out * OutC;
+        Eigen::Map<RowMajor<Out, OutC>>{result} = f(element);
+      }
+    });
   }
   return output;
 }
@@ -131,6 +164,16 @@ void BindSo3(py::module_& m) {
       py::arg("w"),
       "Rodrigues: the rotation matrix Exp(w), (3,) -> (3, 3) or (N, 3) -> "
       "(N, 3, 3); series near |w| = 0.");
+  so3.def(
+      "exp_quaternion",
+      [](py::handle w) {
+        return Vectorized<3, 1, 4, 1>(
+            w, "so3.exp_quaternion", "w",
+            [](const auto& v) { return so3::ExpQuaternion(v).coeffs(); });
+      },
+      py::arg("w"),
+      "Exp(w) as the unit quaternion [qx qy qz qw] = [sin(|w|/2) w/|w|, "
+      "cos(|w|/2)], (3,) -> (4,) or (N, 3) -> (N, 4).");
   so3.def(
       "log",
       [](py::handle R) {
@@ -460,6 +503,22 @@ void BindSe3Type(py::module_& m) {
 }  // namespace
 
 void BindLie(py::module_& m) {
+  m.def(
+      "set_num_threads",
+      [](int threads) {
+        if (threads < 0)
+          ThrowIfError(InvalidArgumentError(
+              "set_num_threads: threads must be >= 0 (got " +
+              std::to_string(threads) + ")"));
+        vectorized_threads = threads;
+      },
+      py::arg("threads"),
+      "Threads the vectorised Lie functions (so3.exp, ...) split large "
+      "batches over (from 16384 elements per thread); 0, the default: one per "
+      "hardware thread. solve() has its own num_threads.");
+  m.def(
+      "get_num_threads", [] { return vectorized_threads; },
+      "The setting of set_num_threads (0: one per hardware thread).");
   BindSo3(m);
   BindSe3(m);
   BindPlanar(m);

@@ -27,10 +27,12 @@ from ._liegraph import (  # noqa: F401  (re-exported)
     format_g2o,
     g2o_chi2,
     generate,
+    get_num_threads,
     parse_g2o,
     read_g2o,
     se2,
     se3,
+    set_num_threads,
     so2,
     so3,
     trajectory_errors,
@@ -48,8 +50,8 @@ __all__ = [
     "SE3", "PoseGraph", "PoseGraph2D", "SolveReport", "Interrupted",
     "InvalidArgumentError", "InvalidInputError", "IoError",
     "NumericalFailureError", "add_outliers", "chordal_objective",
-    "format_g2o", "g2o_chi2", "generate", "parse_g2o", "read_g2o", "se2",
-    "se3", "so2", "so3", "solve", "solve_option_defaults",
+    "format_g2o", "g2o_chi2", "generate", "get_num_threads", "parse_g2o", "read_g2o", "se2",
+    "se3", "set_num_threads", "so2", "so3", "solve", "solve_option_defaults",
     "trajectory_errors", "write_g2o", "write_tum",
 ]
 

@@ -68,6 +68,7 @@ int main() {
     const Eigen::Matrix3d R = so3::Exp(w);
     Entry("so3.exp", w, R);
     Entry("so3.log", R, so3::Log(R));
+    Entry("so3.exp_quaternion", w, so3::ExpQuaternion(w).coeffs());
     Entry("so3.hat", w, so3::Hat(w));
     Entry("so3.right_jacobian", w, so3::RightJacobian(w));
     Entry("so3.left_jacobian", w, so3::LeftJacobian(w));

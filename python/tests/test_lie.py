@@ -10,7 +10,7 @@ import liegraph
 from conftest import run, tool
 
 FUNCTIONS = {
-    "so3": ["exp", "log", "hat", "vee", "right_jacobian", "left_jacobian",
+    "so3": ["exp", "exp_quaternion", "log", "hat", "vee", "right_jacobian", "left_jacobian",
             "right_jacobian_inverse", "left_jacobian_inverse",
             "to_quaternion", "from_quaternion"],
     "se3": ["exp", "log", "hat", "vee", "adjoint", "small_adjoint",
@@ -84,6 +84,21 @@ def test_a_batch_equals_elementwise_calls(group, name):
     assert f(x[:0]).shape == (0,) + batch.shape[1:]
 
 
+def test_threads_change_nothing_but_the_speed():
+    w = rng.uniform(-3, 3, (100000, 6))
+    liegraph.set_num_threads(1)
+    try:
+        assert liegraph.get_num_threads() == 1
+        single = liegraph.se3.right_jacobian(w), liegraph.so3.exp(w[:, 3:])
+    finally:
+        liegraph.set_num_threads(0)
+    threaded = liegraph.se3.right_jacobian(w), liegraph.so3.exp(w[:, 3:])
+    for a, b in zip(single, threaded):
+        np.testing.assert_array_equal(a, b)
+    with pytest.raises(liegraph.InvalidArgumentError, match=">= 0"):
+        liegraph.set_num_threads(-1)
+
+
 def test_the_public_names_are_the_documented_ones():
     for group, names in FUNCTIONS.items():
         module = getattr(liegraph, group)
@@ -108,6 +123,9 @@ def test_so3_exp_matches_scipy_and_log_inverts_it():
     assert np.all(angles <= np.pi + 1e-15)
     q = liegraph.so3.to_quaternion(R)
     assert np.all(q[:, 3] >= 0)
+    q_exp = liegraph.so3.exp_quaternion(w)
+    np.testing.assert_allclose(q_exp * np.sign(q_exp[:, 3:] + 1e-300),
+                               q * np.sign(q[:, 3:] + 1e-300), atol=1e-15)
     np.testing.assert_allclose(liegraph.so3.from_quaternion(q), R, atol=1e-15)
 
 
