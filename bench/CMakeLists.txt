@@ -8,3 +8,7 @@ liegraph_warnings(liegraph_lie_benchmark)
 add_executable(liegraph_edge_benchmark edge_benchmark.cc)
 target_link_libraries(liegraph_edge_benchmark PRIVATE liegraph::solver benchmark::benchmark)
 liegraph_warnings(liegraph_edge_benchmark)
+# The C++ side of bench/python_benchmark.py (scripts/benchmark-python.sh).
+add_executable(liegraph_solve_call solve_call.cc)
+target_link_libraries(liegraph_solve_call PRIVATE liegraph::solver liegraph::datasets)
+liegraph_warnings(liegraph_solve_call)
