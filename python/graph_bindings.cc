@@ -71,11 +71,10 @@ py::array_t<double> ReadRows(py::handle object, const char* function,
 }
 
 template <typename Group>
-BasicPoseGraph<Group> GraphFromArrays(py::handle poses, py::handle edges,
-                                      py::handle measurements,
-                                      py::handle information, py::handle ids,
-                                      py::handle fixed,
-                                      const std::string& source) {
+BasicPoseGraph<Group> GraphFromArrays(
+    const py::object& poses, const py::object& edges,
+    const py::object& measurements, const py::object& information,
+    const py::object& ids, const py::object& fixed, const std::string& source) {
   constexpr int kPose = GraphArrays<Group>::kPoseSize;
   constexpr int kDof = Group::kDof;
   const char* function = GraphArrays<Group>::kClassName;
@@ -224,7 +223,7 @@ void BindGraph(py::module_& m, const char* doc) {
           "Ids of the vertices held fixed.")
       .def(
           "with_poses",
-          [](const Graph& g, py::handle poses) {
+          [](const Graph& g, const py::object& poses) {
             const py::array_t<double> rows = ReadRows(
                 poses, "with_poses", "poses", {kPose}, g.num_vertices());
             std::vector<Group> list;
@@ -269,7 +268,7 @@ py::object GraphObject(AnyPoseGraph&& graph, const G2oReadReport& report,
   return py::cast(std::move(graph.graph3d));
 }
 
-py::object ReadGraph(const std::string& path, py::handle dimension) {
+py::object ReadGraph(const std::string& path, const py::object& dimension) {
   AnyPoseGraph graph;
   G2oReadReport report;
   Status status;
@@ -288,7 +287,7 @@ py::object ReadGraph(const std::string& path, py::handle dimension) {
 }
 
 py::object ParseGraph(const std::string& text, const std::string& name,
-                      py::handle dimension) {
+                      const py::object& dimension) {
   AnyPoseGraph graph;
   G2oReadReport report;
   std::istringstream in(text);

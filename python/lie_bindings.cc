@@ -157,7 +157,7 @@ void BindSo3(py::module_& m) {
       "Every function takes one element or an (N, ...) array of them.");
   so3.def(
       "exp",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.exp", "w", [](const auto& v) { return so3::Exp(v); });
       },
@@ -166,7 +166,7 @@ void BindSo3(py::module_& m) {
       "(N, 3, 3); series near |w| = 0.");
   so3.def(
       "exp_quaternion",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 4, 1>(
             w, "so3.exp_quaternion", "w",
             [](const auto& v) { return so3::ExpQuaternion(v).coeffs(); });
@@ -176,7 +176,7 @@ void BindSo3(py::module_& m) {
       "cos(|w|/2)], (3,) -> (4,) or (N, 3) -> (N, 4).");
   so3.def(
       "log",
-      [](py::handle R) {
+      [](const py::object& R) {
         return Vectorized<3, 3, 3, 1>(
             R, "so3.log", "R", [](const auto& r) { return so3::Log(r); });
       },
@@ -186,21 +186,21 @@ void BindSo3(py::module_& m) {
       "that is not quite a rotation is projected.");
   so3.def(
       "hat",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.hat", "w", [](const auto& v) { return so3::Hat(v); });
       },
       py::arg("w"), "The skew-symmetric matrix of w: hat(w) @ x = w x x.");
   so3.def(
       "vee",
-      [](py::handle W) {
+      [](const py::object& W) {
         return Vectorized<3, 3, 3, 1>(
             W, "so3.vee", "W", [](const auto& v) { return so3::Vee(v); });
       },
       py::arg("W"), "The vector of a skew-symmetric matrix (inverse of hat).");
   so3.def(
       "right_jacobian",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.right_jacobian", "w",
             [](const auto& v) { return so3::RightJacobian(v); });
@@ -208,7 +208,7 @@ void BindSo3(py::module_& m) {
       py::arg("w"), "Jr(w): Exp(w + d) ~ Exp(w) Exp(Jr(w) d).");
   so3.def(
       "left_jacobian",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.left_jacobian", "w",
             [](const auto& v) { return so3::LeftJacobian(v); });
@@ -216,7 +216,7 @@ void BindSo3(py::module_& m) {
       py::arg("w"), "Jl(w) = Jr(-w): Exp(w + d) ~ Exp(Jl(w) d) Exp(w).");
   so3.def(
       "right_jacobian_inverse",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.right_jacobian_inverse", "w",
             [](const auto& v) { return so3::RightJacobianInverse(v); });
@@ -224,7 +224,7 @@ void BindSo3(py::module_& m) {
       py::arg("w"), "Jr(w)^-1 (finite for |w| < 2 pi).");
   so3.def(
       "left_jacobian_inverse",
-      [](py::handle w) {
+      [](const py::object& w) {
         return Vectorized<3, 1, 3, 3>(
             w, "so3.left_jacobian_inverse", "w",
             [](const auto& v) { return so3::LeftJacobianInverse(v); });
@@ -232,7 +232,7 @@ void BindSo3(py::module_& m) {
       py::arg("w"), "Jl(w)^-1 (finite for |w| < 2 pi).");
   so3.def(
       "to_quaternion",
-      [](py::handle R) {
+      [](const py::object& R) {
         return Vectorized<3, 3, 4, 1>(
             R, "so3.to_quaternion", "R", [](const auto& r) {
               return so3::CanonicalQuaternion(so3::QuaternionFromMatrix(r))
@@ -242,7 +242,7 @@ void BindSo3(py::module_& m) {
       py::arg("R"), "The unit quaternion [qx qy qz qw] of R, with qw >= 0.");
   so3.def(
       "from_quaternion",
-      [](py::handle q) {
+      [](const py::object& q) {
         return Vectorized<4, 1, 3, 3>(
             q, "so3.from_quaternion", "q", [](const auto& c) {
               return so3::MatrixFromQuaternion(
@@ -262,7 +262,7 @@ void BindSe3(py::module_& m) {
       "takes one element or an (N, ...) array of them.");
   se3.def(
       "exp",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 4, 4>(xi, "se3.exp", "xi", [](const auto& v) {
           return se3::Exp(v).Matrix();
         });
@@ -270,7 +270,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "The rigid motion Exp(xi) as a 4x4 matrix.");
   se3.def(
       "log",
-      [](py::handle T) {
+      [](const py::object& T) {
         return Vectorized<4, 4, 6, 1>(T, "se3.log", "T", [](const auto& t) {
           return se3::Log(PoseOfMatrix(t));
         });
@@ -278,21 +278,21 @@ void BindSe3(py::module_& m) {
       py::arg("T"), "The twist [v; w] of the 4x4 rigid motion T (|w| <= pi).");
   se3.def(
       "hat",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 4, 4>(
             xi, "se3.hat", "xi", [](const auto& v) { return se3::Hat(v); });
       },
       py::arg("xi"), "The 4x4 matrix [hat(w) v; 0 0] of xi = [v; w].");
   se3.def(
       "vee",
-      [](py::handle X) {
+      [](const py::object& X) {
         return Vectorized<4, 4, 6, 1>(
             X, "se3.vee", "X", [](const auto& v) { return se3::Vee(v); });
       },
       py::arg("X"), "The twist of a 4x4 se(3) matrix (inverse of hat).");
   se3.def(
       "adjoint",
-      [](py::handle T) {
+      [](const py::object& T) {
         return Vectorized<4, 4, 6, 6>(T, "se3.adjoint", "T", [](const auto& t) {
           return se3::Adjoint(PoseOfMatrix(t));
         });
@@ -302,7 +302,7 @@ void BindSe3(py::module_& m) {
       "frame of a twist.");
   se3.def(
       "small_adjoint",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 6, 6>(
             xi, "se3.small_adjoint", "xi",
             [](const auto& v) { return se3::SmallAdjoint(v); });
@@ -310,7 +310,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "ad_xi = [hat(w) hat(v); 0 hat(w)], the Lie bracket.");
   se3.def(
       "right_jacobian",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 6, 6>(
             xi, "se3.right_jacobian", "xi",
             [](const auto& v) { return se3::RightJacobian(v); });
@@ -318,7 +318,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "Jr(xi): Exp(xi + d) ~ Exp(xi) Exp(Jr(xi) d).");
   se3.def(
       "left_jacobian",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 6, 6>(
             xi, "se3.left_jacobian", "xi",
             [](const auto& v) { return se3::LeftJacobian(v); });
@@ -326,7 +326,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "Jl(xi): Exp(xi + d) ~ Exp(Jl(xi) d) Exp(xi).");
   se3.def(
       "right_jacobian_inverse",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 6, 6>(
             xi, "se3.right_jacobian_inverse", "xi",
             [](const auto& v) { return se3::RightJacobianInverse(v); });
@@ -334,7 +334,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "Jr(xi)^-1.");
   se3.def(
       "left_jacobian_inverse",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<6, 1, 6, 6>(
             xi, "se3.left_jacobian_inverse", "xi",
             [](const auto& v) { return se3::LeftJacobianInverse(v); });
@@ -342,7 +342,7 @@ void BindSe3(py::module_& m) {
       py::arg("xi"), "Jl(xi)^-1.");
   se3.def(
       "to_pose",
-      [](py::handle T) {
+      [](const py::object& T) {
         return Vectorized<4, 4, 7, 1>(T, "se3.to_pose", "T", [](const auto& t) {
           return PoseArray(PoseOfMatrix(t));
         });
@@ -350,7 +350,7 @@ void BindSe3(py::module_& m) {
       py::arg("T"), "[tx ty tz qx qy qz qw] (qw >= 0) of the 4x4 matrix T.");
   se3.def(
       "from_pose",
-      [](py::handle p) {
+      [](const py::object& p) {
         return Vectorized<7, 1, 4, 4>(
             p, "se3.from_pose", "pose", [](const auto& a) {
               const Eigen::Matrix<double, 7, 1> c = a;
@@ -366,7 +366,7 @@ void BindPlanar(py::module_& m) {
       "SO(2): angles theta (a scalar or an (N,) array) and 2x2 matrices.");
   so2.def(
       "exp",
-      [](py::handle theta) {
+      [](const py::object& theta) {
         return Vectorized<1, 1, 2, 2>(
             theta, "so2.exp", "theta",
             [](const auto& t) { return so2::Exp(t(0)); });
@@ -374,7 +374,7 @@ void BindPlanar(py::module_& m) {
       py::arg("theta"), "The rotation matrix R(theta).");
   so2.def(
       "log",
-      [](py::handle R) {
+      [](const py::object& R) {
         return Vectorized<2, 2, 1, 1>(R, "so2.log", "R", [](const auto& r) {
           return Eigen::Matrix<double, 1, 1>(so2::Log(r));
         });
@@ -386,7 +386,7 @@ void BindPlanar(py::module_& m) {
       "Every function takes one element or an (N, ...) array of them.");
   se2.def(
       "exp",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<3, 1, 3, 3>(xi, "se2.exp", "xi", [](const auto& v) {
           return se2::Exp(v).Matrix();
         });
@@ -394,7 +394,7 @@ void BindPlanar(py::module_& m) {
       py::arg("xi"), "The planar rigid motion Exp(xi) as a 3x3 matrix.");
   se2.def(
       "log",
-      [](py::handle T) {
+      [](const py::object& T) {
         return Vectorized<3, 3, 3, 1>(T, "se2.log", "T", [](const auto& t) {
           return se2::Log(SE2d::FromMatrix(Eigen::Matrix3d(t)));
         });
@@ -402,7 +402,7 @@ void BindPlanar(py::module_& m) {
       py::arg("T"), "The twist [vx vy w] of the 3x3 rigid motion T.");
   se2.def(
       "adjoint",
-      [](py::handle T) {
+      [](const py::object& T) {
         return Vectorized<3, 3, 3, 3>(T, "se2.adjoint", "T", [](const auto& t) {
           return se2::Adjoint(SE2d::FromMatrix(Eigen::Matrix3d(t)));
         });
@@ -410,7 +410,7 @@ void BindPlanar(py::module_& m) {
       py::arg("T"), "Ad_T on [v; w].");
   se2.def(
       "right_jacobian",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<3, 1, 3, 3>(
             xi, "se2.right_jacobian", "xi",
             [](const auto& v) { return se2::RightJacobian(v); });
@@ -418,7 +418,7 @@ void BindPlanar(py::module_& m) {
       py::arg("xi"), "Jr(xi).");
   se2.def(
       "left_jacobian",
-      [](py::handle xi) {
+      [](const py::object& xi) {
         return Vectorized<3, 1, 3, 3>(
             xi, "se2.left_jacobian", "xi",
             [](const auto& v) { return se2::LeftJacobian(v); });
@@ -431,7 +431,7 @@ void BindSe3Type(py::module_& m) {
                    "A rigid motion g = (R, t) of 3-D space (R kept as a unit "
                    "quaternion). g * h composes, g.act(points) moves points.")
       .def(py::init<>(), "The identity.")
-      .def(py::init([](py::handle x) {
+      .def(py::init([](const py::object& x) {
              const py::array a = ReadDoubles(x, "SE3", "x");
              if (a.ndim() == 2) return SE3d::FromMatrix(ReadMatrix4(a, "SE3"));
              return ReadPose7(a, "SE3");
@@ -440,7 +440,7 @@ void BindSe3Type(py::module_& m) {
            "From a 4x4 matrix [R t; 0 0 0 1] or [tx ty tz qx qy qz qw].")
       .def_static(
           "exp",
-          [](py::handle xi) {
+          [](const py::object& xi) {
             const py::array_t<double> a = ReadDoubles(xi, "SE3.exp", "xi");
             if (a.ndim() != 1 || a.shape(0) != 6)
               throw py::value_error("SE3.exp: xi must have shape (6,)");
@@ -454,7 +454,7 @@ void BindSe3Type(py::module_& m) {
       .def("__mul__", [](const SE3d& g, const SE3d& h) { return g * h; })
       .def(
           "act",
-          [](const SE3d& g, py::handle points) {
+          [](const SE3d& g, const py::object& points) {
             return Vectorized<3, 1, 3, 1>(
                 points, "SE3.act", "points", [&g](const auto& p) {
                   return g.TransformPoint(Eigen::Vector3d(p));

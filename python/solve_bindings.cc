@@ -413,7 +413,7 @@ void BindSolveFor(py::module_& m) {
         py::arg("ground_truth") = py::none());
   m.def(
       "g2o_chi2",
-      [](const Graph& graph, py::handle poses) {
+      [](const Graph& graph, const py::object& poses) {
         return G2oChi2(graph, PosesOf(graph, poses));
       },
       py::arg("graph"), py::arg("poses") = py::none(),
@@ -421,7 +421,7 @@ void BindSolveFor(py::module_& m) {
       "(N, P) or the graph's own.");
   m.def(
       "chordal_objective",
-      [](const Graph& graph, py::handle poses) {
+      [](const Graph& graph, const py::object& poses) {
         return ChordalObjective(graph, PosesOf(graph, poses));
       },
       py::arg("graph"), py::arg("poses") = py::none(),

@@ -42,6 +42,10 @@ from ._liegraph import (  # noqa: F401  (re-exported)
 from . import _liegraph
 import sys as _sys
 
+# The types are liegraph's (help(), repr and pickles name them so).
+for _type in (SE3, PoseGraph, PoseGraph2D):
+    _type.__module__ = __name__
+
 # `import liegraph.so3` and `from liegraph.se3 import exp` work too.
 for _name in ("so3", "se3", "so2", "se2"):
     _sys.modules[f"{__name__}.{_name}"] = getattr(_liegraph, _name)
