@@ -14,7 +14,9 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: liegraph_solve_call graph.g2o [repeat]\n");
+    std::fprintf(
+        stderr,
+        "usage: liegraph_solve_call graph.g2o [repeat] [num_threads]\n");
     return 2;
   }
   const int repeat = argc > 2 ? std::atoi(argv[2]) : 5;

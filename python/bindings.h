@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 
 #include <csignal>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,11 +46,15 @@ py::ssize_t CheckItemShape(const py::array& array,
 // "(3,)", "(N, 3, 3)" …: `batched` puts an N first.
 std::string ShapeText(const std::vector<py::ssize_t>& shape, bool batched);
 
-// While alive, on Python's main thread, SIGINT (Ctrl-C) sets *cancel
-// instead of running Python's handler, so that a computation running
-// without the GIL stops at its next check; the previous handler is restored
-// on destruction. On other threads (where Python never sees SIGINT) it
-// installs nothing.
+// While alive, SIGINT (Ctrl-C) sets *cancel instead of running Python's
+// handler, so that a computation running without the GIL stops at its next
+// check; a second SIGINT before the first is honoured kills the process by
+// SIGINT, as the tools do. Only where Python would raise KeyboardInterrupt
+// (its default handler, on the main thread): elsewhere, or with SIGINT
+// ignored or handled by the program, it changes nothing. Scopes nest (a
+// solve started from a callback): the innermost one's flag is set, and
+// the outer ones' when it ends. The outermost restores Python's handler.
+// Constructed and destroyed with the GIL held.
 class InterruptScope {
  public:
   explicit InterruptScope(CancelFlag* cancel);
@@ -60,9 +65,23 @@ class InterruptScope {
   bool interrupted() const;
 
  private:
-  bool installed_ = false;
-  struct sigaction previous_ {};
+  CancelFlag* previous_target_ = nullptr;
+  bool previous_seen_ = false;
 };
+
+// `path` (str, bytes or os.PathLike) as a file name; a TypeError naming the
+// function and argument otherwise.
+std::string PathOf(const py::object& path, const char* function,
+                   const char* argument);
+
+// Keyword values, checked (`what` names the argument in the message): an
+// integer (int or numpy integer, not bool) in [low, high], else TypeError or
+// InvalidArgumentError; a real number (int, float, numpy number; not bool
+// or str); a bool (or numpy.bool_).
+int64_t ReadInteger(py::handle value, const std::string& what, int64_t low,
+                    int64_t high);
+double ReadReal(py::handle value, const std::string& what);
+bool ReadBool(py::handle value, const std::string& what);
 
 void BindLie(py::module_& m);
 void BindGraphs(py::module_& m);

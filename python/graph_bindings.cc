@@ -2,6 +2,8 @@
 // graph built from arrays), g2o and TUM files, and generated graphs.
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,10 +30,17 @@ py::array_t<int64_t> ReadIds(py::handle object, const char* function,
     throw py::type_error(std::string(function) + ": " + argument +
                          " must be an array of integer ids");
   }
+  if (array.dtype().kind() == 'u' && array.size() > 0) {
+    const py::object largest = array.attr("max")();
+    if (largest.cast<uint64_t>() >
+        static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+      throw py::value_error(std::string(function) + ": " + argument +
+                            " holds an id above 2^63 - 1");
+  }
   py::array_t<int64_t> ids =
       py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(
           array);
-  if (ids.size() == 0 && shape.size() == 2)  // [] for no edges
+  if (ids.size() == 0 && ids.ndim() == 1 && shape.size() == 2)  // [] for none
     return py::array_t<int64_t>(std::vector<py::ssize_t>{0, shape[1]});
   bool matches = ids.ndim() == static_cast<py::ssize_t>(shape.size());
   for (size_t k = 0; matches && k < shape.size(); ++k)
@@ -52,7 +61,7 @@ py::array_t<double> ReadRows(py::handle object, const char* function,
                              const std::vector<py::ssize_t>& item,
                              py::ssize_t count) {
   py::array_t<double> array = ReadDoubles(object, function, argument);
-  if (array.size() == 0 && count == 0) {
+  if (array.size() == 0 && array.ndim() == 1 && count == 0) {  // [] for none
     std::vector<py::ssize_t> shape = item;
     shape.insert(shape.begin(), 0);
     return py::array_t<double>(shape);
@@ -61,13 +70,47 @@ py::array_t<double> ReadRows(py::handle object, const char* function,
   const py::ssize_t n =
       CheckItemShape(array, item, function, argument, &single);
   if (single || n != count) {
+    std::vector<py::ssize_t> got(array.shape(), array.shape() + array.ndim());
     std::ostringstream message;
     message << function << ": " << argument << " must have " << count
-            << " rows of shape " << ShapeText(item, false) << " (got "
-            << (single ? 0 : n) << ")";
+            << " rows of shape " << ShapeText(item, false) << " (got shape "
+            << ShapeText(got, false) << ")";
     throw py::value_error(message.str());
   }
   return array;
+}
+
+// The reader's rules for the rows of `rows` (poses or measurements): a
+// quaternion of norm below 1e-12 is an error, one whose norm is not 1
+// (to 1e-6) is normalised with a warning. Angles need nothing.
+template <typename Group>
+void CheckRows(const py::array_t<double>& rows, const char* argument,
+               const char* function) {
+  if constexpr (GraphArrays<Group>::kPoseSize == 7) {
+    const py::ssize_t n = rows.size() / 7;
+    py::ssize_t off_unit = 0, first = -1;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const double norm =
+          Eigen::Map<const Eigen::Vector4d>(rows.data() + 7 * k + 3).norm();
+      if (!(norm >= 1e-12) && std::isfinite(norm))
+        ThrowIfError(InvalidInputError(
+            std::string(function) + ": " + argument + "[" + std::to_string(k) +
+            "]: quaternion norm " + std::to_string(norm) + " is below 1e-12"));
+      if (std::abs(norm - 1.0) > 1e-6 && off_unit++ == 0) first = k;
+    }
+    if (off_unit > 0) {
+      const std::string warning =
+          std::string(function) + ": " + std::to_string(off_unit) + " of " +
+          argument + "' quaternions (the first " + argument + "[" +
+          std::to_string(first) + "]) have a norm other than 1; normalised";
+      if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0)
+        throw py::error_already_set();
+    }
+  } else {
+    (void)rows;
+    (void)argument;
+    (void)function;
+  }
 }
 
 template <typename Group>
@@ -81,7 +124,7 @@ BasicPoseGraph<Group> GraphFromArrays(
   const py::array_t<double> pose_rows = ReadDoubles(poses, function, "poses");
   bool single = false;
   const py::ssize_t n =
-      pose_rows.size() == 0
+      pose_rows.size() == 0 && pose_rows.ndim() == 1  // [] for none
           ? 0
           : CheckItemShape(pose_rows, {kPose}, function, "poses", &single);
   if (single)
@@ -100,6 +143,8 @@ BasicPoseGraph<Group> GraphFromArrays(
   py::array_t<double> omega;
   if (!information.is_none())
     omega = ReadRows(information, function, "information", {kDof, kDof}, m);
+  CheckRows<Group>(pose_rows, "poses", function);
+  CheckRows<Group>(z, "measurements", function);
   BasicPoseGraphBuilder<Group> builder(source.empty() ? "arrays" : source);
   builder.Reserve(n, m);
   for (py::ssize_t k = 0; k < n; ++k)
@@ -138,13 +183,19 @@ void BindGraph(py::module_& m, const char* doc) {
            py::arg("fixed") = py::none(), py::arg("source") = "",
            "A graph from arrays: poses (N, P), edges (M, 2) of vertex ids, "
            "measurements (M, P), information (M, D, D) (None: identity), ids "
-           "(N,) (None: 0 .. N-1), fixed ids; checked by the same rules as a "
-           "file (InvalidInputError naming the element).")
-      .def_property_readonly("dimension",
-                             [](const Graph&) { return Group::kDimension; })
-      .def_property_readonly("source", &Graph::source)
-      .def_property_readonly("num_vertices", &Graph::num_vertices)
-      .def_property_readonly("num_edges", &Graph::num_edges)
+           "(N,) (None: 0 .. N-1), fixed ids. Checked by the reader's rules "
+           "(InvalidInputError naming the element; quaternions of norm other "
+           "than 1 normalised with a warning); information is symmetrised.")
+      .def_property_readonly(
+          "dimension", [](const Graph&) { return Group::kDimension; },
+          "3, or 2 for a planar graph.")
+      .def_property_readonly("source", &Graph::source,
+                             "What the graph came from (its file, or the "
+                             "generator's options); messages name it.")
+      .def_property_readonly("num_vertices", &Graph::num_vertices,
+                             "N, the number of vertices.")
+      .def_property_readonly("num_edges", &Graph::num_edges,
+                             "M, the number of edges.")
       .def_property_readonly(
           "implied_vertices", &Graph::implied_vertices,
           "Vertices made from the edges (files that list only edges).")
@@ -226,6 +277,7 @@ void BindGraph(py::module_& m, const char* doc) {
           [](const Graph& g, const py::object& poses) {
             const py::array_t<double> rows = ReadRows(
                 poses, "with_poses", "poses", {kPose}, g.num_vertices());
+            CheckRows<Group>(rows, "poses", "with_poses");
             std::vector<Group> list;
             list.reserve(g.num_vertices());
             for (int k = 0; k < g.num_vertices(); ++k) {
@@ -246,29 +298,32 @@ void BindGraph(py::module_& m, const char* doc) {
       });
 }
 
-// `graph` as the Python object of its dimension, after warning about what
-// the reader flagged.
+// The dimension= argument: 0 for None, else 2 or 3 (checked before any
+// reading).
+int WantedDimension(const py::object& dimension) {
+  if (dimension.is_none()) return 0;
+  return static_cast<int>(ReadInteger(dimension, "dimension", 2, 3));
+}
+
+// `graph` as the Python object of its dimension (which must be `wanted`
+// unless that is 0), after warning about what the reader flagged.
 py::object GraphObject(AnyPoseGraph&& graph, const G2oReadReport& report,
-                       const std::string& name, py::handle dimension) {
-  if (!dimension.is_none()) {
-    const int wanted = dimension.cast<int>();
-    if (wanted != 2 && wanted != 3)
-      ThrowIfError(InvalidArgumentError("dimension must be 2, 3 or None (got " +
-                                        std::to_string(wanted) + ")"));
-    if (wanted != graph.dimension)
-      ThrowIfError(InvalidInputError(
-          name + ": a " + (graph.dimension == 2 ? "planar" : "3-D") +
-          " graph, but dimension=" + std::to_string(wanted) + " asks for " +
-          (wanted == 2 ? "planar" : "3-D")));
-  }
+                       const std::string& name, int wanted) {
+  if (wanted != 0 && wanted != graph.dimension)
+    ThrowIfError(InvalidInputError(
+        name + ": a " + (graph.dimension == 2 ? "planar" : "3-D") +
+        " graph, but dimension=" + std::to_string(wanted) + " asks for " +
+        (wanted == 2 ? "planar" : "3-D")));
   for (const std::string& warning : report.warnings)
-    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 2) != 0)
+    if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0)
       throw py::error_already_set();
   if (graph.dimension == 2) return py::cast(std::move(graph.graph2d));
   return py::cast(std::move(graph.graph3d));
 }
 
-py::object ReadGraph(const std::string& path, const py::object& dimension) {
+py::object ReadGraph(const py::object& file, const py::object& dimension) {
+  const std::string path = PathOf(file, "read_g2o", "path");
+  const int wanted = WantedDimension(dimension);
   AnyPoseGraph graph;
   G2oReadReport report;
   Status status;
@@ -283,32 +338,33 @@ py::object ReadGraph(const std::string& path, const py::object& dimension) {
       status = CancelledError("interrupted while reading " + path);
   }
   ThrowIfError(status);
-  return GraphObject(std::move(graph), report, path, dimension);
+  return GraphObject(std::move(graph), report, path, wanted);
 }
 
 py::object ParseGraph(const std::string& text, const std::string& name,
                       const py::object& dimension) {
+  const int wanted = WantedDimension(dimension);
   AnyPoseGraph graph;
   G2oReadReport report;
   std::istringstream in(text);
   ThrowIfError(ParseAnyG2o(in, name, &graph, &report));
-  return GraphObject(std::move(graph), report, name, dimension);
+  return GraphObject(std::move(graph), report, name, wanted);
 }
 
 template <typename Graph>
 void BindFiles(py::module_& m) {
   m.def(
       "write_g2o",
-      [](const Graph& g, const std::string& path) {
-        ThrowIfError(WriteG2o(g, path));
+      [](const Graph& g, const py::object& path) {
+        ThrowIfError(WriteG2o(g, PathOf(path, "write_g2o", "path")));
       },
       py::arg("graph"), py::arg("path"),
       "Writes the graph as g2o (every double round-trips), atomically: a "
       "temporary file renamed over path.");
   m.def(
       "write_tum",
-      [](const Graph& g, const std::string& path) {
-        ThrowIfError(WriteTum(g, path));
+      [](const Graph& g, const py::object& path) {
+        ThrowIfError(WriteTum(g, PathOf(path, "write_tum", "path")));
       },
       py::arg("graph"), py::arg("path"),
       "Writes the trajectory as TUM lines 'id tx ty tz qx qy qz qw', "
@@ -373,6 +429,10 @@ void BindAddOutliers(py::module_& m) {
   m.def(
       "add_outliers",
       [](const Graph& graph, int count, uint64_t seed) {
+        if (count < 0)
+          ThrowIfError(
+              InvalidArgumentError("add_outliers: count must be >= 0 (got " +
+                                   std::to_string(count) + ")"));
         Graph out;
         std::vector<bool> is_outlier;
         ThrowIfError(AddOutliers(graph, count, seed, &out, &is_outlier));

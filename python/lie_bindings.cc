@@ -4,8 +4,11 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -34,7 +37,7 @@ std::vector<py::ssize_t> ItemShape(int rows, int cols) {
 }
 
 // Threads the vectorised functions use: 0 means one per hardware thread.
-int vectorized_threads = 0;
+std::atomic<int> vectorized_threads{0};
 
 // Below this many elements per thread, starting a thread costs more than it
 // saves.
@@ -45,8 +48,8 @@ constexpr py::ssize_t kElementsPerThread = 1 << 14;
 template <typename Body>
 void ParallelFor(py::ssize_t count, const Body& body) {
   const int hardware = static_cast<int>(std::thread::hardware_concurrency());
-  const int wanted =
-      vectorized_threads > 0 ? vectorized_threads : std::max(hardware, 1);
+  const int setting = vectorized_threads.load();
+  const int wanted = setting > 0 ? setting : std::max(hardware, 1);
   const py::ssize_t threads = std::max<py::ssize_t>(
       1, std::min<py::ssize_t>(wanted, count / kElementsPerThread));
   if (threads == 1) {
@@ -55,8 +58,13 @@ void ParallelFor(py::ssize_t count, const Body& body) {
   }
   std::vector<std::thread> pool;
   const py::ssize_t chunk = (count + threads - 1) / threads;
-  for (py::ssize_t t = 1; t < threads; ++t)
-    pool.emplace_back(body, t * chunk, std::min(count, (t + 1) * chunk));
+  py::ssize_t t = 1;
+  try {
+    for (; t < threads; ++t)
+      pool.emplace_back(body, t * chunk, std::min(count, (t + 1) * chunk));
+  } catch (const std::system_error&) {  // no more threads: do the rest here
+    body(t * chunk, count);
+  }
   body(0, std::min(count, chunk));
   for (std::thread& thread : pool) thread.join();
 }
@@ -82,7 +90,13 @@ py::array Vectorized(py::handle x, const char* function, const char* argument,
       for (py::ssize_t k = begin; k < end; ++k) {
         const Eigen::Map<const RowMajor<In, InC>> element(in + k * In * InC);
         double* result = out + k * Out * OutC;
-        Eigen::Map<RowMajor<Out, OutC>>{result} = f(element);
+        // Not-a-number in, not-a-number out (the maps would return some
+        // finite value for it).
+        if (element.allFinite())
+          Eigen::Map<RowMajor<Out, OutC>>{result} = f(element);
+        else
+          Eigen::Map<RowMajor<Out, OutC>>{result}.setConstant(
+              std::numeric_limits<double>::quiet_NaN());
       }
     });
   }
@@ -101,39 +115,46 @@ void CheckRigidMotion(const Eigen::Matrix4d& m, const char* function) {
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
   const double orthogonality =
       (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
-  const bool bottom =
-      (m.bottomRows<1>() - Eigen::RowVector4d(0, 0, 0, 1)).norm() <= 1e-12;
+  const double bottom_error =
+      (m.bottomRows<1>() - Eigen::RowVector4d(0, 0, 0, 1)).norm();
+  const bool bottom = bottom_error <= 1e-12;
   if (!m.allFinite() || !(orthogonality <= 1e-6) || !(R.determinant() > 0) ||
       !bottom) {
     std::ostringstream message;
     message << function
             << ": the matrix is not a rigid motion [R t; 0 0 0 1] (|R^T R - "
                "I| = "
-            << orthogonality << ", det R = " << R.determinant() << ")";
+            << orthogonality << ", det R = " << R.determinant()
+            << ", |last row - [0 0 0 1]| = " << bottom_error << ")";
     throw py::value_error(message.str());
   }
 }
 
-Eigen::Matrix4d ReadMatrix4(py::handle x, const char* function) {
-  const py::array_t<double> a = ReadDoubles(x, function, "matrix");
+Eigen::Matrix4d ReadMatrix4(py::handle x, const char* function,
+                            const char* argument) {
+  const py::array_t<double> a = ReadDoubles(x, function, argument);
   if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
-    throw py::value_error(std::string(function) +
-                          ": matrix must have shape (4, 4)");
+    throw py::value_error(std::string(function) + ": " + argument +
+                          " must have shape (4, 4)");
   Eigen::Matrix4d m = Eigen::Map<const RowMajor<4, 4>>(a.data());
   CheckRigidMotion(m, function);
   return m;
 }
 
-SE3d ReadPose7(py::handle x, const char* function) {
-  const py::array_t<double> a = ReadDoubles(x, function, "pose");
+SE3d ReadPose7(py::handle x, const char* function, const char* argument) {
+  const py::array_t<double> a = ReadDoubles(x, function, argument);
   if (a.ndim() != 1 || a.shape(0) != 7)
     throw py::value_error(
-        std::string(function) +
-        ": pose must have shape (7,): [tx ty tz qx qy qz qw]");
+        std::string(function) + ": " + argument +
+        " must have shape (4, 4) or (7,): [tx ty tz qx qy qz qw] (got " +
+        ShapeText(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()),
+                  false) +
+        ")");
   const Eigen::Map<const Eigen::Matrix<double, 7, 1>> p(a.data());
-  if (!p.allFinite() || p.tail<4>().norm() == 0)
-    throw py::value_error(std::string(function) +
-                          ": pose must be finite with a nonzero quaternion");
+  if (!p.allFinite() || !(p.tail<4>().norm() >= 1e-12))
+    throw py::value_error(std::string(function) + ": " + argument +
+                          " must be finite with a quaternion of norm >= "
+                          "1e-12");
   return SE3d::FromArray(a.data());
 }
 
@@ -433,8 +454,9 @@ void BindSe3Type(py::module_& m) {
       .def(py::init<>(), "The identity.")
       .def(py::init([](const py::object& x) {
              const py::array a = ReadDoubles(x, "SE3", "x");
-             if (a.ndim() == 2) return SE3d::FromMatrix(ReadMatrix4(a, "SE3"));
-             return ReadPose7(a, "SE3");
+             if (a.ndim() == 2)
+               return SE3d::FromMatrix(ReadMatrix4(a, "SE3", "x"));
+             return ReadPose7(a, "SE3", "x");
            }),
            py::arg("x"),
            "From a 4x4 matrix [R t; 0 0 0 1] or [tx ty tz qx qy qz qw].")
@@ -450,7 +472,7 @@ void BindSe3Type(py::module_& m) {
       .def(
           "log", [](const SE3d& g) { return ToArray(se3::Log(g)); },
           "The twist [v; w] with g = Exp(xi).")
-      .def("inverse", &SE3d::Inverse)
+      .def("inverse", &SE3d::Inverse, "g^-1 = (R^T, -R^T t).")
       .def("__mul__", [](const SE3d& g, const SE3d& h) { return g * h; })
       .def(
           "act",
@@ -497,7 +519,9 @@ void BindSe3Type(py::module_& m) {
            })
       .def(py::pickle(
           [](const SE3d& g) { return py::make_tuple(ToArray(PoseArray(g))); },
-          [](const py::tuple& state) { return ReadPose7(state[0], "SE3"); }));
+          [](const py::tuple& state) {
+            return ReadPose7(state[0], "SE3", "state");
+          }));
 }
 
 }  // namespace
@@ -517,7 +541,7 @@ void BindLie(py::module_& m) {
       "batches over (from 16384 elements per thread); 0, the default: one per "
       "hardware thread. solve() has its own num_threads.");
   m.def(
-      "get_num_threads", [] { return vectorized_threads; },
+      "get_num_threads", [] { return vectorized_threads.load(); },
       "The setting of set_num_threads (0: one per hardware thread).");
   BindSo3(m);
   BindSe3(m);

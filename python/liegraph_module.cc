@@ -26,37 +26,133 @@ PyObject* NewException(py::module_& m, const char* name, PyObject* base,
   return type;
 }
 
-// What SIGINT sets while an InterruptScope is alive.
+// What SIGINT sets while InterruptScopes are alive: the innermost scope's
+// flag. The outermost scope installs the handler and restores Python's.
 std::atomic<bool> sigint_seen{false};
 std::atomic<CancelFlag*> sigint_target{nullptr};
+bool sigint_installed = false;  // these two under the GIL
+int scope_depth = 0;
+struct sigaction python_sigint {};
+
 extern "C" void OnSigint(int) {
-  sigint_seen.store(true);
+  if (sigint_seen.exchange(true)) {
+    // A second Ctrl-C while the first is not yet honoured (a long phase
+    // without checks): die by SIGINT at once, as the tools do.
+    signal(SIGINT, SIG_DFL);
+    raise(SIGINT);
+    return;
+  }
   CancelFlag* target = sigint_target.load();
   if (target != nullptr) target->store(true);
+}
+
+// Whether SIGINT is Python's to raise KeyboardInterrupt from (its default
+// handler, on the main thread): only then does Ctrl-C become a cancel flag.
+bool PythonHandlesSigint() {
+  const py::module_ threading = py::module_::import("threading");
+  if (!threading.attr("current_thread")().is(threading.attr("main_thread")()))
+    return false;
+  const py::module_ signal_module = py::module_::import("signal");
+  return signal_module.attr("getsignal")(signal_module.attr("SIGINT"))
+      .is(signal_module.attr("default_int_handler"));
 }
 
 }  // namespace
 
 InterruptScope::InterruptScope(CancelFlag* cancel) {
-  const py::module_ threading = py::module_::import("threading");
-  if (!threading.attr("current_thread")().is(threading.attr("main_thread")()))
-    return;
-  sigint_seen.store(false);
-  sigint_target.store(cancel);
-  struct sigaction action {};
-  action.sa_handler = OnSigint;
-  sigemptyset(&action.sa_mask);
-  installed_ = sigaction(SIGINT, &action, &previous_) == 0;
+  if (scope_depth == 0) {
+    sigint_installed = false;
+    if (PythonHandlesSigint()) {
+      sigint_seen.store(false);
+      sigint_target.store(nullptr);
+      struct sigaction action {};
+      action.sa_handler = OnSigint;
+      action.sa_flags = SA_RESTART;
+      sigemptyset(&action.sa_mask);
+      sigint_installed = sigaction(SIGINT, &action, &python_sigint) == 0;
+    }
+  }
+  ++scope_depth;
+  previous_target_ = sigint_target.exchange(cancel);
+  previous_seen_ = sigint_seen.exchange(false);
 }
 
 InterruptScope::~InterruptScope() {
-  if (!installed_) return;
-  sigaction(SIGINT, &previous_, nullptr);
-  sigint_target.store(nullptr);
+  const bool seen = sigint_seen.load();
+  sigint_target.store(previous_target_);
+  sigint_seen.store(previous_seen_ || seen);
+  if (seen && previous_target_ != nullptr) previous_target_->store(true);
+  if (--scope_depth == 0 && sigint_installed) {
+    sigaction(SIGINT, &python_sigint, nullptr);
+    sigint_installed = false;
+  }
 }
 
 bool InterruptScope::interrupted() const {
-  return installed_ && sigint_seen.load();
+  return sigint_installed && sigint_seen.load();
+}
+
+std::string PathOf(const py::object& path, const char* function,
+                   const char* argument) {
+  try {
+    const py::object text = py::module_::import("os").attr("fsdecode")(path);
+    return text.cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw py::type_error(
+        std::string(function) + ": " + argument +
+        " must be a path (str or os.PathLike), not " +
+        std::string(py::str(py::type::of(path).attr("__name__"))));
+  }
+}
+
+namespace {
+bool IsBoolean(py::handle value) {
+  if (PyBool_Check(value.ptr())) return true;
+  return py::isinstance(value, py::module_::import("numpy").attr("bool_"));
+}
+std::string TypeName(py::handle value) {
+  return py::str(py::type::of(value).attr("__name__"));
+}
+}  // namespace
+
+int64_t ReadInteger(py::handle value, const std::string& what, int64_t low,
+                    int64_t high) {
+  PyObject* index = IsBoolean(value) ? nullptr : PyNumber_Index(value.ptr());
+  if (index == nullptr) {
+    PyErr_Clear();
+    throw py::type_error(what + " must be an int (got " + TypeName(value) +
+                         ")");
+  }
+  int overflow = 0;
+  const long long number = PyLong_AsLongLongAndOverflow(index, &overflow);
+  const std::string text = py::str(index);
+  Py_DECREF(index);
+  if (overflow != 0 || number < low || number > high)
+    ThrowIfError(InvalidArgumentError(
+        what + " must be in [" + std::to_string(low) + ", " +
+        std::to_string(high) + "] (got " + text + ")"));
+  return number;
+}
+
+double ReadReal(py::handle value, const std::string& what) {
+  if (IsBoolean(value) || PyUnicode_Check(value.ptr()) ||
+      PyBytes_Check(value.ptr()) || !PyNumber_Check(value.ptr()))
+    throw py::type_error(what + " must be a number (got " + TypeName(value) +
+                         ")");
+  const double number = PyFloat_AsDouble(value.ptr());
+  if (number == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::type_error(what + " must be a real number (got " +
+                         TypeName(value) + ")");
+  }
+  return number;
+}
+
+bool ReadBool(py::handle value, const std::string& what) {
+  if (!IsBoolean(value))
+    throw py::type_error(what + " must be a bool (got " + TypeName(value) +
+                         ")");
+  return py::bool_(py::reinterpret_borrow<py::object>(value));
 }
 
 void BindExceptions(py::module_& m) {

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,6 +27,7 @@ namespace {
 struct CallbackState {
   CancelFlag cancel{false};
   std::optional<py::error_already_set> error;
+  std::vector<py::object> callbacks;  // the callables the options call
 };
 
 // One keyword of solve(): its default (as the command line spells it) and
@@ -80,17 +82,15 @@ Keyword AutoEnumKeyword(const char* name,
       }};
 }
 
-bool IsNumber(py::handle value) {
-  return !py::isinstance<py::bool_>(value) &&
-         (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value));
+std::string KeywordName(const char* name) {
+  return std::string("solve(): ") + name;
 }
 
 Keyword DoubleKeyword(const char* name, double SolveOptions::*field) {
   return {
       name, [field] { return py::float_(SolveOptions().*field); },
       [name, field](py::handle value, SolveOptions* options, CallbackState*) {
-        if (!IsNumber(value)) WrongType(name, "a number", value);
-        options->*field = value.cast<double>();
+        options->*field = ReadReal(value, KeywordName(name));
       }};
 }
 
@@ -104,8 +104,7 @@ Keyword OptionalDoubleKeyword(const char* name,
           (options->*field).reset();
           return;
         }
-        if (!IsNumber(value)) WrongType(name, "a number or None", value);
-        options->*field = value.cast<double>();
+        options->*field = ReadReal(value, KeywordName(name));
       }};
 }
 
@@ -113,10 +112,9 @@ Keyword IntKeyword(const char* name, int SolveOptions::*field) {
   return {
       name, [field] { return py::int_(SolveOptions().*field); },
       [name, field](py::handle value, SolveOptions* options, CallbackState*) {
-        if (py::isinstance<py::bool_>(value) ||
-            !py::isinstance<py::int_>(value))
-          WrongType(name, "an int", value);
-        options->*field = value.cast<int>();
+        options->*field = static_cast<int>(ReadInteger(
+            value, KeywordName(name), std::numeric_limits<int>::min(),
+            std::numeric_limits<int>::max()));
       }};
 }
 
@@ -124,36 +122,41 @@ Keyword BoolKeyword(const char* name, bool SolveOptions::*field) {
   return {
       name, [field] { return py::bool_(SolveOptions().*field); },
       [name, field](py::handle value, SolveOptions* options, CallbackState*) {
-        if (!py::isinstance<py::bool_>(value)) WrongType(name, "a bool", value);
-        options->*field = value.cast<bool>();
+        options->*field = ReadBool(value, KeywordName(name));
       }};
 }
 
-// A callback keyword: `make` turns the Python callable into the option's
-// std::function (which takes the GIL, and on an exception keeps it and
-// stops the solve).
+// A callback keyword: the Python callable becomes the option's
+// std::function, which takes the GIL to call it, and on an exception keeps
+// it and stops the solve. The solver copies and destroys its options
+// without the GIL, so the std::function holds no reference of its own: the
+// callable is owned by `state` (which outlives the solve) and captured as a
+// bare pointer.
 template <typename Arg>
 Keyword CallbackKeyword(const char* name,
                         std::function<void(const Arg&)> SolveOptions::*field,
                         std::function<py::dict(const Arg&)> to_dict) {
-  return {name, [] { return py::none(); },
-          [name, field, to_dict](py::handle value, SolveOptions* options,
-                                 CallbackState* state) {
-            if (value.is_none()) return;
-            if (!PyCallable_Check(value.ptr()))
-              WrongType(name, "callable or None", value);
-            py::function callback = py::reinterpret_borrow<py::function>(value);
-            options->*field = [callback, to_dict, state](const Arg& arg) {
-              py::gil_scoped_acquire acquire;
-              if (state->error) return;
-              try {
-                callback(to_dict(arg));
-              } catch (py::error_already_set& error) {
-                state->error = std::move(error);
-                state->cancel.store(true);
-              }
-            };
-          }};
+  return {
+      name, [] { return py::none(); },
+      [name, field, to_dict](py::handle value, SolveOptions* options,
+                             CallbackState* state) {
+        if (value.is_none()) return;
+        if (!PyCallable_Check(value.ptr()))
+          WrongType(name, "callable or None", value);
+        state->callbacks.push_back(py::reinterpret_borrow<py::object>(value));
+        PyObject* callback = value.ptr();
+        options->*field = [callback, to_dict, state](const Arg& arg) {
+          py::gil_scoped_acquire acquire;
+          if (state->error) return;
+          try {
+            const py::handle function(callback);
+            function(to_dict(arg));
+          } catch (py::error_already_set& error) {
+            state->error = std::move(error);
+            state->cancel.store(true);
+          }
+        };
+      }};
 }
 
 const std::vector<Keyword>& Keywords() {
@@ -171,13 +174,22 @@ const std::vector<Keyword>& Keywords() {
     k.push_back(EnumKeyword("trusted_edges", &SolveOptions::trusted_edges));
     k.push_back({"trusted_edge_indices", [] { return py::tuple(); },
                  [](py::handle value, SolveOptions* options, CallbackState*) {
-                   try {
-                     options->trusted_edge_indices =
-                         value.cast<std::vector<int>>();
-                   } catch (const py::cast_error&) {
+                   std::vector<int> indices;
+                   PyObject* iterator = PyObject_GetIter(value.ptr());
+                   if (iterator == nullptr) {
+                     PyErr_Clear();
                      WrongType("trusted_edge_indices",
-                               "a sequence of edge indices (int)", value);
+                               "a sequence of edge indices", value);
                    }
+                   Py_DECREF(iterator);
+                   for (py::handle item :
+                        py::reinterpret_borrow<py::iterable>(value))
+                     indices.push_back(static_cast<int>(
+                         ReadInteger(item,
+                                     KeywordName("trusted_edge_indices") + "[" +
+                                         std::to_string(indices.size()) + "]",
+                                     0, std::numeric_limits<int>::max())));
+                   options->trusted_edge_indices = std::move(indices);
                  }});
     k.push_back(EnumKeyword("gnc_start", &SolveOptions::gnc_start));
     k.push_back(DoubleKeyword("gnc_mu_step", &SolveOptions::gnc_mu_step));
@@ -295,9 +307,11 @@ class DictFields : public SummaryFields {
     dict[py::str(std::string(key))] = py::bool_(value);
   }
   void AddTable(std::string_view key,
-                const std::vector<std::vector<double>>& rows) override {
-    const py::ssize_t columns =
-        rows.empty() ? 0 : static_cast<py::ssize_t>(rows[0].size());
+                const std::vector<std::vector<double>>& rows,
+                int columns_when_empty) override {
+    const py::ssize_t columns = rows.empty()
+                                    ? columns_when_empty
+                                    : static_cast<py::ssize_t>(rows[0].size());
     py::array_t<double> table({static_cast<py::ssize_t>(rows.size()), columns});
     for (size_t r = 0; r < rows.size(); ++r)
       for (py::ssize_t c = 0; c < columns; ++c)
@@ -321,24 +335,36 @@ SolveOptions OptionsFor(const PoseGraph2D&, const SolveOptions& options) {
   return PlanarOptions(options);
 }
 
-// The ground truth: None, a graph of the same dimension, or a g2o path.
+// The ground truth: None, a graph of the same dimension, or a g2o path
+// (of the same dimension: the tool's message otherwise).
 template <typename Group>
-std::optional<BasicPoseGraph<Group>> TruthOf(py::handle truth) {
+std::optional<BasicPoseGraph<Group>> TruthOf(const py::object& truth) {
   using Graph = BasicPoseGraph<Group>;
   if (truth.is_none()) return std::nullopt;
   if (py::isinstance<Graph>(truth)) return truth.cast<Graph>();
-  if (py::isinstance<py::str>(truth)) {
-    Graph graph;
-    ThrowIfError(ReadG2o(truth.cast<std::string>(), &graph));
-    return graph;
+  if (py::isinstance<PoseGraph>(truth) || py::isinstance<PoseGraph2D>(truth))
+    throw py::type_error(
+        std::string("solve(): ground_truth must be a ") +
+        GraphArrays<Group>::kClassName + " like the graph (got " +
+        std::string(py::str(py::type::of(truth).attr("__name__"))) + ")");
+  const std::string path = PathOf(truth, "solve()", "ground_truth");
+  AnyPoseGraph any;
+  ThrowIfError(ReadAnyG2o(path, &any));
+  if (any.dimension != Group::kDimension)
+    ThrowIfError(InvalidInputError(
+        path + ": a " + (any.dimension == 2 ? "planar" : "3-D") +
+        " graph, but the input is " +
+        (Group::kDimension == 2 ? "planar" : "3-D")));
+  if constexpr (Group::kDimension == 2) {
+    return any.graph2d;
+  } else {
+    return any.graph3d;
   }
-  throw py::type_error(std::string("solve(): ground_truth must be None, a ") +
-                       GraphArrays<Group>::kClassName + " or a g2o path");
 }
 
 template <typename Group>
 py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
-                     const py::dict& keywords, py::handle ground_truth) {
+                     const py::dict& keywords, const py::object& ground_truth) {
   CallbackState state;
   BasicSolveToolRun<Group> run;
   run.options = OptionsFor(graph, OptionsOf(keywords, &state));
@@ -349,10 +375,14 @@ py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
   run.heap = "python";
   run.options.cancel = &state.cancel;
   Status status;
+  bool sigint = false;  // Ctrl-C, even after the solver's last check
   {
     InterruptScope interrupts(&state.cancel);
-    py::gil_scoped_release release;
-    status = SolveAny(graph, run.options, &run.report);
+    {
+      py::gil_scoped_release release;
+      status = SolveAny(graph, run.options, &run.report);
+    }
+    sigint = interrupts.interrupted();
   }
   run.options.cancel = nullptr;
   if (state.error) throw std::move(*state.error);
@@ -382,6 +412,7 @@ py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
     indices.mutable_data()[k] = run.report.outlier_edges[k];
   arrays["outlier_edge_indices"] = indices;
   arrays["message"] = run.report.message;
+  arrays["ctrl_c"] = sigint;
   return py::make_tuple(fields.dict, arrays);
 }
 

@@ -40,7 +40,7 @@ void AddRobust(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
                     static_cast<double>(edge.to),
                     static_cast<double>(edge.line), report.edge_weights[e]});
   }
-  json->AddRows("outlier_edges", rows);
+  json->AddRows("outlier_edges", rows, 4);
   if (run.classification) {
     json->Add("true_outliers", run.classification->true_outliers);
     json->Add("outlier_precision", run.classification->precision);
@@ -138,7 +138,7 @@ class JsonFields : public SummaryFields {
     json_.Add(key, value);
   }
   void AddTable(std::string_view key,
-                const std::vector<std::vector<double>>& rows) override {
+                const std::vector<std::vector<double>>& rows, int) override {
     json_.AddRows(key, rows);
   }
   JsonObject json_;
@@ -216,7 +216,7 @@ void AddSummaryFields(const BasicSolveToolRun<Group>& run,
                      it.cumulative_time_in_seconds,
                      it.step_is_successful ? 1.0 : 0.0});
   }
-  json.AddRows("trace", trace);
+  json.AddRows("trace", trace, 6);
   if (run.errors) {
     json.Add("ate_rmse_m", run.errors->ate_rmse_m);
     json.Add("rotation_rmse_deg", run.errors->rotation_rmse_deg);

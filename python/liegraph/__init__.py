@@ -51,7 +51,7 @@ for _name in ("so3", "se3", "so2", "se2"):
     _sys.modules[f"{__name__}.{_name}"] = getattr(_liegraph, _name)
 
 __all__ = [
-    "SE3", "PoseGraph", "PoseGraph2D", "SolveReport", "Interrupted",
+    "SE3", "PoseGraph", "PoseGraph2D", "SolveReport",
     "InvalidArgumentError", "InvalidInputError", "IoError",
     "NumericalFailureError", "add_outliers", "chordal_objective",
     "format_g2o", "g2o_chi2", "generate", "get_num_threads", "parse_g2o", "read_g2o", "se2",
@@ -68,6 +68,10 @@ class SolveReport:
 
     poses, initial_poses   (N, 7) or (N, 3), like graph.poses (the JSON's
                            "poses", their number, is report.summary["poses"])
+
+    Two fields are the tool's own: read_seconds is 0 (the graph was read
+    before solve()), heap is "python" (the tool's --heap tuning is not
+    applied in a Python process).
     edge_weights           GNC's final weight per edge (robust solves)
     outlier_edge_indices   the edges judged outliers, as indices
     message                Ceres' message
@@ -99,14 +103,12 @@ class SolveReport:
                 f"iterations, final_cost={s['final_cost']!r})")
 
 
-class Interrupted(KeyboardInterrupt):
-    """Ctrl-C (SIGINT) stopped solve(). A KeyboardInterrupt, so scripts stop
-    as usual; `report` is the SolveReport at the current iterate (termination
-    INTERRUPTED) when the optimiser had started, else None."""
-
-    def __init__(self, message, report=None):
-        super().__init__(message)
-        self.report = report
+def _interrupted(message, report=None):
+    """The KeyboardInterrupt solve() raises for Ctrl-C, carrying `report`
+    (the current iterate, or None before the optimiser started)."""
+    error = KeyboardInterrupt(message)
+    error.report = report
+    return error
 
 
 def solve_option_defaults():
@@ -118,14 +120,13 @@ def solve(graph, *, ground_truth=None, **options):
     # The signature and docstring are set below from the C++ keyword table.
     try:
         fields, arrays = _liegraph._solve(graph, options, ground_truth)
-    except KeyboardInterrupt as error:
-        if type(error) is KeyboardInterrupt:  # before the optimiser ran
-            raise Interrupted(str(error)) from None
-        raise
+    except KeyboardInterrupt as error:  # before the optimiser ran
+        raise _interrupted(str(error)) from None
+    ctrl_c = arrays.pop("ctrl_c")
     report = SolveReport(fields, arrays, graph)
-    if fields["interrupted"]:
-        raise Interrupted("interrupted: the report has the current iterate",
-                          report)
+    if fields["interrupted"] or ctrl_c:
+        raise _interrupted(
+            "interrupted: error.report has the solve's last iterate", report)
     return report
 
 
@@ -156,8 +157,11 @@ on_iteration, on_phase, on_gnc_step, on_init_stage
                re-raised
 
 The GIL is released while solving. Ctrl-C stops the solve at its next
-check and raises liegraph.Interrupted (a KeyboardInterrupt) whose .report
-holds the current iterate. Bad options raise InvalidArgumentError (a
+check and raises KeyboardInterrupt, whose .report is the SolveReport at
+the last iterate (termination INTERRUPTED; None when the optimiser had not
+started); a second Ctrl-C before that check ends the process, as it ends
+the tools. (Only where Python raises KeyboardInterrupt for Ctrl-C: on the
+main thread, with Python's default SIGINT handler.) Bad options raise InvalidArgumentError (a
 ValueError) or TypeError naming the keyword; graphs the solver cannot use
 raise InvalidInputError with the tool's message. A solver failure is not an
 exception: see report.usable and report.termination.

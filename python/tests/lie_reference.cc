@@ -70,6 +70,11 @@ int main() {
     Entry("so3.log", R, so3::Log(R));
     Entry("so3.exp_quaternion", w, so3::ExpQuaternion(w).coeffs());
     Entry("so3.hat", w, so3::Hat(w));
+    Entry("so3.vee", so3::Hat(w), so3::Vee(so3::Hat(w)));
+    const Eigen::Vector4d q(0.3 * w(0), -0.2, w(2), 0.9);  // not unit
+    Entry(
+        "so3.from_quaternion", q,
+        so3::MatrixFromQuaternion(Eigen::Quaterniond(q(3), q(0), q(1), q(2))));
     Entry("so3.right_jacobian", w, so3::RightJacobian(w));
     Entry("so3.left_jacobian", w, so3::LeftJacobian(w));
     Entry("so3.right_jacobian_inverse", w, so3::RightJacobianInverse(w));
@@ -84,6 +89,11 @@ int main() {
     Entry("se3.exp", xi, T);
     Entry("se3.log", T, se3::Log(g));
     Entry("se3.hat", xi, se3::Hat(xi));
+    Entry("se3.vee", se3::Hat(xi), se3::Vee(se3::Hat(xi)));
+    Eigen::Matrix<double, 7, 1> pose;
+    g.ToArray(pose.data());
+    Entry("se3.to_pose", T, pose);
+    Entry("se3.from_pose", pose, SE3d::FromArray(pose.data()).Matrix());
     Entry("se3.adjoint", T, se3::Adjoint(g));
     Entry("se3.small_adjoint", xi, se3::SmallAdjoint(xi));
     Entry("se3.right_jacobian", xi, se3::RightJacobian(xi));
@@ -94,6 +104,9 @@ int main() {
     const Eigen::Matrix3d H = se2::Exp(xi2).Matrix();
     Entry("se2.exp", xi2, H);
     Entry("se2.log", H, se2::Log(SE2d::FromMatrix(H)));
+    Entry("se2.adjoint", H, se2::Adjoint(SE2d::FromMatrix(H)));
+    Entry("so2.log", so2::Exp(w(2)),
+          Eigen::Matrix<double, 1, 1>(so2::Log(so2::Exp(w(2)))));
     Entry("se2.right_jacobian", xi2, se2::RightJacobian(xi2));
     Entry("se2.left_jacobian", xi2, se2::LeftJacobian(xi2));
     Entry("so2.exp", Eigen::Matrix<double, 1, 1>(w(2)), so2::Exp(w(2)));

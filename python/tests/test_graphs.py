@@ -64,7 +64,7 @@ def test_with_poses_keeps_the_edges():
     np.testing.assert_array_equal(moved.poses, truth.poses)
     np.testing.assert_array_equal(moved.measurements, graph.measurements)
     with pytest.raises(ValueError, match=r"with_poses: poses must have 200 "
-                       r"rows of shape \(7,\) \(got 3\)"):
+                       r"rows of shape \(7,\) \(got shape \(3, 7\)\)"):
         graph.with_poses(np.zeros((3, 7)))
 
 
@@ -204,6 +204,29 @@ def test_bad_arrays_raise_naming_the_argument():
         liegraph.PoseGraph(pose, [[0, 9]], [pose[0]])
     with pytest.raises(liegraph.InvalidInputError, match="not finite"):
         liegraph.PoseGraph([[np.nan, 0, 0, 0, 0, 0, 1]], [], [])
+    with pytest.raises(liegraph.InvalidInputError,
+                       match=r"PoseGraph: poses\[1\]: quaternion norm 0"):
+        liegraph.PoseGraph([pose[0], [0] * 7], [[0, 1]], [pose[0]])
+    with pytest.raises(liegraph.InvalidInputError,
+                       match=r"measurements\[0\]: quaternion norm 0"):
+        liegraph.PoseGraph(pose, [[0, 1]], [[0] * 7])
+    with pytest.warns(UserWarning, match="norm other than 1; normalised"):
+        g = liegraph.PoseGraph([[0, 0, 0, 0, 0, 0, 2]] * 2, [[0, 1]],
+                               [pose[0]])
+    np.testing.assert_array_equal(g.poses[0], pose[0])
+    with pytest.raises(ValueError, match="ids holds an id above 2\\^63"):
+        liegraph.PoseGraph(pose, [[0, 1]], [pose[0]],
+                           ids=np.array([0, 2**63], dtype=np.uint64))
+    with pytest.raises(ValueError, match=r"poses must have shape"):
+        liegraph.PoseGraph(np.zeros((5, 0)), [], [])
+    with pytest.raises(TypeError, match="dimension must be an int"):
+        liegraph.parse_g2o("", dimension="3")
+    with pytest.raises(TypeError, match="path must be a path"):
+        liegraph.read_g2o(3)
+    with pytest.raises(liegraph.InvalidArgumentError,
+                       match=r"add_outliers: count must be >= 0 \(got -1\)"):
+        liegraph.add_outliers(liegraph.PoseGraph(pose, [[0, 1]], [pose[0]]),
+                              -1)
     with pytest.raises(liegraph.InvalidArgumentError,
                        match="unknown value 'cube' for shape"):
         liegraph.generate(shape="cube")

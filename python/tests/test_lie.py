@@ -61,7 +61,10 @@ def test_values_agree_with_the_cxx_core():
     result = run([tool("liegraph_python_lie_reference")])
     assert result.returncode == 0, result.stderr
     entries = json.loads(result.stdout)
-    assert len(entries) > 200
+    assert len(entries) > 300
+    # Every function of the module has reference values.
+    assert {e[0] for e in entries} == {f"{g}.{n}" for g in FUNCTIONS
+                                       for n in FUNCTIONS[g]}
     for function, given, expected in entries:
         group, name = function.split(".")
         f = getattr(getattr(liegraph, group), name)
@@ -112,7 +115,7 @@ SINGULAR = np.array([[0, 0, 0], [1e-12, 0, 0], [0, 1e-7, 0],
 
 
 def test_so3_exp_matches_scipy_and_log_inverts_it():
-    from scipy.spatial.transform import Rotation
+    Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
     w = np.vstack([SINGULAR, rng.uniform(-3, 3, (200, 3))])
     R = liegraph.so3.exp(w)
     np.testing.assert_allclose(R, Rotation.from_rotvec(w).as_matrix(),
@@ -150,7 +153,7 @@ def test_jacobians_are_inverses_and_the_derivative_of_exp():
 
 
 def test_se3_exp_is_the_matrix_exponential_of_hat():
-    from scipy.linalg import expm
+    expm = pytest.importorskip("scipy.linalg").expm
     xi = np.hstack([rng.uniform(-3, 3, (30, 3)),
                     np.vstack([SINGULAR, rng.uniform(-3, 3, (24, 3))])])
     T = liegraph.se3.exp(xi)
@@ -177,7 +180,7 @@ def test_planar_maps():
     np.testing.assert_allclose(liegraph.so2.log(liegraph.so2.exp(theta)),
                                theta, atol=1e-15)
     xi = rng.uniform(-3, 3, (20, 3))
-    from scipy.linalg import expm
+    expm = pytest.importorskip("scipy.linalg").expm
     for x, t in zip(xi, liegraph.se2.exp(xi)):
         X = np.array([[0, -x[2], x[0]], [x[2], 0, x[1]], [0, 0, 0]])
         np.testing.assert_allclose(t, expm(X), atol=1e-12)
@@ -213,10 +216,25 @@ def test_wrong_shapes_raise_value_error_naming_the_argument():
         liegraph.se3.log(np.eye(3))
     with pytest.raises(ValueError, match="not a rigid motion"):
         liegraph.SE3(2 * np.eye(4))
-    with pytest.raises(ValueError, match="pose must have shape"):
+    with pytest.raises(ValueError, match=r"SE3: x must have shape \(4, 4\) "
+                       r"or \(7,\).*\(got \(6,\)\)"):
         liegraph.SE3(np.zeros(6))
-    with pytest.raises(ValueError, match="nonzero quaternion"):
+    with pytest.raises(ValueError, match="quaternion of norm >= 1e-12"):
         liegraph.SE3(np.zeros(7))
+    with pytest.raises(ValueError, match="last row"):
+        bad = np.eye(4)
+        bad[3, 0] = 1
+        liegraph.SE3(bad)
+
+
+def test_not_a_number_in_is_not_a_number_out():
+    for group, name in [(g, n) for g in FUNCTIONS for n in FUNCTIONS[g]]:
+        f = getattr(getattr(liegraph, group), name)
+        x = random_inputs(group, name, 3)
+        x[1] = np.nan
+        out = f(x)
+        assert np.all(np.isnan(out[1])), f"{group}.{name}"
+        assert np.all(np.isfinite(out[[0, 2]])), f"{group}.{name}"
 
 
 def test_wrong_dtypes_raise_type_error_naming_the_argument():

@@ -7,7 +7,9 @@ import json
 import os
 import pathlib
 import signal
+import subprocess
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -114,6 +116,9 @@ def test_robust_solves_list_their_outliers():
                                      outlier_ratio=0.2)
     report = liegraph.solve(graph, robust="gnc_tls", ground_truth=truth)
     assert report.outliers == len(report.outlier_edge_indices) > 0
+    clean = liegraph.solve(liegraph.generate(shape="sphere", poses=100)[0],
+                           robust="gnc_tls")
+    assert clean.outlier_edges.shape == (clean.outliers, 4)
     assert report.outlier_edges.shape == (report.outliers, 4)
     np.testing.assert_array_equal(
         report.outlier_edges[:, :2],
@@ -226,24 +231,29 @@ def test_callbacks_see_the_solve_and_their_errors_stop_it():
 
 
 def test_the_gil_is_released_while_solving():
-    graph, _ = liegraph.generate(shape="grid", poses=4000, seed=1)
-    counter = [0]
+    graph, _ = liegraph.generate(shape="grid", poses=8000, seed=1)
+    gaps = [0.0]
     done = threading.Event()
 
-    def count():
+    def count():  # the longest stretch this thread could not run
+        last = time.perf_counter()
         while not done.is_set():
-            counter[0] += 1
+            now = time.perf_counter()
+            gaps[0] = max(gaps[0], now - last)
+            last = now
     thread = threading.Thread(target=count)
     thread.start()
     try:
-        before = counter[0]
-        liegraph.solve(graph, init="odometry")
-        during = counter[0] - before
+        time.sleep(0.05)
+        start = time.perf_counter()
+        liegraph.solve(graph, init="odometry", num_threads=1)
+        seconds = time.perf_counter() - start
     finally:
         done.set()
         thread.join()
-    # Holding the GIL, the counting thread could not have run at all.
-    assert during > 1000
+    # Holding the GIL, the other thread could not have run for `seconds`.
+    assert seconds > 0.2
+    assert gaps[0] < seconds / 3
 
 
 def test_ctrl_c_interrupts_the_solve_cleanly():
@@ -252,39 +262,99 @@ def test_ctrl_c_interrupts_the_solve_cleanly():
     def interrupt(iteration):
         if iteration["iteration"] == 1:
             os.kill(os.getpid(), signal.SIGINT)
-    with pytest.raises(liegraph.Interrupted) as error:
+    with pytest.raises(KeyboardInterrupt) as error:
         liegraph.solve(graph, init="odometry", on_iteration=interrupt,
                        function_tolerance=1e-16, gradient_tolerance=0,
                        parameter_tolerance=0)
-    assert isinstance(error.value, KeyboardInterrupt)
     report = error.value.report
     assert report.termination == "INTERRUPTED" and report.interrupted
     assert report.iterations <= 3
     assert np.all(np.isfinite(report.poses))
-    # Python's own handler is back: Ctrl-C now raises KeyboardInterrupt.
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own handling is back: Ctrl-C now raises KeyboardInterrupt at
+    # once, outside any solve.
+    with pytest.raises(KeyboardInterrupt) as plain:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(1)
+    assert not hasattr(plain.value, "report")
 
 
-def test_ctrl_c_in_a_script_stops_it_with_keyboard_interrupt(tmp_path):
-    # A real SIGINT from outside, while the solve runs without callbacks.
+def test_ctrl_c_reaches_the_solve_a_callback_started():
+    graph, _ = liegraph.generate(shape="grid", poses=500, seed=1)
+    inner = []
+
+    def nested(phase):
+        if phase["phase"] == "solve" and not phase["finished"] and not inner:
+            inner.append(liegraph.solve(graph, init="odometry"))
+            os.kill(os.getpid(), signal.SIGINT)  # after the nested solve
+    with pytest.raises(KeyboardInterrupt) as error:
+        liegraph.solve(graph, init="odometry", on_phase=nested,
+                       function_tolerance=1e-16, gradient_tolerance=0,
+                       parameter_tolerance=0, max_iterations=1000)
+    assert inner[0].termination == "CONVERGENCE"
+    assert error.value.report.termination == "INTERRUPTED"
+
+
+def test_a_program_that_ignores_sigint_keeps_ignoring_it():
+    graph, _ = liegraph.generate(shape="grid", poses=500, seed=1)
+
+    def interrupt(iteration):
+        if iteration["iteration"] == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        report = liegraph.solve(graph, init="odometry", on_iteration=interrupt)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert report.termination == "CONVERGENCE"
+
+
+def test_ctrl_c_in_a_script_stops_it_as_python_does(tmp_path):
+    # A real SIGINT from outside, while the solve runs.
     script = tmp_path / "solve.py"
     script.write_text(
-        "import sys, liegraph\n"
-        "graph, _ = liegraph.generate(shape='grid', poses=60000, seed=1)\n"
-        "print('solving', flush=True)\n"
+        "import liegraph\n"
+        "graph, _ = liegraph.generate(shape='grid', poses=20000, seed=1)\n"
+        "def started(phase):\n"
+        "    if phase['phase'] == 'solve' and not phase['finished']:\n"
+        "        print('solving', flush=True)\n"
         "liegraph.solve(graph, linear_solver='cgnr', max_iterations=1000,\n"
         "               function_tolerance=1e-16, gradient_tolerance=0,\n"
-        "               parameter_tolerance=0)\n"
+        "               parameter_tolerance=0, on_phase=started)\n"
         "print('finished')\n")
-    import subprocess
     process = subprocess.Popen(["/usr/bin/python3", str(script)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, env=os.environ)
     assert process.stdout.readline() == "solving\n"
-    import time
-    time.sleep(3)  # generation done; into the solve
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=120)
     assert "finished" not in out
-    assert "liegraph.Interrupted" in err
-    assert process.returncode == 1
+    assert "KeyboardInterrupt: interrupted: error.report" in err
+    # As for any KeyboardInterrupt: the interpreter dies by SIGINT.
+    assert process.returncode in (-signal.SIGINT, 128 + signal.SIGINT)
+
+
+def test_keyword_values_take_numpy_scalars_and_paths(tmp_path):
+    graph, truth = liegraph.generate(shape="sphere", poses=100, seed=1)
+    report = liegraph.solve(graph, max_iterations=np.int64(5),
+                            loss_scale=np.float32(2), certify=np.bool_(False),
+                            trusted_edge_indices=np.arange(3))
+    assert report.usable
+    path = tmp_path / "truth.g2o"
+    liegraph.write_g2o(truth, path)  # a pathlib.Path
+    assert liegraph.read_g2o(path).num_vertices == 100
+    assert liegraph.solve(graph, ground_truth=path).ate_rmse_m >= 0
+    with pytest.raises(liegraph.InvalidArgumentError,
+                       match=r"max_iterations must be in \[-2147483648, "
+                       r"2147483647\] \(got 1099511627776\)"):
+        liegraph.solve(graph, max_iterations=2**40)
+    with pytest.raises(TypeError, match="ground_truth must be a path"):
+        liegraph.solve(graph, ground_truth=3)
+    planar, _ = liegraph.generate(shape="manhattan", poses=100)
+    with pytest.raises(TypeError, match="ground_truth must be a PoseGraph "
+                       "like the graph"):
+        liegraph.solve(graph, ground_truth=planar)
+    planar_path = tmp_path / "planar.g2o"
+    liegraph.write_g2o(planar, planar_path)
+    with pytest.raises(liegraph.InvalidInputError,
+                       match="a planar graph, but the input is 3-D"):
+        liegraph.solve(graph, ground_truth=planar_path)

@@ -59,9 +59,10 @@ class SummaryFields {
   void Add(std::string_view key, double value) { AddNumber(key, value); }
   void Add(std::string_view key, int value) { AddInteger(key, value); }
   void Add(std::string_view key, bool value) { AddBool(key, value); }
+  // `columns`: the width of every row, also when there are none.
   void AddRows(std::string_view key,
-               const std::vector<std::vector<double>>& rows) {
-    AddTable(key, rows);
+               const std::vector<std::vector<double>>& rows, int columns) {
+    AddTable(key, rows, columns);
   }
 
  private:
@@ -70,7 +71,8 @@ class SummaryFields {
   virtual void AddInteger(std::string_view key, int value) = 0;
   virtual void AddBool(std::string_view key, bool value) = 0;
   virtual void AddTable(std::string_view key,
-                        const std::vector<std::vector<double>>& rows) = 0;
+                        const std::vector<std::vector<double>>& rows,
+                        int columns) = 0;
 };
 
 // Every figure of the run, the per-iteration trace, the outlier edges of a
