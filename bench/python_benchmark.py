@@ -8,7 +8,7 @@ library; writes bench/python.md.
    the report's fields and arrays built, report.graph made). Each process
    solves --calls times; its first call (cold heap) is left out; processes
    alternate C++/Python, --runs of each. Both use the C library's default
-   heap (the tool's --heap tuning is the tool's).
+   heap, and again both with the malloc settings of the tool's --heap=keep.
 2. so3.exp (3x3 matrices) and so3.exp_quaternion on 10^6 rotation vectors,
    with the default threads (one per core) and one thread, against scipy's
    Rotation.from_rotvec (quaternions, one thread), from_rotvec(...)
@@ -35,7 +35,8 @@ for _ in range(int(sys.argv[2])):
     report = liegraph.solve(graph, num_threads=int(sys.argv[3]))
     seconds = time.perf_counter() - start
     assert report.usable
-    print(f"{seconds:.9f} {report.final_cost!r}", flush=True)
+    print(f"{seconds:.9f} {report.final_cost!r} {report.solve_call_seconds}",
+          flush=True)
 """
 
 
@@ -47,24 +48,38 @@ def calls(command, env=None):
     out = subprocess.run(command, capture_output=True, text=True, env=env,
                          check=True).stdout.split("\n")
     rows = [line.split() for line in out if line.strip()]
-    return [float(r[0]) for r in rows], [float(r[1]) for r in rows]
+    return [float(r[0]) for r in rows], [float(r[1]) for r in rows], \
+        [float(r[2]) for r in rows if len(r) > 2]
 
 
-def solve_overhead(args, env, threads):
-    cpp, python, costs = [], [], set()
+# glibc's malloc settings of liegraph_solve's --heap=keep (TuneTheHeap), as
+# environment variables: with them both processes keep freed memory, so the
+# comparison does not hinge on each process's heap history.
+KEPT_HEAP = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20),
+             "MALLOC_TRIM_THRESHOLD_": str(256 << 20),
+             "MALLOC_TOP_PAD_": str(64 << 20)}
+
+
+def solve_overhead(args, env, threads, heap):
+    cpp, python, inner, costs = [], [], [], set()
+    cpp_env = dict(os.environ, **heap)
+    env = dict(env, **heap)
     for run in range(args.runs):
-        log(f"solve overhead, num_threads={threads}: run {run + 1}/{args.runs}")
-        seconds, cost = calls([os.path.join(args.build, "bench",
-                                            "liegraph_solve_call"),
-                               args.graph, str(args.calls), str(threads)])
+        log(f"solve overhead, num_threads={threads}, heap "
+            f"{'kept' if heap else 'default'}: run {run + 1}/{args.runs}")
+        seconds, cost, _ = calls([os.path.join(args.build, "bench",
+                                               "liegraph_solve_call"),
+                                  args.graph, str(args.calls), str(threads)],
+                                 cpp_env)
         cpp += seconds[1:]
         costs.update(cost)
-        seconds, cost = calls(["/usr/bin/python3", "-c", SOLVE_SCRIPT,
-                               args.graph, str(args.calls), str(threads)],
-                              env)
+        seconds, cost, solve_call = calls(
+            ["/usr/bin/python3", "-c", SOLVE_SCRIPT, args.graph,
+             str(args.calls), str(threads)], env)
         python += seconds[1:]
+        inner += [s - c for s, c in zip(seconds[1:], solve_call[1:])]
         costs.update(cost)
-    return cpp, python, costs
+    return cpp, python, inner, costs
 
 
 def rodrigues_numpy(w):
@@ -123,7 +138,7 @@ def main():
     parser.add_argument("--graph", default=os.path.join(
         os.path.dirname(os.path.abspath(__file__)),
         "../../shared/datasets/sphere2500.g2o"))
-    parser.add_argument("--runs", type=int, default=7)
+    parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--calls", type=int, default=4)
     parser.add_argument("--vectors", type=int, default=10**6)
     parser.add_argument("--repeat", type=int, default=9)
@@ -140,23 +155,39 @@ def main():
     if os.path.exists(args.graph):
         lines += [
             f"## solve() on {os.path.basename(args.graph)}", "",
-            f"Default options (and num_threads=1, less noisy); {args.runs} "
-            f"processes of each, alternating, {args.calls} solves per "
-            "process, the first left out.", "",
-            "| num_threads | C++ `Solve()` (bench/solve_call.cc) | Python "
-            "`liegraph.solve()` | Python / C++ | final costs |",
-            "|---|---:|---:|---:|---|"]
-        for threads in (0, 1):
-            cpp, python, costs = solve_overhead(args, env, threads)
+            f"Default options (and num_threads=1); {args.runs} processes of "
+            f"each, alternating, {args.calls} solves per process, the first "
+            "left out; with glibc's default heap, and with the heap kept "
+            "(the malloc settings of the tool's --heap=keep, as MALLOC_* "
+            "environment variables, in both processes), so that neither "
+            "side's heap history decides. The ratios of whole solves move "
+            "by a few percent either way with this machine's noise.", "",
+            "| num_threads | heap | C++ `Solve()` (bench/solve_call.cc) | "
+            "Python `liegraph.solve()` | Python / C++ | the binding's own "
+            "time per call | final costs |",
+            "|---|---|---:|---:|---:|---:|---|"]
+        for threads, heap in ((0, {}), (1, {}), (0, KEPT_HEAP),
+                              (1, KEPT_HEAP)):
+            cpp, python, inner, costs = solve_overhead(args, env, threads,
+                                                       heap)
             c, p = statistics.median(cpp), statistics.median(python)
+            b = statistics.median(inner)
             lines.append(
-                f"| {threads or 'default (all cores)'} | {c:.4f} s "
+                f"| {threads or 'default (all cores)'} | "
+                f"{'kept (as --heap=keep)' if heap else 'glibc default'} | "
+                f"{c:.4f} s "
                 f"[{min(cpp):.3f}, {max(cpp):.3f}] | {p:.4f} s "
                 f"[{min(python):.3f}, {max(python):.3f}] | **{p / c:.3f}** | "
+                f"{1000 * b:.2f} ms ({100 * b / p:.2f} %) | "
                 f"{'identical' if len(costs) == 1 else 'NOT identical'}: "
                 f"{', '.join(repr(x) for x in sorted(costs))} |")
         lines += ["", f"Medians of {len(cpp)} calls [min, max]; target: "
-                  "Python / C++ < 1.05.", ""]
+                  "Python / C++ < 1.05. The binding's own time is, per "
+                  "Python call, its wall time minus that of the C++ Solve() "
+                  "call inside it (report.solve_call_seconds): options, "
+                  "signal handling, the report's dict and arrays, "
+                  "report.graph. It is free of the machine's noise, which "
+                  "moves whole solves by more than that.", ""]
     else:
         log(f"{args.graph} is absent: the solve overhead is skipped")
         lines += [f"(solve overhead skipped: {args.graph} is absent)", ""]

@@ -3,6 +3,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -375,12 +376,17 @@ py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
   run.heap = "python";
   run.options.cancel = &state.cancel;
   Status status;
-  bool sigint = false;  // Ctrl-C, even after the solver's last check
+  bool sigint = false;            // Ctrl-C, even after the solver's last check
+  double solve_call_seconds = 0;  // the C++ Solve() call, for benchmarks
   {
     InterruptScope interrupts(&state.cancel);
     {
       py::gil_scoped_release release;
+      const auto start = std::chrono::steady_clock::now();
       status = SolveAny(graph, run.options, &run.report);
+      solve_call_seconds = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - start)
+                               .count();
     }
     sigint = interrupts.interrupted();
   }
@@ -413,6 +419,7 @@ py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
   arrays["outlier_edge_indices"] = indices;
   arrays["message"] = run.report.message;
   arrays["ctrl_c"] = sigint;
+  arrays["solve_call_seconds"] = solve_call_seconds;
   return py::make_tuple(fields.dict, arrays);
 }
 

@@ -3,7 +3,7 @@
 # (Release, in build-bench/, -j${JOBS:-1}), then runs bench/python_benchmark.py,
 # which writes bench/python.md. Progress goes to stderr.
 #
-# Usage: scripts/benchmark-python.sh [--runs=7] [--calls=4] [--vectors=1000000]
+# Usage: scripts/benchmark-python.sh [--runs=9] [--calls=4] [--vectors=1000000]
 #        scripts/benchmark-python.sh --help   (every option)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

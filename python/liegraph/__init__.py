@@ -76,6 +76,8 @@ class SolveReport:
     outlier_edge_indices   the edges judged outliers, as indices
     message                Ceres' message
     graph                  the input graph with the solved poses
+    solve_call_seconds     the wall time of the C++ Solve() call inside
+                           solve() (the rest of solve() is the binding's)
 
     trace has one row per iteration of the last Ceres solve: iteration,
     cost, |gradient|_max, |step|, cumulative seconds, step accepted.

@@ -116,6 +116,7 @@ class SolveReport:
     outlier_edge_indices: NDArray[np.int64]
     trace: NDArray[np.float64]
     message: str
+    solve_call_seconds: float
     termination: str
     usable: bool
     interrupted: bool
