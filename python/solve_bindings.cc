@@ -321,21 +321,6 @@ class DictFields : public SummaryFields {
   }
 };
 
-Status SolveAny(const PoseGraph& graph, const SolveOptions& options,
-                SolveReport* report) {
-  return Solve(graph, options, report);
-}
-Status SolveAny(const PoseGraph2D& graph, const SolveOptions& options,
-                PlanarSolveReport* report) {
-  return SolvePlanar(graph, options, report);
-}
-SolveOptions OptionsFor(const PoseGraph&, const SolveOptions& options) {
-  return options;
-}
-SolveOptions OptionsFor(const PoseGraph2D&, const SolveOptions& options) {
-  return PlanarOptions(options);
-}
-
 // The ground truth: None, a graph of the same dimension, or a g2o path
 // (of the same dimension: the tool's message otherwise).
 template <typename Group>
@@ -364,8 +349,9 @@ std::optional<BasicPoseGraph<Group>> TruthOf(const py::object& truth) {
 }
 
 template <typename Group>
-py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
-                     const py::dict& keywords, const py::object& ground_truth) {
+py::tuple SolveFromPython(const BasicPoseGraph<Group>& graph,
+                          const py::dict& keywords,
+                          const py::object& ground_truth) {
   CallbackState state;
   BasicSolveToolRun<Group> run;
   run.options = OptionsFor(graph, OptionsOf(keywords, &state));
@@ -383,7 +369,7 @@ py::tuple SolveGraph(const BasicPoseGraph<Group>& graph,
     {
       py::gil_scoped_release release;
       const auto start = std::chrono::steady_clock::now();
-      status = SolveAny(graph, run.options, &run.report);
+      status = SolveGraph(graph, run.options, &run.report);
       solve_call_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - start)
                                .count();
@@ -447,7 +433,7 @@ py::dict ErrorsDict(const TrajectoryErrors& errors) {
 template <typename Group>
 void BindSolveFor(py::module_& m) {
   using Graph = BasicPoseGraph<Group>;
-  m.def("_solve", &SolveGraph<Group>, py::arg("graph"), py::arg("options"),
+  m.def("_solve", &SolveFromPython<Group>, py::arg("graph"), py::arg("options"),
         py::arg("ground_truth") = py::none());
   m.def(
       "g2o_chi2",

@@ -388,21 +388,6 @@ void ShowProgress(ProgressPrinter* printer, G2oReadOptions* read_options,
   options->on_gnc_step = [printer](const GncStep& step) { printer->Gnc(step); };
 }
 
-Status SolveGraph(const PoseGraph& graph, const SolveOptions& options,
-                  SolveReport* report) {
-  return Solve(graph, options, report);
-}
-Status SolveGraph(const PoseGraph2D& graph, const SolveOptions& options,
-                  PlanarSolveReport* report) {
-  return SolvePlanar(graph, options, report);
-}
-SolveOptions OptionsFor(const PoseGraph&, const SolveOptions& options) {
-  return options;
-}
-SolveOptions OptionsFor(const PoseGraph2D&, const SolveOptions& options) {
-  return PlanarOptions(options);
-}
-
 // Solves `graph` (compared with `truth` when the inputs have one), writes
 // the outputs and prints the summary; the exit status.
 template <typename Group>

@@ -13,6 +13,7 @@
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
 
 namespace liegraph {
@@ -34,6 +35,25 @@ struct BasicSolveToolRun {
 };
 using SolveToolRun = BasicSolveToolRun<SE3d>;
 using PlanarSolveToolRun = BasicSolveToolRun<SE2d>;
+
+// Solve() or SolvePlanar(), by the graph's dimension, and the options as
+// they run for it (PlanarOptions for planar graphs): what a front end that
+// takes either kind of graph calls.
+inline Status SolveGraph(const PoseGraph& graph, const SolveOptions& options,
+                         SolveReport* report) {
+  return Solve(graph, options, report);
+}
+inline Status SolveGraph(const PoseGraph2D& graph, const SolveOptions& options,
+                         PlanarSolveReport* report) {
+  return SolvePlanar(graph, options, report);
+}
+inline SolveOptions OptionsFor(const PoseGraph&, const SolveOptions& options) {
+  return options;
+}
+inline SolveOptions OptionsFor(const PoseGraph2D&,
+                               const SolveOptions& options) {
+  return PlanarOptions(options);
+}
 
 struct OutputPaths {
   std::string output;          // g2o
