@@ -99,10 +99,12 @@ Status InitializePlanarOdometry(const PoseGraph2D& graph,
 // (½ of the chordal rotation term) with the anchors' rotations held, each
 // z then projected to the circle; then the translations from the linear
 // least squares Σ τ ‖t_j − t_i − R_i t̃_ij‖² with the anchors' held. Both are
-// factored with Eigen's sparse Cholesky.
+// factored with Eigen's sparse Cholesky. Of `options`, on_stage (after each
+// of the two linear solves) and cancel (checked after each) apply.
 Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
-                               std::vector<SE2d>* poses);
+                               std::vector<SE2d>* poses,
+                               const ChordalOptions& options = {});
 
 // The robust chordal start for planar graphs (SolveOptions::robust with
 // gnc_start chordal), as InitializeChordal's in 3-D: GNC's schedule on the

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -139,17 +140,24 @@ namespace {
 // weighted per edge (GNC's weights; 1 without).
 class PlanarChordalStages {
  public:
-  // `anchors` must be valid (internal::NormalizeAnchors).
-  PlanarChordalStages(const PoseGraph2D& graph, const std::vector<int>& anchors)
+  // `anchors` must be valid (internal::NormalizeAnchors). After each
+  // linear solve, `on_stage` hears of it and `cancel` may stop the stages.
+  PlanarChordalStages(
+      const PoseGraph2D& graph, const std::vector<int>& anchors,
+      std::function<void(const ChordalStageProgress&)> on_stage = nullptr,
+      const CancelFlag* cancel = nullptr)
       : graph_(graph),
         free_(NumberFreeVertices(graph.num_vertices(), anchors)),
         weights_(UsableWeights(graph, &usable_)),
-        anchors_(anchors) {}
+        anchors_(anchors),
+        on_stage_(std::move(on_stage)),
+        cancel_(cancel) {}
   const EdgeMask& usable() const { return usable_; }
 
   // z_j = R̃ z_i (z = (cos θ, sin θ): z_i z̃ as complex numbers), each z
   // projected to the circle.
   Status Rotations(const std::vector<double>& scale) {
+    const auto start = std::chrono::steady_clock::now();
     std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
                                       Eigen::Vector2d::Zero());
     for (const int a : anchors_) {
@@ -168,6 +176,8 @@ class PlanarChordalStages {
     const Status status =
         SolveSystem(free_.count(), system.triplets, system.b, "rotations", &z);
     if (!status.ok()) return status;
+    const Status reported = Solved("rotations", start, &rotation_solves_);
+    if (!reported.ok()) return reported;
     angle_.resize(graph_.num_vertices());
     for (int v = 0; v < graph_.num_vertices(); ++v) {
       const int a = free_.position[v];
@@ -179,6 +189,7 @@ class PlanarChordalStages {
 
   // t_j = t_i + R_i t̃ at the rotations found.
   Status Translations(const std::vector<double>& scale) {
+    const auto start = std::chrono::steady_clock::now();
     std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
                                       Eigen::Vector2d::Zero());
     for (const int a : anchors_)
@@ -197,6 +208,8 @@ class PlanarChordalStages {
     const Status status = SolveSystem(free_.count(), system.triplets, system.b,
                                       "translations", &t);
     if (!status.ok()) return status;
+    const Status reported = Solved("translations", start, &translation_solves_);
+    if (!reported.ok()) return reported;
     poses_ = graph_.poses();
     for (int v = 0; v < graph_.num_vertices(); ++v) {
       const int a = free_.position[v];
@@ -244,11 +257,35 @@ class PlanarChordalStages {
     return scale.empty() ? 1.0 : std::max(scale[e], kFloor);
   }
 
+  // After a stage's linear solve (the `solves`-th of that stage): the
+  // progress report, then the caller's request to stop, as the 3-D
+  // chordal stages do.
+  Status Solved(const char* stage, std::chrono::steady_clock::time_point start,
+                int* solves) const {
+    if (on_stage_) {
+      ChordalStageProgress progress;
+      progress.stage = stage;
+      progress.solve = *solves;
+      progress.seconds = std::chrono::duration<double>(
+                             std::chrono::steady_clock::now() - start)
+                             .count();
+      on_stage_(progress);
+    }
+    ++*solves;
+    if (IsCancelled(cancel_))
+      return CancelledError("interrupted during the chordal initialisation");
+    return Status::Ok();
+  }
+
   const PoseGraph2D& graph_;
   const FreeVertices free_;
   EdgeMask usable_;
   const std::vector<ChordalWeights> weights_;
   const std::vector<int> anchors_;
+  const std::function<void(const ChordalStageProgress&)> on_stage_;
+  const CancelFlag* const cancel_;
+  int rotation_solves_ = 0;
+  int translation_solves_ = 0;
   std::vector<double> angle_;
   std::vector<SE2d> poses_;
 };
@@ -257,11 +294,13 @@ class PlanarChordalStages {
 // and that every vertex is reached through the edges the stages can use.
 Status MakePlanarChordalStages(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
+                               const ChordalOptions& options,
                                std::unique_ptr<PlanarChordalStages>* stages) {
   std::vector<int> sorted;
   const Status status = internal::NormalizeAnchors(graph, anchors, &sorted);
   if (!status.ok()) return status;
-  *stages = std::make_unique<PlanarChordalStages>(graph, sorted);
+  *stages = std::make_unique<PlanarChordalStages>(
+      graph, sorted, options.on_stage, options.cancel);
   const SpanningForest forest =
       BreadthFirstForest(graph.topology(), sorted, (*stages)->usable());
   if (forest.unreached == 0) return Status::Ok();
@@ -273,9 +312,10 @@ Status MakePlanarChordalStages(const PoseGraph2D& graph,
 
 Status InitializePlanarChordal(const PoseGraph2D& graph,
                                const std::vector<int>& anchors,
-                               std::vector<SE2d>* poses) {
+                               std::vector<SE2d>* poses,
+                               const ChordalOptions& options) {
   std::unique_ptr<PlanarChordalStages> stages;
-  Status status = MakePlanarChordalStages(graph, anchors, &stages);
+  Status status = MakePlanarChordalStages(graph, anchors, options, &stages);
   if (status.ok()) status = stages->Rotations({});
   if (status.ok()) status = stages->Translations({});
   if (!status.ok()) return status;
@@ -297,7 +337,11 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
                                      std::vector<SE2d>* poses,
                                      PlanarRobustStart* start) {
   std::unique_ptr<PlanarChordalStages> stages_owner;
-  Status status = MakePlanarChordalStages(graph, anchors, &stages_owner);
+  ChordalOptions progress;
+  progress.on_stage = options.on_init_stage;
+  progress.cancel = options.cancel;
+  Status status =
+      MakePlanarChordalStages(graph, anchors, progress, &stages_owner);
   if (status.ok()) status = stages_owner->Rotations({});
   if (!status.ok()) return status;
   PlanarChordalStages& stages = *stages_owner;
@@ -443,9 +487,13 @@ Status PlanarInitialPoses(const PoseGraph2D& graph,
     case Initialization::kOdometry:
       status = InitializePlanarOdometry(graph, anchors, poses);
       break;
-    case Initialization::kChordal:
-      status = InitializePlanarChordal(graph, anchors, poses);
+    case Initialization::kChordal: {
+      ChordalOptions progress;
+      progress.on_stage = options.on_init_stage;
+      progress.cancel = options.cancel;
+      status = InitializePlanarChordal(graph, anchors, poses, progress);
       break;
+    }
   }
   return status.ok() ? status
                      : status.WithPrefix(std::string(NameOf(options.init)) +

@@ -512,6 +512,57 @@ TEST(PlanarInitialize, RefusesVerticesNotReachedFromAnAnchor) {
   EXPECT_TRUE(poses.empty());
 }
 
+TEST(PlanarInitialize, ChordalReportsEachStageAndStopsWhenCancelled) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kManhattan;
+  generate.poses = 300;
+  GeneratedGraph2D generated;
+  ASSERT_TRUE(GeneratePlanar(generate, &generated).ok());
+  std::vector<std::string> stages;
+  ChordalOptions options;
+  options.on_stage = [&stages](const ChordalStageProgress& progress) {
+    stages.push_back(progress.stage);
+    EXPECT_EQ(progress.solve, 0);
+    EXPECT_FALSE(progress.used_cg);
+    EXPECT_GE(progress.seconds, 0);
+  };
+  std::vector<SE2d> poses;
+  ASSERT_TRUE(
+      InitializePlanarChordal(generated.graph, {0}, &poses, options).ok());
+  EXPECT_THAT(stages, ::testing::ElementsAre("rotations", "translations"));
+
+  // A cancel during the rotations stops before the translations.
+  CancelFlag cancel{false};
+  stages.clear();
+  options.cancel = &cancel;
+  options.on_stage = [&](const ChordalStageProgress& progress) {
+    stages.push_back(progress.stage);
+    cancel = true;
+  };
+  poses.clear();
+  const Status status =
+      InitializePlanarChordal(generated.graph, {0}, &poses, options);
+  EXPECT_EQ(status.code(), StatusCode::kCancelled);
+  EXPECT_EQ(status.message(), "interrupted during the chordal initialisation");
+  EXPECT_THAT(stages, ::testing::ElementsAre("rotations"));
+  EXPECT_TRUE(poses.empty());
+
+  // Through SolvePlanar, as through Solve: on_init_stage hears the stages,
+  // and a cancel before the optimiser is an error without a report.
+  SolveOptions solve;
+  stages.clear();
+  cancel = false;
+  solve.cancel = &cancel;
+  solve.on_init_stage = [&](const ChordalStageProgress& progress) {
+    stages.push_back(progress.stage);
+    if (stages.size() == 2) cancel = true;
+  };
+  PlanarSolveReport report;
+  EXPECT_EQ(SolvePlanar(generated.graph, solve, &report).code(),
+            StatusCode::kCancelled);
+  EXPECT_THAT(stages, ::testing::ElementsAre("rotations", "translations"));
+}
+
 // ------------------------------------------------------------------- solve
 
 SolveOptions Tight() {
