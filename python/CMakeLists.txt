@@ -7,6 +7,7 @@
 #   liegraph_module.cc     the module, its exceptions and the shared helpers
 #                          (bindings.h)
 #   lie_bindings.cc        so3, se3, so2, se2 (vectorised) and the SE3 type
+#   graph_arrays.h         how poses look as numpy rows (per group)
 #   graph_bindings.cc      PoseGraph/PoseGraph2D as arrays, g2o/TUM files,
 #                          generation
 #   solve_bindings.cc      solve() and the metrics

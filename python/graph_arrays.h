@@ -46,6 +46,13 @@ struct GraphArrays<SE2d> : PoseRows<SE2d> {
       "Vertex poses (N, 3): [x y theta], theta in (-pi, pi].";
 };
 
+// `poses` (N, P) for `graph`'s vertices, checked as a graph's poses are
+// (shape, the reader's quaternion rules, finite); errors name `function`.
+template <typename Group>
+std::vector<Group> PosesForGraph(const BasicPoseGraph<Group>& graph,
+                                 const pybind11::object& poses,
+                                 const char* function);
+
 }  // namespace python
 }  // namespace liegraph
 

@@ -113,6 +113,33 @@ void CheckRows(const py::array_t<double>& rows, const char* argument,
   }
 }
 
+}  // namespace
+
+template <typename Group>
+std::vector<Group> PosesForGraph(const BasicPoseGraph<Group>& graph,
+                                 const py::object& poses,
+                                 const char* function) {
+  constexpr int kPose = GraphArrays<Group>::kPoseSize;
+  const py::array_t<double> rows =
+      ReadRows(poses, function, "poses", {kPose}, graph.num_vertices());
+  CheckRows<Group>(rows, "poses", function);
+  std::vector<Group> list;
+  list.reserve(graph.num_vertices());
+  for (int k = 0; k < graph.num_vertices(); ++k) {
+    list.push_back(GraphArrays<Group>::PoseOf(rows.data() + k * kPose));
+    if (!list.back().IsFinite())
+      throw py::value_error(std::string(function) + ": pose " +
+                            std::to_string(k) + " is not finite");
+  }
+  return list;
+}
+template std::vector<SE3d> PosesForGraph(const PoseGraph&, const py::object&,
+                                         const char*);
+template std::vector<SE2d> PosesForGraph(const PoseGraph2D&, const py::object&,
+                                         const char*);
+
+namespace {
+
 template <typename Group>
 BasicPoseGraph<Group> GraphFromArrays(
     const py::object& poses, const py::object& edges,
@@ -174,7 +201,6 @@ template <typename Group>
 void BindGraph(py::module_& m, const char* doc) {
   using Graph = BasicPoseGraph<Group>;
   using Arrays = GraphArrays<Group>;
-  constexpr int kPose = Arrays::kPoseSize;
   constexpr int kDof = Group::kDof;
   py::class_<Graph>(m, Arrays::kClassName, doc)
       .def(py::init(&GraphFromArrays<Group>), py::arg("poses"),
@@ -275,18 +301,7 @@ void BindGraph(py::module_& m, const char* doc) {
       .def(
           "with_poses",
           [](const Graph& g, const py::object& poses) {
-            const py::array_t<double> rows = ReadRows(
-                poses, "with_poses", "poses", {kPose}, g.num_vertices());
-            CheckRows<Group>(rows, "poses", "with_poses");
-            std::vector<Group> list;
-            list.reserve(g.num_vertices());
-            for (int k = 0; k < g.num_vertices(); ++k) {
-              list.push_back(Arrays::PoseOf(rows.data() + k * kPose));
-              if (!list.back().IsFinite())
-                throw py::value_error("with_poses: pose " + std::to_string(k) +
-                                      " is not finite");
-            }
-            return g.WithPoses(list);
+            return g.WithPoses(PosesForGraph(g, poses, "with_poses"));
           },
           py::arg("poses"),
           "The same graph (edges, fixed vertices) with other poses (N, P).")

@@ -409,18 +409,6 @@ py::tuple SolveFromPython(const BasicPoseGraph<Group>& graph,
   return py::make_tuple(fields.dict, arrays);
 }
 
-// The poses to evaluate: `poses` (N, P), checked as with_poses checks
-// them, or the graph's own.
-template <typename Group>
-std::vector<Group> PosesOf(const BasicPoseGraph<Group>& graph,
-                           py::handle poses) {
-  if (poses.is_none()) return graph.poses();
-  return py::cast(graph)
-      .attr("with_poses")(poses)
-      .template cast<BasicPoseGraph<Group>>()
-      .poses();
-}
-
 py::dict ErrorsDict(const TrajectoryErrors& errors) {
   py::dict d;
   d["ate_rmse_m"] = errors.ate_rmse_m;
@@ -438,7 +426,9 @@ void BindSolveFor(py::module_& m) {
   m.def(
       "g2o_chi2",
       [](const Graph& graph, const py::object& poses) {
-        return G2oChi2(graph, PosesOf(graph, poses));
+        return G2oChi2(graph, poses.is_none()
+                                  ? graph.poses()
+                                  : PosesForGraph(graph, poses, "g2o_chi2"));
       },
       py::arg("graph"), py::arg("poses") = py::none(),
       "g2o's chi2, sum of e^T Omega e (EdgeSE3 / EdgeSE2 error), at `poses` "
@@ -446,7 +436,10 @@ void BindSolveFor(py::module_& m) {
   m.def(
       "chordal_objective",
       [](const Graph& graph, const py::object& poses) {
-        return ChordalObjective(graph, PosesOf(graph, poses));
+        return ChordalObjective(
+            graph, poses.is_none()
+                       ? graph.poses()
+                       : PosesForGraph(graph, poses, "chordal_objective"));
       },
       py::arg("graph"), py::arg("poses") = py::none(),
       "The SE-Sync objective sum kappa |R_j - R_i R_ij|_F^2 + tau |t_j - t_i - "

@@ -337,11 +337,8 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
                                      std::vector<SE2d>* poses,
                                      PlanarRobustStart* start) {
   std::unique_ptr<PlanarChordalStages> stages_owner;
-  ChordalOptions progress;
-  progress.on_stage = options.on_init_stage;
-  progress.cancel = options.cancel;
-  Status status =
-      MakePlanarChordalStages(graph, anchors, progress, &stages_owner);
+  Status status = MakePlanarChordalStages(
+      graph, anchors, internal::ChordalProgressOf(options), &stages_owner);
   if (status.ok()) status = stages_owner->Rotations({});
   if (!status.ok()) return status;
   PlanarChordalStages& stages = *stages_owner;
@@ -487,13 +484,10 @@ Status PlanarInitialPoses(const PoseGraph2D& graph,
     case Initialization::kOdometry:
       status = InitializePlanarOdometry(graph, anchors, poses);
       break;
-    case Initialization::kChordal: {
-      ChordalOptions progress;
-      progress.on_stage = options.on_init_stage;
-      progress.cancel = options.cancel;
-      status = InitializePlanarChordal(graph, anchors, poses, progress);
+    case Initialization::kChordal:
+      status = InitializePlanarChordal(graph, anchors, poses,
+                                       internal::ChordalProgressOf(options));
       break;
-    }
   }
   return status.ok() ? status
                      : status.WithPrefix(std::string(NameOf(options.init)) +

@@ -136,7 +136,7 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
   } else if (options.init == Initialization::kOdometry) {
     status = InitializeOdometry(graph, anchors, poses);
   } else if (options.init == Initialization::kChordal) {
-    ChordalOptions chordal;
+    ChordalOptions chordal = ChordalProgressOf(options);
     if (options.robust != Robust::kNone &&
         options.gnc_start != GncStart::kLeastSquares) {
       chordal.joint = options.gnc_start == GncStart::kJointChordal;
@@ -150,8 +150,6 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
       chordal.gnc_mu_step = options.gnc_mu_step;
       chordal.gnc_max_iterations = options.gnc_max_iterations;
     }
-    chordal.on_stage = options.on_init_stage;
-    chordal.cancel = options.cancel;
     ChordalReport report;
     status = InitializeChordal(graph, anchors, chordal, poses, &report);
     start->outliers = std::move(report.outliers);

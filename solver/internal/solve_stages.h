@@ -111,6 +111,14 @@ inline bool MayUseChordalNewton(const SolveOptions& options) {
   return options.chordal_solver == ChordalSolver::kNewton;
 }
 
+// The chordal initialisation's progress and stop request, from the solve's.
+inline ChordalOptions ChordalProgressOf(const SolveOptions& options) {
+  ChordalOptions chordal;
+  chordal.on_stage = options.on_init_stage;
+  chordal.cancel = options.cancel;
+  return chordal;
+}
+
 // A robust solve from the trusted edges' spanning tree (GncStart).
 inline bool UsesTrustedTreeStart(const SolveOptions& options) {
   return options.robust != Robust::kNone &&
