@@ -1,10 +1,11 @@
 // Initial poses for the solver (see initialize.h): gauge choice, odometry
 // along a breadth-first spanning tree, chordal initialisation by sparse linear
-// least squares with Eigen's solvers (SimplicialLDLT or ConjugateGradient).
+// least squares with Eigen's sparse Cholesky (SimplicialLDLT, or CHOLMOD
+// through Eigen) or Jacobi-preconditioned conjugate gradients
+// (internal/jacobi_cg.h).
 #include "liegraph/solver/initialize.h"
 
 #include <Eigen/CholmodSupport>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/solver/internal/anchors.h"
 #include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/internal/jacobi_cg.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/metrics.h"
 
@@ -186,30 +188,17 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
           "the chordal system is singular or indefinite");
     return Status::Ok();
   }
-  // Jacobi-preconditioned (Eigen's default DiagonalPreconditioner).
-  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper> cg(H);
-  if (options.cg_max_iterations > 0)
-    cg.setMaxIterations(options.cg_max_iterations);
-  const Unknowns initial_residual = B - H * *X;
-  for (int c = 0; c < 3; ++c) {
-    // Eigen stops at ‖b − H x‖ ≤ tolerance · ‖b‖; we want
-    // tolerance · max(‖b‖, ‖b − H x₀‖).
-    const double b_norm = B.col(c).norm();
-    const double scale =
-        b_norm > 0 ? std::max(1.0, initial_residual.col(c).norm() / b_norm)
-                   : 1.0;
-    cg.setTolerance(options.cg_relative_tolerance * scale);
-    Eigen::VectorXd x = X->col(c);
-    x = cg.solveWithGuess(B.col(c), x);
-    X->col(c) = x;
-    *cg_iterations =
-        std::max(*cg_iterations, static_cast<int>(cg.iterations()));
-    if (cg.info() != Eigen::Success) {
-      return NumericalFailureError("conjugate gradients did not converge in " +
-                                   std::to_string(cg.iterations()) +
-                                   " iterations (relative residual " +
-                                   std::to_string(cg.error() / scale) + ")");
-    }
+  const int max_iterations = options.cg_max_iterations > 0
+                                 ? options.cg_max_iterations
+                                 : 2 * static_cast<int>(H.rows());
+  const internal::CgOutcome outcome = internal::SolveByJacobiCg(
+      H, B, options.cg_relative_tolerance, max_iterations, X);
+  *cg_iterations = std::max(*cg_iterations, outcome.iterations);
+  if (!outcome.converged) {
+    return NumericalFailureError(
+        "conjugate gradients did not converge in " +
+        std::to_string(outcome.iterations) + " iterations (relative residual " +
+        std::to_string(outcome.relative_residual) + ")");
   }
   return Status::Ok();
 }

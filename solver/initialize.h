@@ -58,9 +58,10 @@ struct ChordalOptions {
     kAutomatic,
     // Eigen::SimplicialLDLT (AMD order): exact.
     kSparseCholesky,
-    // Eigen::ConjugateGradient with its diagonal (Jacobi) preconditioner,
+    // Conjugate gradients with the diagonal (Jacobi) preconditioner,
     // warm-started from the rotations and translations composed along a
-    // breadth-first tree; one run per right-hand side.
+    // breadth-first tree; the three right-hand sides iterate together, each
+    // product with H shared by them and split over the hardware threads.
     kConjugateGradient,
   };
   LinearSolver linear_solver = LinearSolver::kAutomatic;

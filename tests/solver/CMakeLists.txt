@@ -21,3 +21,4 @@ liegraph_test(solver_planar_test SOURCES planar_test.cc DEPS liegraph::solver li
 liegraph_test(solver_planar_public_graphs_test SOURCES planar_public_graphs_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_certificate_test SOURCES certificate_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_chordal_newton_test SOURCES chordal_newton_test.cc DEPS liegraph::solver liegraph::datasets)
+liegraph_test(solver_jacobi_cg_test SOURCES jacobi_cg_test.cc DEPS liegraph::solver)

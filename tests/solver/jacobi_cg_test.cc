@@ -1,0 +1,147 @@
+// Tests of solver/internal/jacobi_cg.h against independent solvers (Eigen's
+// sparse LDLᵀ and its ConjugateGradient): the solution, each column's own
+// stopping rule, warm starts, zero right-hand sides, the iteration limit, and
+// a system large enough for the product to be split over threads.
+#include "liegraph/solver/internal/jacobi_cg.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace liegraph {
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+// The connection Laplacian of a random graph on `vertices` 3×3 blocks
+// (random rotations on the edges, random weights) plus a small shift:
+// symmetric positive definite, the shape of the chordal rotation system.
+Sparse RandomConnectionLaplacian(int vertices, int edges_per_vertex,
+                                 std::mt19937* rng) {
+  std::uniform_int_distribution<int> vertex(0, vertices - 1);
+  std::uniform_real_distribution<double> weight(0.5, 20.0);
+  std::normal_distribution<double> normal;
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<double> diagonal(vertices, 1e-3);
+  auto add_edge = [&](int i, int j) {
+    const double w = weight(*rng);
+    const Eigen::Matrix3d R = Eigen::Quaterniond(normal(*rng), normal(*rng),
+                                                 normal(*rng), normal(*rng))
+                                  .normalized()
+                                  .toRotationMatrix();
+    diagonal[i] += w;
+    diagonal[j] += w;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        entries.emplace_back(3 * i + r, 3 * j + c, -w * R(r, c));
+        entries.emplace_back(3 * j + c, 3 * i + r, -w * R(r, c));
+      }
+    }
+  };
+  for (int v = 1; v < vertices; ++v) add_edge(v - 1, v);  // connected
+  for (int k = 0; k < (edges_per_vertex - 1) * vertices; ++k) {
+    const int i = vertex(*rng), j = vertex(*rng);
+    if (i != j) add_edge(i, j);
+  }
+  for (int v = 0; v < vertices; ++v)
+    for (int r = 0; r < 3; ++r)
+      entries.emplace_back(3 * v + r, 3 * v + r, diagonal[v]);
+  Sparse H(3 * vertices, 3 * vertices);
+  H.setFromTriplets(entries.begin(), entries.end());
+  return H;
+}
+
+Columns RandomColumns(Eigen::Index rows, std::mt19937* rng) {
+  std::normal_distribution<double> normal;
+  Columns B(rows, 3);
+  for (Eigen::Index k = 0; k < B.size(); ++k) B.data()[k] = normal(*rng);
+  return B;
+}
+
+TEST(JacobiCgTest, SolvesAsTheSparseCholeskyDoes) {
+  std::mt19937 rng(1);
+  const Sparse H = RandomConnectionLaplacian(300, 3, &rng);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  const Columns exact = Eigen::SimplicialLDLT<Sparse>(H).solve(B);
+  Columns X = Columns::Zero(H.rows(), 3);
+  const internal::CgOutcome outcome =
+      internal::SolveByJacobiCg(H, B, 1e-12, 10000, &X);
+  ASSERT_TRUE(outcome.converged);
+  EXPECT_GT(outcome.iterations, 10);
+  EXPECT_LE(outcome.relative_residual, 1e-12);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LE((B.col(c) - H * X.col(c)).norm(), 1e-12 * B.col(c).norm());
+    EXPECT_LE((X.col(c) - exact.col(c)).norm(), 1e-6 * exact.col(c).norm());
+  }
+}
+
+TEST(JacobiCgTest, EachColumnStopsOnItsOwnTarget) {
+  std::mt19937 rng(2);
+  const Sparse H = RandomConnectionLaplacian(200, 3, &rng);
+  Columns B = RandomColumns(H.rows(), &rng);
+  B.col(1).setZero();  // gives x = 0 whatever the warm start
+  const Columns exact = Eigen::SimplicialLDLT<Sparse>(H).solve(B);
+  Columns X = RandomColumns(H.rows(), &rng);
+  X.col(2) = exact.col(2);  // already solved: no iteration should move it
+  const Columns warm = X;
+  const double tolerance = 1e-6;
+  const internal::CgOutcome outcome =
+      internal::SolveByJacobiCg(H, B, tolerance, 10000, &X);
+  ASSERT_TRUE(outcome.converged);
+  EXPECT_EQ(X.col(1).norm(), 0.0);
+  EXPECT_EQ(X.col(2), warm.col(2));
+  // Column 0 meets tolerance · max(‖b‖, ‖b − H x⁰‖).
+  const double start = (B.col(0) - H * warm.col(0)).norm();
+  EXPECT_LE((B.col(0) - H * X.col(0)).norm(),
+            tolerance * std::max(B.col(0).norm(), start));
+  EXPECT_GT((B.col(0) - H * X.col(0)).norm(), 0.0);
+}
+
+TEST(JacobiCgTest, IterationLimitIsNotConvergence) {
+  std::mt19937 rng(3);
+  const Sparse H = RandomConnectionLaplacian(500, 2, &rng);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  Columns X = Columns::Zero(H.rows(), 3);
+  const internal::CgOutcome outcome =
+      internal::SolveByJacobiCg(H, B, 1e-10, 3, &X);
+  EXPECT_FALSE(outcome.converged);
+  EXPECT_EQ(outcome.iterations, 3);
+  EXPECT_GT(outcome.relative_residual, 1e-10);
+  EXPECT_LT(outcome.relative_residual, 1.0);
+  // X holds the last iterate: better than the zero start.
+  for (int c = 0; c < 3; ++c)
+    EXPECT_LT((B.col(c) - H * X.col(c)).norm(), B.col(c).norm());
+}
+
+// Over 10⁶ entries the product is split over the hardware threads; each row
+// is still summed in the same order, so the iterates are those of Eigen's
+// Jacobi-preconditioned CG run column by column, up to rounding.
+TEST(JacobiCgTest, LargeSystemAgreesWithEigensConjugateGradient) {
+  std::mt19937 rng(4);
+  const Sparse H = RandomConnectionLaplacian(12000, 5, &rng);
+  ASSERT_GT(H.nonZeros(), 1000000);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  Columns X = Columns::Zero(H.rows(), 3);
+  const internal::CgOutcome outcome =
+      internal::SolveByJacobiCg(H, B, 1e-10, 5000, &X);
+  ASSERT_TRUE(outcome.converged);
+  Eigen::ConjugateGradient<Sparse, Eigen::Lower | Eigen::Upper> eigen_cg(H);
+  eigen_cg.setTolerance(1e-10);
+  int eigen_iterations = 0;
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::VectorXd x = eigen_cg.solve(B.col(c));
+    ASSERT_EQ(eigen_cg.info(), Eigen::Success);
+    eigen_iterations = std::max<int>(eigen_iterations, eigen_cg.iterations());
+    EXPECT_LE((X.col(c) - x).norm(), 1e-7 * x.norm());
+  }
+  EXPECT_NEAR(outcome.iterations, eigen_iterations, 2);
+}
+
+}  // namespace
+}  // namespace liegraph
