@@ -213,6 +213,7 @@ const std::vector<Keyword>& Keywords() {
     k.push_back(DoubleKeyword("cg_tolerance", &SolveOptions::cg_tolerance));
     k.push_back(
         IntKeyword("max_cg_iterations", &SolveOptions::max_cg_iterations));
+    k.push_back(EnumKeyword("preconditioner", &SolveOptions::preconditioner));
     k.push_back(OptionalDoubleKeyword("function_tolerance",
                                       &SolveOptions::function_tolerance));
     k.push_back(

@@ -69,8 +69,7 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
     if (problem->SetActiveEdges(ActiveEdges(graph, weights, trusted)))
       *setup = ChooseLinearSolverSetup(graph, anchors, options,
                                        problem->active_edges());
-    const Status status =
-        RunCeres(options, *setup, &problem->problem(), summary);
+    const Status status = RunCeresOn(options, *setup, problem, summary);
     if (!status.ok()) return status;
     totals->Add(*summary);
     if (IsCancelled(options.cancel))

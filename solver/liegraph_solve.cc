@@ -170,6 +170,11 @@ DEFINE_double(cg_tolerance, lg::SolveOptions().cg_tolerance,
               "gradients stop (Ceres' eta)");
 DEFINE_int32(max_cg_iterations, lg::SolveOptions().max_cg_iterations,
              "cgnr: conjugate-gradient iterations per step, at most");
+DEFINE_string(preconditioner, "auto",
+              lg::ChoicesHelp<lg::Preconditioner>(
+                  "cgnr's preconditioner: auto (jacobi), jacobi (block "
+                  "Jacobi) or subgraph (a spanning tree, factored)"));
+DEFINE_validator(preconditioner, &lg::IsNameOf<lg::Preconditioner>);
 DEFINE_double(function_tolerance, lg::kDirectFunctionTolerance,
               "stop when the relative decrease of the cost in an iteration is "
               "below this (not given: 1e-10, or 1e-7 with cgnr)");
@@ -239,6 +244,7 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   options->certify = FLAGS_certify;
   options->certify_tolerance = FLAGS_certify_tolerance;
   options->max_cg_iterations = FLAGS_max_cg_iterations;
+  ParseName(FLAGS_preconditioner, &options->preconditioner);
   return ValidateSolveOptions(*options);
 }
 

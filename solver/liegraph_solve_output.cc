@@ -188,6 +188,7 @@ void AddSummaryFields(const BasicSolveToolRun<Group>& run,
   json.Add("initial_trust_region_radius", options.initial_trust_region_radius);
   json.Add("cg_tolerance", options.cg_tolerance);
   json.Add("max_cg_iterations", options.max_cg_iterations);
+  json.Add("preconditioner", NameOf(report.preconditioner));
   json.Add("heap", run.heap);
   json.Add("iterations", report.iterations);
   AddPhaseSeconds(run, &json);

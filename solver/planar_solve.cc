@@ -534,15 +534,19 @@ class PlanarProblem {
             std::make_unique<internal::EdgeWeightLoss>(&weights_[e]));
         loss = weight_losses_.back().get();
       }
-      problem_->AddResidualBlock(costs_.back().get(), loss,
-                                 blocks_[ends_[e].from].data(),
-                                 blocks_[ends_[e].to].data());
+      residual_blocks_.push_back(problem_->AddResidualBlock(
+          costs_.back().get(), loss, blocks_[ends_[e].from].data(),
+          blocks_[ends_[e].to].data()));
     }
     for (const int k : anchors)
       problem_->SetParameterBlockConstant(blocks_[k].data());
     return Status::Ok();
   }
   ceres::Problem& problem() { return *problem_; }
+  std::vector<ceres::ResidualBlockId> ResidualBlocksOf(
+      const std::vector<int>& edges) const {
+    return internal::ResidualBlocksAmong(residual_blocks_, edges);
+  }
   std::vector<double>& weights() { return weights_; }
   std::vector<SE2d> Poses() const {
     std::vector<SE2d> poses(blocks_.size());
@@ -573,6 +577,7 @@ class PlanarProblem {
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   std::vector<double> weights_;
   std::vector<std::unique_ptr<ceres::LossFunction>> weight_losses_;
+  std::vector<ceres::ResidualBlockId> residual_blocks_;  // per edge
   std::unique_ptr<ceres::Problem> problem_;
 };
 
@@ -595,8 +600,8 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
     std::copy(weights.begin(), weights.end(), problem->weights().begin());
-    const Status status = internal::RunCeres(
-        options, setup, &problem->problem(), &report->summary);
+    const Status status =
+        internal::RunCeresOn(options, setup, problem, &report->summary);
     if (!status.ok()) return status;
     totals->Add(report->summary);
     if (IsCancelled(options.cancel))
@@ -702,8 +707,7 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
 
   start = std::chrono::steady_clock::now();
   phase("solve", false, 0);
-  status =
-      internal::RunCeres(options, setup, &problem.problem(), &result.summary);
+  status = internal::RunCeresOn(options, setup, &problem, &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);

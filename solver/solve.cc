@@ -83,6 +83,11 @@ Status ValidateSolveOptions(const SolveOptions& o) {
         "robust " + std::string(NameOf(o.robust)) +
         " needs whitened residuals: objective se3log, so3r3log, se2log or "
         "g2o, not chordal");
+  if (o.preconditioner == Preconditioner::kSubgraph && o.linear_solver &&
+      *o.linear_solver != ceres::CGNR)
+    return InvalidArgumentError(
+        "preconditioner subgraph is for linear_solver cgnr (got " +
+        std::string(NameOf(*o.linear_solver)) + ")");
   if (o.chordal_solver == ChordalSolver::kNewton) {
     if (o.objective != Objective::kChordal)
       return InvalidArgumentError(
@@ -314,8 +319,7 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
   if (IsCancelled(options.cancel)) return Cancelled("build");
 
   clock.Begin("solve");
-  status =
-      internal::RunCeres(options, setup, &problem.problem(), &result.summary);
+  status = internal::RunCeresOn(options, setup, &problem, &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);

@@ -44,6 +44,16 @@ enum class InformationFix { kRefuse, kClamp };
 // for objective chordal with loss none on 3-D graphs, ceres otherwise.
 enum class ChordalSolver { kAuto, kCeres, kNewton };
 
+// The preconditioner of CGNR's conjugate gradients (the iterative linear
+// solver of large lattice-like graphs). jacobi: Ceres' block Jacobi (one
+// 6×6 block per pose). subgraph: Ceres' SUBSET preconditioner on the
+// residuals of a breadth-first spanning tree of the graph (the subgraph
+// preconditioner of Dellaert et al., IROS 2010), factored by sparse Cholesky
+// without fill. auto: jacobi — on generated 3-D grids the tree needs 30–70×
+// more conjugate-gradient iterations per step than Jacobi does
+// (bench/analysis.md, "Subgraph preconditioner").
+enum class Preconditioner { kAuto, kJacobi, kSubgraph };
+
 template <>
 struct EnumNames<Initialization> {
   static constexpr std::array<EnumName<Initialization>, 3> kTable{{
@@ -65,6 +75,13 @@ struct EnumNames<ChordalSolver> {
       {{ChordalSolver::kAuto, "auto"},
        {ChordalSolver::kCeres, "ceres"},
        {ChordalSolver::kNewton, "newton"}}};
+};
+template <>
+struct EnumNames<Preconditioner> {
+  static constexpr std::array<EnumName<Preconditioner>, 3> kTable{
+      {{Preconditioner::kAuto, "auto"},
+       {Preconditioner::kJacobi, "jacobi"},
+       {Preconditioner::kSubgraph, "subgraph"}}};
 };
 template <>
 struct EnumNames<InformationFix> {
@@ -153,7 +170,11 @@ struct SolveOptions {
   // large ones.
   double cg_tolerance = 1e-1;   // in (0, 1)
   int max_cg_iterations = 500;  // ≥ 1
-  int num_threads = 0;          // 0: all hardware threads
+  // cgnr's preconditioner (see Preconditioner); subgraph needs cgnr (given,
+  // or chosen by the automatic linear solver choice; with a factorisation
+  // chosen it is not used, and linear_solver_reason says so).
+  Preconditioner preconditioner = Preconditioner::kAuto;
+  int num_threads = 0;  // 0: all hardware threads
   // Threads that SuiteSparse's OpenMP regions may use during the solve.
   // CHOLMOD's supernodal factorisation asks for 4 threads per supernode
   // whatever the machine; where that fork/join costs more than it gains,
@@ -275,6 +296,9 @@ struct BasicSolveReport {
   ceres::SparseLinearAlgebraLibraryType sparse_library = ceres::SUITE_SPARSE;
   CholeskyEstimate cholesky_estimate;
   std::string linear_solver_reason;
+  // The iterative solver's preconditioner that ran (jacobi or subgraph;
+  // jacobi also when a factorisation ran, which has none).
+  Preconditioner preconditioner = Preconditioner::kJacobi;
   double function_tolerance = 0;  // the one used
   // The last Ceres solve's summary (with robust != none, GNC's final solve;
   // `iterations` and the seconds above add up all of GNC's solves).

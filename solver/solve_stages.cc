@@ -209,16 +209,27 @@ void PoseGraphProblem::BuildProblem() {
   problem_ = std::make_unique<ceres::Problem>(problem_options);
   for (auto& block : blocks_)
     problem_->AddParameterBlock(block.data(), 7, manifold_.get());
+  residual_blocks_.assign(costs_.size(), nullptr);
   for (size_t e = 0; e < costs_.size(); ++e) {
     if (!active_[e]) continue;
     ceres::LossFunction* loss =
         weight_losses_.empty() ? loss_.get() : weight_losses_[e].get();
-    problem_->AddResidualBlock(costs_[e].get(), loss,
-                               blocks_[ends_[e].from].data(),
-                               blocks_[ends_[e].to].data());
+    residual_blocks_[e] = problem_->AddResidualBlock(
+        costs_[e].get(), loss, blocks_[ends_[e].from].data(),
+        blocks_[ends_[e].to].data());
   }
   for (const int k : anchors_)
     problem_->SetParameterBlockConstant(blocks_[k].data());
+}
+
+std::vector<ceres::ResidualBlockId> ResidualBlocksAmong(
+    const std::vector<ceres::ResidualBlockId>& blocks,
+    const std::vector<int>& edges) {
+  std::vector<ceres::ResidualBlockId> among;
+  among.reserve(edges.size());
+  for (const int e : edges)
+    if (blocks[e] != nullptr) among.push_back(blocks[e]);
+  return among;
 }
 
 bool PoseGraphProblem::SetActiveEdges(const std::vector<char>& active) {
@@ -289,6 +300,20 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
     setup.reason += " (the " + std::to_string(held) + " of " +
                     std::to_string(topology.num_edges()) + " edges GNC keeps)";
   }
+  if (options.preconditioner == Preconditioner::kSubgraph) {
+    if (setup.type == ceres::CGNR) {
+      const SpanningForest forest =
+          BreadthFirstForest(topology, anchors, active);
+      for (const int v : forest.order)
+        setup.subgraph_edges.push_back(forest.parent_edge[v]);
+      setup.reason +=
+          "; subgraph preconditioner: a breadth-first spanning "
+          "tree of " +
+          std::to_string(setup.subgraph_edges.size()) + " edges";
+    } else {
+      setup.reason += "; no preconditioner needed (subgraph is for cgnr)";
+    }
+  }
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
     setup.library = ceres::EIGEN_SPARSE;
   const bool iterative =
@@ -299,6 +324,7 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
 }
 
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
+                const std::vector<ceres::ResidualBlockId>& subgraph,
                 ceres::Problem* problem, ceres::Solver::Summary* summary) {
   ceres::Solver::Options ceres_options;
   ceres_options.minimizer_type = ceres::TRUST_REGION;
@@ -309,6 +335,11 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
       options.num_threads > 0
           ? options.num_threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (!setup.subgraph_edges.empty()) {
+    ceres_options.preconditioner_type = ceres::SUBSET;
+    ceres_options.residual_blocks_for_subset_preconditioner.insert(
+        subgraph.begin(), subgraph.end());
+  }
   ceres_options.eta = options.cg_tolerance;
   ceres_options.max_linear_solver_iterations = options.max_cg_iterations;
   ceres_options.max_num_iterations = options.max_iterations;
@@ -362,6 +393,9 @@ void FillReport(const BasicPoseGraph<Group>& graph,
   report->sparse_library = s.sparse_linear_algebra_library_type;
   report->cholesky_estimate = setup.estimate;
   report->linear_solver_reason = setup.reason;
+  report->preconditioner = setup.subgraph_edges.empty()
+                               ? Preconditioner::kJacobi
+                               : Preconditioner::kSubgraph;
   report->function_tolerance = setup.function_tolerance;
   report->g2o_chi2_initial = G2oChi2(graph, initial_poses);
   report->g2o_chi2_final = G2oChi2(graph, poses);

@@ -160,6 +160,7 @@ def solve(
     sparse_library: str = "auto",
     cg_tolerance: float = 0.1,
     max_cg_iterations: int = 500,
+    preconditioner: str = "auto",
     function_tolerance: Optional[float] = None,
     gradient_tolerance: float = 1e-12,
     parameter_tolerance: float = 1e-10,

@@ -134,6 +134,12 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
                     const SolveOptions& options, std::vector<SE3d>* poses,
                     RobustStart* start);
 
+// The residual blocks `edges` have among `blocks` (one per edge, nullptr
+// for edges the problem does not hold).
+std::vector<ceres::ResidualBlockId> ResidualBlocksAmong(
+    const std::vector<ceres::ResidualBlockId>& blocks,
+    const std::vector<int>& edges);
+
 // Stage 4: the ceres::Problem — one 7-double block per vertex, one cost per
 // edge, the anchors held constant. With a robust solve each edge's cost is
 // scaled by a weight of its own (1 to begin with), which GNC changes
@@ -158,6 +164,10 @@ class PoseGraphProblem {
   // are the edges it holds; true if it did. After Build all are active.
   bool SetActiveEdges(const std::vector<char>& active);
   const std::vector<char>& active_edges() const { return active_; }
+  std::vector<ceres::ResidualBlockId> ResidualBlocksOf(
+      const std::vector<int>& edges) const {
+    return ResidualBlocksAmong(residual_blocks_, edges);
+  }
 
  private:
   void BuildProblem();
@@ -171,6 +181,7 @@ class PoseGraphProblem {
   std::vector<double> weights_;
   std::vector<std::unique_ptr<ceres::LossFunction>> weight_losses_;
   std::vector<char> active_;
+  std::vector<ceres::ResidualBlockId> residual_blocks_;  // per edge
   std::unique_ptr<ceres::Problem> problem_;
 };
 
@@ -182,6 +193,9 @@ struct LinearSolverSetup {
   CholeskyEstimate estimate;  // only when a choice needed it
   std::string reason;
   double function_tolerance = kDirectFunctionTolerance;
+  // cgnr with Preconditioner::kSubgraph: the edges of the spanning forest
+  // whose residuals make the preconditioner (empty: Jacobi).
+  std::vector<int> subgraph_edges;
 };
 // `active` (empty: all) marks the edges the problem holds; `block_size` is
 // the tangent size of a pose (6, or 3 for planar graphs).
@@ -196,9 +210,20 @@ inline LinearSolverSetup ChooseLinearSolverSetup(
   return ChooseLinearSolverSetup(graph.topology(), anchors, options, active);
 }
 
-// Stage 6: runs Ceres with `options` and `setup` on the problem.
+// Stage 6: runs Ceres with `options` and `setup` on the problem;
+// `subgraph` holds the residual blocks of setup.subgraph_edges.
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
+                const std::vector<ceres::ResidualBlockId>& subgraph,
                 ceres::Problem* problem, ceres::Solver::Summary* summary);
+// The same on a problem class (PoseGraphProblem, the planar one) that maps
+// edges to its residual blocks.
+template <typename Problem>
+Status RunCeresOn(const SolveOptions& options, const LinearSolverSetup& setup,
+                  Problem* problem, ceres::Solver::Summary* summary) {
+  return RunCeres(options, setup,
+                  problem->ResidualBlocksOf(setup.subgraph_edges),
+                  &problem->problem(), summary);
+}
 
 // Stage 6b (robust != none): graduated non-convexity from the solution
 // RunCeres found, Ceres solves warm-started from each other with the

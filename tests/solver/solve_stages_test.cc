@@ -110,6 +110,44 @@ TEST(ChooseLinearSolverSetupTest, GivenOrChosenWithTheToleranceThatGoes) {
             1e-3);
 }
 
+// The subgraph preconditioner's edges form a spanning tree of the graph:
+// one edge per vertex but the anchor, and joining every vertex to it.
+TEST(ChooseLinearSolverSetupTest, SubgraphPreconditionerIsASpanningTree) {
+  const PoseGraph graph = Generated(GeneratorShape::kGrid, 125);
+  SolveOptions options;
+  options.preconditioner = Preconditioner::kSubgraph;
+  options.linear_solver = ceres::CGNR;
+  const LinearSolverSetup setup = ChooseLinearSolverSetup(graph, {0}, options);
+  ASSERT_EQ(setup.subgraph_edges.size(), graph.num_vertices() - 1u);
+  EXPECT_THAT(setup.reason, HasSubstr("subgraph preconditioner: a "
+                                      "breadth-first spanning tree of 124"));
+  std::vector<int> root(graph.num_vertices());
+  for (int v = 0; v < graph.num_vertices(); ++v) root[v] = v;
+  const auto find = [&root](int v) {
+    while (root[v] != v) v = root[v];
+    return v;
+  };
+  for (const int e : setup.subgraph_edges) {
+    const int a = find(graph.ends(e).from), b = find(graph.ends(e).to);
+    EXPECT_NE(a, b) << "edge " << e << " closes a cycle";
+    root[a] = b;
+  }
+  for (int v = 1; v < graph.num_vertices(); ++v)
+    EXPECT_EQ(find(v), find(0)) << v;
+
+  // A factorisation has no preconditioner: the choice says so.
+  options.linear_solver.reset();
+  const LinearSolverSetup direct = ChooseLinearSolverSetup(graph, {0}, options);
+  EXPECT_EQ(direct.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_TRUE(direct.subgraph_edges.empty());
+  EXPECT_THAT(direct.reason, HasSubstr("subgraph is for cgnr"));
+  // jacobi and auto leave it empty.
+  options.linear_solver = ceres::CGNR;
+  options.preconditioner = Preconditioner::kAuto;
+  EXPECT_TRUE(
+      ChooseLinearSolverSetup(graph, {0}, options).subgraph_edges.empty());
+}
+
 TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
   const PoseGraph graph = Generated(GeneratorShape::kSphere, 30);
   CheckedGraph checked;
@@ -123,7 +161,7 @@ TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
   setup.library = ceres::SUITE_SPARSE;
   options.max_iterations = -1;  // and Ceres refuses this
   ceres::Solver::Summary summary;
-  const Status status = RunCeres(options, setup, &problem.problem(), &summary);
+  const Status status = RunCeresOn(options, setup, &problem, &summary);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(status.message(), HasSubstr("solver options: "));
 }

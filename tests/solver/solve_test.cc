@@ -337,6 +337,40 @@ TEST(Solve, TheReportedGradientIsSmallNearAMinimumAtHalfTurns) {
   }
 }
 
+// CGNR with either preconditioner reaches the sparse Cholesky's minimum on a
+// small lattice, and says which preconditioner ran.
+TEST(Solve, SubgraphPreconditionerReachesTheDirectSolversMinimum) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kGrid;
+  generate.poses = 343;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(generate, &generated).ok());
+  SolveOptions options;
+  SolveReport direct;
+  ASSERT_TRUE(Solve(generated.graph, options, &direct).ok());
+  EXPECT_EQ(direct.linear_solver, ceres::SPARSE_NORMAL_CHOLESKY);
+  options.linear_solver = ceres::CGNR;
+  options.function_tolerance = 1e-12;
+  options.cg_tolerance = 1e-6;
+  for (const Preconditioner preconditioner :
+       {Preconditioner::kJacobi, Preconditioner::kSubgraph}) {
+    options.preconditioner = preconditioner;
+    SolveReport report;
+    ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
+    EXPECT_EQ(report.preconditioner, preconditioner);
+    EXPECT_EQ(report.linear_solver, ceres::CGNR);
+    EXPECT_NEAR(report.final_cost, direct.final_cost, 1e-8 * direct.final_cost)
+        << NameOf(preconditioner);
+  }
+  options.linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
+  SolveReport refused;
+  const Status status = Solve(generated.graph, options, &refused);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(status.message(),
+            "preconditioner subgraph is for linear_solver cgnr (got "
+            "sparse_normal_cholesky)");
+}
+
 TEST(Solve, RejectsEmptyGraphs) {
   PoseGraph graph;
   PoseGraphBuilder("empty.g2o").Build(&graph);
@@ -356,6 +390,10 @@ TEST(SolveNames, RoundTrip) {
   InformationFix fix = InformationFix::kRefuse;
   EXPECT_TRUE(ParseName("clamp", &fix));
   EXPECT_FALSE(ParseName("ignore", &fix));
+  Preconditioner preconditioner = Preconditioner::kAuto;
+  EXPECT_TRUE(ParseName("subgraph", &preconditioner));
+  EXPECT_EQ(std::string(NameOf(preconditioner)), "subgraph");
+  EXPECT_FALSE(ParseName("subset", &preconditioner));
 }
 
 // Solve() caps CHOLMOD's OpenMP regions for the solve only: the runtime's
