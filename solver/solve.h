@@ -165,10 +165,11 @@ struct SolveOptions {
   std::optional<ceres::SparseLinearAlgebraLibraryType> sparse_library;
   // Iterative linear solvers (cgnr): each step's conjugate gradients stop
   // when the residual of the normal equations has dropped by this factor
-  // (Ceres' `eta`), or after max_cg_iterations. Ceres' default; smaller
-  // values save LM steps on small lattices but hit max_cg_iterations on
-  // large ones.
-  double cg_tolerance = 1e-1;   // in (0, 1)
+  // (Ceres' `eta`), or after max_cg_iterations. Ceres' default is 0.1;
+  // 0.3 takes more but much cheaper LM steps to the same χ² (within 1e-6 of
+  // the sparse Cholesky's) on generated grids of 10k–300k poses, 1.3–2.3×
+  // faster (bench/analysis.md, "CGNR's forcing tolerance").
+  double cg_tolerance = 0.3;    // in (0, 1)
   int max_cg_iterations = 500;  // ≥ 1
   // cgnr's preconditioner (see Preconditioner); subgraph needs cgnr (given,
   // or chosen by the automatic linear solver choice; with a factorisation

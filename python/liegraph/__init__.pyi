@@ -158,7 +158,7 @@ def solve(
     trust_region: str = "levenberg_marquardt",
     linear_solver: str = "auto",
     sparse_library: str = "auto",
-    cg_tolerance: float = 0.1,
+    cg_tolerance: float = 0.3,
     max_cg_iterations: int = 500,
     preconditioner: str = "auto",
     function_tolerance: Optional[float] = None,

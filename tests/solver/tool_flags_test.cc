@@ -83,8 +83,19 @@ TEST_F(SolveFlags, InitialTrustRegionRadius) {
 TEST_F(SolveFlags, ConjugateGradientTolerancesAndIterations) {
   const std::string loose = SolveGrid("--linear_solver=cgnr");
   EXPECT_EQ(JsonString(loose, "linear_solver"), "cgnr");
-  EXPECT_EQ(JsonNumber(loose, "cg_tolerance"), 0.1);
+  EXPECT_EQ(JsonNumber(loose, "cg_tolerance"), 0.3);
   EXPECT_EQ(JsonNumber(loose, "max_cg_iterations"), 500);
+  EXPECT_EQ(JsonString(loose, "preconditioner"), "jacobi");
+  const std::string tree =
+      SolveGrid("--linear_solver=cgnr --preconditioner=subgraph");
+  EXPECT_EQ(JsonString(tree, "preconditioner"), "subgraph");
+  EXPECT_THAT(JsonString(tree, "linear_solver_reason"),
+              HasSubstr("subgraph preconditioner"));
+  ExpectBadValue("--preconditioner=ilu",
+                 "unknown value 'ilu' for --preconditioner");
+  ExpectBadValue(
+      "--preconditioner=subgraph --linear_solver=sparse_normal_cholesky",
+      "preconditioner subgraph is for linear_solver cgnr");
   const std::string capped =
       SolveGrid("--linear_solver=cgnr --max_cg_iterations=1");
   EXPECT_EQ(JsonNumber(capped, "max_cg_iterations"), 1);
