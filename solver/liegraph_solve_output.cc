@@ -180,6 +180,9 @@ void AddSummaryFields(const BasicSolveToolRun<Group>& run,
   json.Add("linear_solver", NameOf(report.linear_solver));
   json.Add("linear_solver_reason", report.linear_solver_reason);
   json.Add("cholesky_flops_estimate", report.cholesky_estimate.flops);
+  // false: the count stopped early and the estimate is a lower bound.
+  json.Add("cholesky_flops_estimate_complete",
+           report.cholesky_estimate.complete);
   json.Add("sparse_library", NameOf(report.sparse_library));
   json.Add("blas", BlasLibraryInUse());
   json.Add("num_threads", report.summary.num_threads_used);

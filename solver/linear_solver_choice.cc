@@ -8,7 +8,7 @@ namespace liegraph {
 
 CholeskyEstimate EstimateCholesky(int vertices,
                                   const std::vector<std::pair<int, int>>& edges,
-                                  int block_size) {
+                                  int block_size, double stop_above_flops) {
   CholeskyEstimate estimate;
   estimate.vertices = vertices;
   if (vertices <= 0) return estimate;
@@ -33,21 +33,27 @@ CholeskyEstimate EstimateCholesky(int vertices,
 
   // Column counts of L from the elimination tree: row k of L is the set of
   // vertices reachable in the tree from the non-zeros of A(0:k−1, k).
+  // The flops so far: b³ Σ_j (c_j + 1)², c_j the entries of column j found
+  // below the diagonal; an entry more in column j adds b³ (2 c_j + 3).
+  const double b = block_size;
+  const double b3 = b * b * b;
+  double flops_so_far = b3 * vertices;
   std::vector<int> parent(vertices, -1), mark(vertices, -1);
   std::vector<double> below_diagonal(vertices, 0.0);
-  for (int k = 0; k < vertices; ++k) {
+  for (int k = 0; k < vertices && estimate.complete; ++k) {
     mark[k] = k;
     for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(
              reordered, k);
          it; ++it) {
       for (int i = it.index(); i < k && mark[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
+        flops_so_far += b3 * (2 * below_diagonal[i] + 3);
         below_diagonal[i] += 1;
         mark[i] = k;
       }
     }
+    if (flops_so_far > stop_above_flops) estimate.complete = false;
   }
-  const double b = block_size;
   for (int j = 0; j < vertices; ++j) {
     const double column = below_diagonal[j] + 1;  // blocks, with the diagonal
     estimate.factor_blocks += column;
@@ -62,9 +68,10 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
   if (reason != nullptr) {
     char line[200];
     std::snprintf(line, sizeof(line),
-                  "sparse Cholesky would need %.2g flops per step (%.3g "
+                  "sparse Cholesky would need %s%.2g flops per step (%s%.3g "
                   "blocks in L); %s %.0e",
-                  estimate.flops, estimate.factor_blocks,
+                  estimate.complete ? "" : "over ", estimate.flops,
+                  estimate.complete ? "" : "over ", estimate.factor_blocks,
                   direct ? "at most" : "above", kMaxSparseCholeskyFlops);
     *reason = line;
   }

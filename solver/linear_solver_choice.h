@@ -24,13 +24,23 @@ struct CholeskyEstimate {
   int vertices = 0;
   double factor_blocks = 0;  // non-zero b×b blocks of L, diagonal included
   double flops = 0;          // of the scalar factorisation, Σ_j (b·c_j)²·b
+  // False when the count stopped at stop_above_flops: factor_blocks and
+  // flops are then lower bounds.
+  bool complete = true;
 };
+
+// Counting L's entries takes as long as L has entries (10⁹ blocks on a
+// 10⁶-pose lattice: seconds): no choice needs the count of a factor this
+// expensive, so the estimates stop there.
+inline constexpr double kStopCountingAboveFlops = 1e12;
 
 // `edges` index vertices 0 … vertices−1 (edges to held-constant vertices
 // left out: they add no fill). Self-loops and repeated edges are ignored.
-CholeskyEstimate EstimateCholesky(int vertices,
-                                  const std::vector<std::pair<int, int>>& edges,
-                                  int block_size = 6);
+// The count stops (complete = false) once the flops exceed
+// stop_above_flops.
+CholeskyEstimate EstimateCholesky(
+    int vertices, const std::vector<std::pair<int, int>>& edges,
+    int block_size = 6, double stop_above_flops = kStopCountingAboveFlops);
 
 // Factorisations above this many flops go to conjugate gradients: about a
 // second per LM step at CHOLMOD's rate on OpenBLAS, where CGNR was already

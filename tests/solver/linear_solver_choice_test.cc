@@ -124,6 +124,22 @@ TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
   EXPECT_GT(estimate.flops, kMaxSparseCholeskyFlops);
   EXPECT_EQ(ChooseLinearSolver(estimate, &reason), ceres::CGNR);
   EXPECT_THAT(reason, ::testing::HasSubstr("above"));
+  EXPECT_TRUE(estimate.complete);
+
+  // Stopped early: lower bounds above the stop, the same choice, and said.
+  const CholeskyEstimate stopped = EstimateCholesky(
+      10000, Couplings(grid.graph), 6, kMaxSparseCholeskyFlops);
+  EXPECT_FALSE(stopped.complete);
+  EXPECT_GT(stopped.flops, kMaxSparseCholeskyFlops);
+  EXPECT_LT(stopped.flops, estimate.flops);
+  EXPECT_LT(stopped.factor_blocks, estimate.factor_blocks);
+  EXPECT_EQ(ChooseLinearSolver(stopped, &reason), ceres::CGNR);
+  EXPECT_THAT(reason, ::testing::HasSubstr("would need over "));
+  // A stop above the total changes nothing.
+  const CholeskyEstimate unstopped =
+      EstimateCholesky(10000, Couplings(grid.graph), 6, 1.01 * estimate.flops);
+  EXPECT_TRUE(unstopped.complete);
+  EXPECT_EQ(unstopped.flops, estimate.flops);
 }
 
 TEST(ChooseSparseLibrary, SimplicialForSmallFactorisationsSupernodalAbove) {
