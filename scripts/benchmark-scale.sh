@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The scale benchmark: builds the two tools (Release, in build-bench/,
+# -j${JOBS:-1}), then runs bench/scale_benchmark.py, which writes
+# bench/scale.md. Progress goes to stderr.
+#
+# Usage: scripts/benchmark-scale.sh [--poses=10000,30000,100000,300000,1000000] [--shapes=grid] ...
+#        scripts/benchmark-scale.sh --help   (every option)
+# Only generated graphs (no datasets needed); they and the raw results go to
+# --work (default /tmp/liegraph-bench-scale). The default (grids of
+# 10k-300k poses) takes about 3 minutes; 1 000 000 poses (opt-in) about 6 more.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build="$root/build-bench"
+if [[ " $* " != *" --help "* && " $* " != *" --report_only "* ]]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j"${JOBS:-1}" --target liegraph_solve liegraph_generate >/dev/null
+fi
+command="scripts/benchmark-scale.sh"
+for arg in "$@"; do command+=" $(printf '%q' "$arg")"; done
+exec /usr/bin/python3 "$root/bench/scale_benchmark.py" --build="$build" --command="$command" "$@"
