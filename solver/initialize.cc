@@ -191,8 +191,9 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
   const int max_iterations = options.cg_max_iterations > 0
                                  ? options.cg_max_iterations
                                  : 2 * static_cast<int>(H.rows());
-  const internal::CgOutcome outcome = internal::SolveByJacobiCg(
-      H, B, options.cg_relative_tolerance, max_iterations, X);
+  const internal::CgOutcome outcome =
+      internal::SolveByJacobiCg(H, B, options.cg_relative_tolerance,
+                                max_iterations, options.cg_threads, X);
   *cg_iterations = std::max(*cg_iterations, outcome.iterations);
   if (!outcome.converged) {
     return NumericalFailureError(

@@ -71,6 +71,9 @@ struct ChordalOptions {
   // 0: Eigen's default (twice the number of unknowns). Reaching the limit is
   // an error.
   int cg_max_iterations = 0;
+  // Threads the conjugate gradients' products may use (0: all hardware
+  // threads; Solve() passes SolveOptions::num_threads).
+  int cg_threads = 0;
 
   // Robust chordal initialisation (robust != none): graduated non-convexity
   // (robust.h) on each of the two linear stages, so that wrong edges do not

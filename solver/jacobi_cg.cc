@@ -49,12 +49,16 @@ void Multiply(const Eigen::SparseMatrix<double>& H, const Columns& P,
 // Row bounds that give each of the threads a similar share of H's entries:
 // one thread below kMinEntriesPerThread entries each (a thread start costs
 // about what 10⁵ multiply-adds do).
-std::vector<Eigen::Index> SplitRows(const Eigen::SparseMatrix<double>& H) {
+std::vector<Eigen::Index> SplitRows(const Eigen::SparseMatrix<double>& H,
+                                    int most_threads) {
   constexpr Eigen::Index kMinEntriesPerThread = 500000;
   const Eigen::Index entries = H.nonZeros();
-  const int threads = static_cast<int>(std::clamp<Eigen::Index>(
-      entries / kMinEntriesPerThread, 1,
-      std::max(1u, std::thread::hardware_concurrency())));
+  const int available =
+      most_threads > 0
+          ? most_threads
+          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(
+      std::clamp<Eigen::Index>(entries / kMinEntriesPerThread, 1, available));
   std::vector<Eigen::Index> bounds = {0};
   const int* outer = H.outerIndexPtr();
   for (int t = 1; t < threads; ++t) {
@@ -70,8 +74,9 @@ std::vector<Eigen::Index> SplitRows(const Eigen::SparseMatrix<double>& H) {
 
 CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
                           const Eigen::Matrix<double, Eigen::Dynamic, 3>& B,
-                          double tolerance, int max_iterations,
+                          double tolerance, int max_iterations, int threads,
                           Eigen::Matrix<double, Eigen::Dynamic, 3>* X) {
+  eigen_assert(H.isCompressed());
   CgOutcome outcome;
   const Eigen::Index n = H.rows();
   // The inverse diagonal; a zero diagonal entry is left alone (as Eigen's
@@ -84,7 +89,7 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
     }
   }
   Columns x = *X;
-  const std::vector<Eigen::Index> bounds = SplitRows(H);
+  const std::vector<Eigen::Index> bounds = SplitRows(H, threads);
   Columns product(n, 3);
   Multiply(H, x, bounds, &product);
   Columns r = Columns(B) - product;
@@ -105,6 +110,7 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
   for (int c = 0; c < 3; ++c) rz(c) = r.col(c).dot(z.col(c));
   Eigen::Array3d r_norm2 = r.colwise().squaredNorm().transpose().array();
   int iteration = 0;
+  bool breakdown = false;
   while (active.any() && iteration < max_iterations) {
     ++iteration;
     Multiply(H, p, bounds, &product);
@@ -113,8 +119,12 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
       curvature +=
           p.row(k).transpose().array() * product.row(k).transpose().array();
     Eigen::Array3d alpha = Eigen::Array3d::Zero();
-    for (int c = 0; c < 3; ++c)
-      if (active(c)) alpha(c) = rz(c) / curvature(c);
+    for (int c = 0; c < 3; ++c) {
+      if (!active(c)) continue;
+      if (!(curvature(c) > 0 && std::isfinite(curvature(c)))) breakdown = true;
+      alpha(c) = rz(c) / curvature(c);
+    }
+    if (breakdown) break;  // X keeps the last finite iterate
     Eigen::Array3d rz_next = Eigen::Array3d::Zero();
     r_norm2.setZero();
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -138,7 +148,7 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
                          beta.transpose() * p.row(k).array();
   }
   outcome.iterations = iteration;
-  outcome.converged = !active.any();
+  outcome.converged = !active.any() && !breakdown;
   for (int c = 0; c < 3; ++c) {
     if (target(c) > 0)
       outcome.relative_residual = std::max(

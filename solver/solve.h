@@ -49,9 +49,10 @@ enum class ChordalSolver { kAuto, kCeres, kNewton };
 // 6×6 block per pose). subgraph: Ceres' SUBSET preconditioner on the
 // residuals of a breadth-first spanning tree of the graph (the subgraph
 // preconditioner of Dellaert et al., IROS 2010), factored by sparse Cholesky
-// without fill. auto: jacobi — on generated 3-D grids and spheres the tree
-// needs 12–70× more conjugate-gradient iterations per LM step than Jacobi
-// and 4–40× the time (bench/analysis.md, "Subgraph preconditioner").
+// without fill. auto: jacobi — on generated 3-D grids the tree needs at
+// least 12–70× more conjugate-gradient iterations per LM step than Jacobi
+// (it hits the cap of 500), on spheres up to 18×, and 4–40× the time
+// (bench/analysis.md, "Subgraph preconditioner").
 enum class Preconditioner { kAuto, kJacobi, kSubgraph };
 
 template <>

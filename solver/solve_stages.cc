@@ -393,9 +393,10 @@ void FillReport(const BasicPoseGraph<Group>& graph,
   report->sparse_library = s.sparse_linear_algebra_library_type;
   report->cholesky_estimate = setup.estimate;
   report->linear_solver_reason = setup.reason;
-  report->preconditioner = setup.subgraph_edges.empty()
-                               ? Preconditioner::kJacobi
-                               : Preconditioner::kSubgraph;
+  // What Ceres ran, not what was asked for.
+  report->preconditioner = s.preconditioner_type_used == ceres::SUBSET
+                               ? Preconditioner::kSubgraph
+                               : Preconditioner::kJacobi;
   report->function_tolerance = setup.function_tolerance;
   report->g2o_chi2_initial = G2oChi2(graph, initial_poses);
   report->g2o_chi2_final = G2oChi2(graph, poses);

@@ -24,11 +24,15 @@ struct CgOutcome {
 // Solves H X = B (H symmetric, both triangles stored) from the warm start in
 // *X. Column c stops once ‖b_c − H x_c‖ ≤ tolerance · max(‖b_c‖, ‖b_c − H
 // x⁰_c‖) (x⁰ the warm start); a zero b_c gives x_c = 0. Not converged if a
-// column reaches max_iterations first (X then holds the last iterate).
-// relative_residual is ‖b_c − H x_c‖ / max(‖b_c‖, ‖b_c − H x⁰_c‖), worst c.
+// column reaches max_iterations first (X then holds the last iterate), or
+// when a search direction has no positive curvature (H not positive
+// definite, or not finite). relative_residual is ‖b_c − H x_c‖ /
+// max(‖b_c‖, ‖b_c − H x⁰_c‖), worst c. The product H p runs on up to
+// `threads` threads (0: all hardware threads), one per 5·10⁵ entries of H.
+// H must be compressed.
 CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
                           const Eigen::Matrix<double, Eigen::Dynamic, 3>& B,
-                          double tolerance, int max_iterations,
+                          double tolerance, int max_iterations, int threads,
                           Eigen::Matrix<double, Eigen::Dynamic, 3>* X);
 
 }  // namespace internal

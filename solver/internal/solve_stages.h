@@ -114,6 +114,7 @@ inline bool MayUseChordalNewton(const SolveOptions& options) {
 // The chordal initialisation's progress and stop request, from the solve's.
 inline ChordalOptions ChordalProgressOf(const SolveOptions& options) {
   ChordalOptions chordal;
+  chordal.cg_threads = options.num_threads;
   chordal.on_stage = options.on_init_stage;
   chordal.cancel = options.cancel;
   return chordal;

@@ -9,6 +9,7 @@
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
+#include <cmath>
 #include <random>
 
 #include "liegraph/datasets/generate.h"
@@ -140,6 +141,13 @@ TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
       EstimateCholesky(10000, Couplings(grid.graph), 6, 1.01 * estimate.flops);
   EXPECT_TRUE(unstopped.complete);
   EXPECT_EQ(unstopped.flops, estimate.flops);
+  // The running count is exact (integers below 2⁵³): a stop at the total
+  // is not passed, one just below it is.
+  EXPECT_TRUE(EstimateCholesky(10000, Couplings(grid.graph), 6, estimate.flops)
+                  .complete);
+  EXPECT_FALSE(EstimateCholesky(10000, Couplings(grid.graph), 6,
+                                std::nextafter(estimate.flops, 0.0))
+                   .complete);
 }
 
 TEST(ChooseSparseLibrary, SimplicialForSmallFactorisationsSupernodalAbove) {

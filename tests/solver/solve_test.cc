@@ -362,6 +362,20 @@ TEST(Solve, SubgraphPreconditionerReachesTheDirectSolversMinimum) {
     EXPECT_NEAR(report.final_cost, direct.final_cost, 1e-8 * direct.final_cost)
         << NameOf(preconditioner);
   }
+  // GNC rebuilds the problem as edges drop out; the tree follows.
+  GenerateOptions noisy = generate;
+  noisy.outlier_ratio = 0.2;
+  GeneratedGraph with_outliers;
+  ASSERT_TRUE(Generate(noisy, &with_outliers).ok());
+  SolveOptions robust;
+  robust.robust = Robust::kGncTls;
+  robust.linear_solver = ceres::CGNR;
+  robust.preconditioner = Preconditioner::kSubgraph;
+  SolveReport gnc;
+  ASSERT_TRUE(Solve(with_outliers.graph, robust, &gnc).ok());
+  EXPECT_EQ(gnc.preconditioner, Preconditioner::kSubgraph);
+  EXPECT_GT(gnc.outlier_edges.size(), 0u);
+
   options.linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   SolveReport refused;
   const Status status = Solve(generated.graph, options, &refused);
