@@ -33,11 +33,14 @@ CholeskyEstimate EstimateCholesky(int vertices,
 
   // Column counts of L from the elimination tree: row k of L is the set of
   // vertices reachable in the tree from the non-zeros of A(0:k−1, k).
-  // The flops so far: b³ Σ_j (c_j + 1)², c_j the entries of column j found
-  // below the diagonal; an entry more in column j adds b³ (2 c_j + 3).
+  // The flops, kept as the count goes: b³ Σ_j (c_j + 1)², c_j the entries
+  // of column j found below the diagonal (an entry more in column j adds
+  // b³ (2 c_j + 3)); exact, since every term is an integer below 2⁵³. The
+  // blocks are Σ_j (c_j + 1).
   const double b = block_size;
   const double b3 = b * b * b;
-  double flops_so_far = b3 * vertices;
+  estimate.flops = b3 * vertices;
+  estimate.factor_blocks = vertices;
   std::vector<int> parent(vertices, -1), mark(vertices, -1);
   std::vector<double> below_diagonal(vertices, 0.0);
   for (int k = 0; k < vertices && estimate.complete; ++k) {
@@ -47,17 +50,13 @@ CholeskyEstimate EstimateCholesky(int vertices,
          it; ++it) {
       for (int i = it.index(); i < k && mark[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
-        flops_so_far += b3 * (2 * below_diagonal[i] + 3);
+        estimate.flops += b3 * (2 * below_diagonal[i] + 3);
+        estimate.factor_blocks += 1;
         below_diagonal[i] += 1;
         mark[i] = k;
       }
     }
-    if (flops_so_far > stop_above_flops) estimate.complete = false;
-  }
-  for (int j = 0; j < vertices; ++j) {
-    const double column = below_diagonal[j] + 1;  // blocks, with the diagonal
-    estimate.factor_blocks += column;
-    estimate.flops += b * (b * column) * (b * column);
+    if (estimate.flops > stop_above_flops) estimate.complete = false;
   }
   return estimate;
 }
