@@ -95,34 +95,39 @@ double ObjectiveOfStack(const ChordalProblem& problem,
   return f;
 }
 
-// Each term adds κ A Aᵀ + τ b bᵀ, where X A = R_j − R_i R̃ (A: I at R_j,
-// −R̃ at R_i) and X b = t_j − t_i − R_i t̃ (b: 1 at t_j, −1 at t_i, −t̃ at
-// R_i).
+// Each term is κ‖X A‖²_F + τ‖X b‖², X A = R_j − R_i R̃ (A: I at R_j, −R̃ at
+// R_i) and X b = t_j − t_i − R_i t̃ (b: 1 at t_j, −1 at t_i, −t̃ at R_i):
+// m = κ A Aᵀ + τ b bᵀ.
+Eigen::MatrixXd TermMatrix(const ChordalTerm& term, int dimension) {
+  const int d = dimension;
+  const int ti = 0, ri = 1, tj = 1 + d, rj = 2 + d;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 + 2 * d, d);
+  A.middleRows(rj, d).setIdentity();
+  A.middleRows(ri, d) = -term.rotation.topLeftCorner(d, d);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(2 + 2 * d);
+  b(tj) = 1;
+  b(ti) = -1;
+  b.segment(ri, d) = -term.translation.head(d);
+  return term.kappa * A * A.transpose() + term.tau * b * b.transpose();
+}
+
 CertificateMatrix DataMatrix(const ChordalProblem& problem) {
   const int n = problem.num_poses;
   const int d = problem.dimension;
   Triplets triplets;
-  triplets.reserve(problem.terms.size() * (4 * d * d + 4 * d + 4));
+  triplets.reserve(problem.terms.size() * (2 + 2 * d) * (2 + 2 * d));
+  std::vector<int> column(2 + 2 * d);
   for (const ChordalTerm& term : problem.terms) {
-    const Eigen::MatrixXd R = term.rotation.topLeftCorner(d, d);
-    const Eigen::VectorXd t = term.translation.head(d);
-    const int ri = n + d * term.i;
-    const int rj = n + d * term.j;
-    const double kappa = term.kappa;
-    const double tau = term.tau;
-    AddBlock(rj, rj, kappa * Eigen::MatrixXd::Identity(d, d), &triplets);
-    AddBlock(ri, ri, kappa * R * R.transpose() + tau * t * t.transpose(),
-             &triplets);
-    AddBlock(ri, rj, -kappa * R, &triplets);
-    AddBlock(rj, ri, -kappa * R.transpose(), &triplets);
-    triplets.emplace_back(term.i, term.i, tau);
-    triplets.emplace_back(term.j, term.j, tau);
-    triplets.emplace_back(term.i, term.j, -tau);
-    triplets.emplace_back(term.j, term.i, -tau);
-    AddBlock(term.i, ri, tau * t.transpose(), &triplets);
-    AddBlock(ri, term.i, tau * t, &triplets);
-    AddBlock(term.j, ri, -tau * t.transpose(), &triplets);
-    AddBlock(ri, term.j, -tau * t, &triplets);
+    const Eigen::MatrixXd m = TermMatrix(term, d);
+    column[0] = term.i;
+    column[1 + d] = term.j;
+    for (int c = 0; c < d; ++c) {
+      column[1 + c] = n + d * term.i + c;
+      column[2 + d + c] = n + d * term.j + c;
+    }
+    for (int b = 0; b < m.cols(); ++b)
+      for (int a = 0; a < m.rows(); ++a)
+        if (m(a, b) != 0) triplets.emplace_back(column[a], column[b], m(a, b));
   }
   CertificateMatrix M(problem.size(), problem.size());
   M.setFromTriplets(triplets.begin(), triplets.end());

@@ -2,13 +2,13 @@
 // the 3-D SE-Sync objective (chordal_newton.h, docs/math.md §14).
 #include "liegraph/solver/chordal_newton.h"
 
-#include <Eigen/CholmodSupport>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "liegraph/manifold/so3.h"
 #include "liegraph/solver/internal/certificate_matrices.h"
+#include "liegraph/solver/internal/damped_newton.h"
 
 namespace liegraph {
 namespace {
@@ -16,12 +16,6 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using internal::ChordalProblem;
-
-// μ of H + μ s I (s the mean diagonal entry of H): where it starts, and
-// its floor and ceiling.
-constexpr double kInitialDamping = 1e-8;
-constexpr double kMinDamping = 1e-14;
-constexpr double kMaxDamping = 1e12;
 
 // E_k = [e_k]×, the generators of so(3).
 Eigen::Matrix3d Generator(int k) { return so3::Hat(Eigen::Vector3d::Unit(k)); }
@@ -124,11 +118,6 @@ std::vector<SE3d> Retract(const std::vector<SE3d>& poses,
   return moved;
 }
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
-}
-
 }  // namespace
 
 namespace internal {
@@ -157,101 +146,15 @@ Status SolveChordalNewton(const PoseGraph& graph, const std::vector<int>& held,
   auto objective = [&problem](const std::vector<SE3d>& at) {
     return internal::ObjectiveOfStack(problem, internal::StackPoses(at));
   };
-  double f = objective(*poses);
-  summary->initial_objective = f;
-  Eigen::VectorXd g;
-  Sparse H;
-  Assemble(problem, M, *poses, unknowns, &g, &H);
-  auto report = [&](int iteration, double step_norm, double damping,
-                    bool accepted) {
-    ChordalNewtonIteration it;
-    it.iteration = iteration;
-    it.objective = f;
-    it.gradient_max_norm = g.size() > 0 ? g.lpNorm<Eigen::Infinity>() : 0;
-    it.step_norm = step_norm;
-    it.damping = damping;
-    it.accepted = accepted;
-    it.cumulative_seconds = Seconds(start);
-    summary->iterations.push_back(it);
-    if (options.on_iteration) options.on_iteration(it);
-  };
-  report(0, 0, 0, true);
-  Eigen::CholmodSupernodalLLT<Sparse, Eigen::Lower> factor;
-  factor.cholmod().print = 0;  // an indefinite H is an answer, not a warning
-  Sparse identity(unknowns.count, unknowns.count);
-  identity.setIdentity();
-  if (unknowns.count > 0) factor.analyzePattern(H + identity);
-  // Levenberg–Marquardt damping H + μ s I, s the Hessian's mean diagonal
-  // entry, with Nielsen's update of μ from the gain ratio ρ (actual over
-  // predicted decrease): near the optimum μ falls geometrically and the
-  // steps become Newton's; where the quadratic model is poor (nearly flat
-  // directions, as parking-garage's edges of rotation weight 1e-9 make)
-  // μ holds the steps short instead of letting a pure Newton step explode
-  // and be rejected.
-  double scale = 0;
-  double mu = kInitialDamping;
-  double growth = 2;
-  summary->termination = "NO_CONVERGENCE";
-  summary->message = "maximum number of iterations reached";
-  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    if (unknowns.count == 0 ||
-        g.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) {
-      summary->termination = "CONVERGENCE";
-      summary->message = "gradient tolerance reached";
-      break;
-    }
-    scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
-    const auto linear_start = std::chrono::steady_clock::now();
-    bool factored = false;
-    while (!factored && mu <= kMaxDamping) {
-      factor.factorize(H + (mu * scale) * identity);
-      factored = factor.info() == Eigen::Success;
-      if (!factored) mu *= 10;
-    }
-    if (!factored) {
-      summary->termination = "FAILURE";
-      summary->message = "no damping makes the Hessian positive definite";
-      break;
-    }
-    const Eigen::VectorXd step = -factor.solve(g);
-    summary->linear_solver_seconds += Seconds(linear_start);
-    const double predicted = -(g.dot(step) + 0.5 * step.dot(H * step));
-    const std::vector<SE3d> trial = Retract(*poses, unknowns, step);
-    const double f_trial = objective(trial);
-    if (std::isfinite(f_trial) && f_trial < f) {
-      const double decrease = f - f_trial;
-      const double rho = predicted > 0 ? decrease / predicted : 1;
-      *poses = trial;
-      f = f_trial;
-      Assemble(problem, M, *poses, unknowns, &g, &H);
-      mu = std::max(kMinDamping,
-                    mu * std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3)));
-      growth = 2;
-      report(iteration, step.norm(), mu, true);
-      if (decrease <= options.function_tolerance * f) {
-        summary->termination = "CONVERGENCE";
-        summary->message = "function tolerance reached";
-        break;
-      }
-    } else {
-      report(iteration, step.norm(), mu, false);
-      // Nothing left that rounding lets a step gain.
-      if (predicted <= options.function_tolerance * f) {
-        summary->termination = "CONVERGENCE";
-        summary->message = "function tolerance reached (step rejected)";
-        break;
-      }
-      mu *= growth;
-      growth *= 2;
-    }
-    if (IsCancelled(options.cancel)) {
-      summary->termination = "INTERRUPTED";
-      summary->message = "stopped at the current iterate on request";
-      break;
-    }
-  }
-  summary->final_objective = f;
-  summary->seconds = Seconds(start);
+  internal::RunDampedNewton(
+      options, objective,
+      [&](const std::vector<SE3d>& at, Eigen::VectorXd* g, Sparse* H) {
+        Assemble(problem, M, at, unknowns, g, H);
+      },
+      [&unknowns](const std::vector<SE3d>& at, const Eigen::VectorXd& step) {
+        return Retract(at, unknowns, step);
+      },
+      start, poses, summary);
   return Status::Ok();
 }
 

@@ -53,6 +53,10 @@ Eigen::MatrixXd StackPoses(const std::vector<SE2d>& poses);
 double ObjectiveOfStack(const ChordalProblem& problem,
                         const Eigen::MatrixXd& X);
 
+// One term's share of M on the columns [t_i, R_i (d), t_j, R_j (d)] of X:
+// the term is tr(X_e m X_eᵀ), X_e those columns. (2 + 2d) square.
+Eigen::MatrixXd TermMatrix(const ChordalTerm& term, int dimension);
+
 // M, symmetric with both triangles stored, such that the SE-Sync objective
 // of X is tr(X M Xᵀ).
 CertificateMatrix DataMatrix(const ChordalProblem& problem);
