@@ -200,6 +200,9 @@ const std::vector<Keyword>& Keywords() {
     k.push_back(BoolKeyword("certify", &SolveOptions::certify));
     k.push_back(
         DoubleKeyword("certify_tolerance", &SolveOptions::certify_tolerance));
+    k.push_back(BoolKeyword("staircase", &SolveOptions::staircase));
+    k.push_back(
+        IntKeyword("staircase_max_rank", &SolveOptions::staircase_max_rank));
     k.push_back(EnumKeyword("information_fix", &SolveOptions::information_fix));
     k.push_back(
         BoolKeyword("fix_each_component", &SolveOptions::fix_each_component));

@@ -51,8 +51,10 @@ std::vector<char> TranslationAnchors(const ChordalProblem& problem) {
 struct ReducedCertificate {
   CertificateMatrix S;
   CertificateMatrix rotation_diagonal;
-  int translations = 0;  // free translation unknowns
-  int rotations = 0;     // d n
+  int translations = 0;                   // free translation unknowns
+  std::vector<int> translation_vertices;  // the vertex of each, in order
+  int num_poses = 0;
+  int rotations = 0;  // d n
 };
 
 ReducedCertificate Reduce(const CertificateMatrix& S,
@@ -62,8 +64,12 @@ ReducedCertificate Reduce(const CertificateMatrix& S,
   std::vector<int> index(S.rows(), -1);
   int next = 0;
   for (int v = 0; v < n; ++v)
-    if (!anchor[v]) index[v] = next++;
+    if (!anchor[v]) {
+      index[v] = next++;
+      reduced.translation_vertices.push_back(v);
+    }
   reduced.translations = next;
+  reduced.num_poses = n;
   for (int k = n; k < S.rows(); ++k) index[k] = next++;
   reduced.rotations = dimension * n;
   std::vector<Eigen::Triplet<double>> triplets;
@@ -150,6 +156,16 @@ Status FindNegativeCurvature(const ReducedCertificate& reduced, double eta,
   out->min_eigenvalue_exact = true;
   const Eigen::VectorXd v = eigs.eigenvectors().col(0);
   out->negative_curvature_direction.assign(v.data(), v.data() + v.size());
+  // K⁻¹ [0; v] = [−S_tt⁻¹ S_tR v; v] / (λ_min + μ): v is an eigenvector of
+  // K's Schur complement Q − Λ + μ I.
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(reduced.S.rows());
+  rhs.tail(reduced.rotations) = v;
+  const Eigen::VectorXd z = factor->solve(rhs);
+  const double scale = out->min_eigenvalue + mu;
+  out->negative_curvature_translations.assign(reduced.num_poses, 0.0);
+  for (size_t k = 0; k < reduced.translation_vertices.size(); ++k)
+    out->negative_curvature_translations[reduced.translation_vertices[k]] =
+        scale * z(static_cast<Eigen::Index>(k));
   return Status::Ok();
 }
 
@@ -158,8 +174,12 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
-               const CertifyOptions& options, Certificate* out) {
+}  // namespace
+
+namespace internal {
+
+Status CertifyStack(const ChordalProblem& problem, const Eigen::MatrixXd& X,
+                    const CertifyOptions& options, Certificate* out) {
   const auto start = std::chrono::steady_clock::now();
   const int n = problem.num_poses;
   const int d = problem.dimension;
@@ -221,6 +241,10 @@ Status Certify(const ChordalProblem& problem, const Eigen::MatrixXd& X,
   return Status::Ok();
 }
 
+}  // namespace internal
+
+namespace {
+
 template <typename Graph, typename Group>
 Status CertifyGraph(const Graph& graph, const std::vector<Group>& poses,
                     const CertifyOptions& options, Certificate* certificate) {
@@ -237,8 +261,9 @@ Status CertifyGraph(const Graph& graph, const std::vector<Group>& poses,
         "certify: " + std::to_string(poses.size()) + " poses for a graph of " +
         std::to_string(graph.num_vertices()) + " vertices");
   *certificate = Certificate();
-  return Certify(internal::ChordalProblemOf(graph), internal::StackPoses(poses),
-                 options, certificate);
+  return internal::CertifyStack(internal::ChordalProblemOf(graph),
+                                internal::StackPoses(poses), options,
+                                certificate);
 }
 
 }  // namespace

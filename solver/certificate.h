@@ -10,6 +10,7 @@
 #ifndef LIEGRAPH_SOLVER_CERTIFICATE_H_
 #define LIEGRAPH_SOLVER_CERTIFICATE_H_
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "liegraph/core/pose_graph.h"
@@ -58,6 +59,11 @@ struct Certificate {
   // Not certified: the unit eigenvector of λ_min over the d n rotation
   // unknowns (R_1's d columns first), a direction of negative curvature.
   std::vector<double> negative_curvature_direction;
+  // With it, the translation entries (one per vertex; 0 at the component
+  // anchors) that complete it into a row w = [translations, rotations] of
+  // X's shape with wᵀ S w = λ_min: −S_tt⁻¹ S_tR v. The staircase lifts
+  // along that row.
+  std::vector<double> negative_curvature_translations;
   int factorizations = 0;  // Cholesky factorisations tried
   int lanczos_iterations = 0;
   double seconds = 0;
@@ -73,6 +79,15 @@ Status CertifyChordal(const PoseGraph& graph, const std::vector<SE3d>& poses,
                       const CertifyOptions& options, Certificate* certificate);
 Status CertifyChordal(const PoseGraph2D& graph, const std::vector<SE2d>& poses,
                       const CertifyOptions& options, Certificate* certificate);
+
+namespace internal {
+struct ChordalProblem;
+// The same for a stack X = [t_1 … t_n | Y_1 … Y_n] of any rank r ≥ d (r
+// rows; Y_i r × d with orthonormal columns): the staircase's lifted points.
+// Certified there, f(X) bounds the optimum from below (the SDP's value).
+Status CertifyStack(const ChordalProblem& problem, const Eigen::MatrixXd& X,
+                    const CertifyOptions& options, Certificate* certificate);
+}  // namespace internal
 
 }  // namespace liegraph
 

@@ -139,6 +139,12 @@ DEFINE_bool(certify, false,
             "from)");
 DEFINE_double(certify_tolerance, lg::SolveOptions().certify_tolerance,
               "certify: the suboptimality to prove, relative to the objective");
+DEFINE_bool(staircase, lg::SolveOptions().staircase,
+            "certify: when the certificate refuses a local minimum or saddle, "
+            "escape it by SE-Sync's Riemannian staircase and certify where it "
+            "ends");
+DEFINE_int32(staircase_max_rank, lg::SolveOptions().staircase_max_rank,
+             "staircase: the highest rank of the lifted rotations, in [3, 50]");
 DEFINE_string(information_fix, "refuse",
               lg::ChoicesHelp<lg::InformationFix>(
                   "edges whose 6x6 information is not positive definite"));
@@ -243,6 +249,8 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   ParseName(FLAGS_chordal_solver, &options->chordal_solver);
   options->certify = FLAGS_certify;
   options->certify_tolerance = FLAGS_certify_tolerance;
+  options->staircase = FLAGS_staircase;
+  options->staircase_max_rank = FLAGS_staircase_max_rank;
   options->max_cg_iterations = FLAGS_max_cg_iterations;
   ParseName(FLAGS_preconditioner, &options->preconditioner);
   return ValidateSolveOptions(*options);

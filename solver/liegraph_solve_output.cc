@@ -72,6 +72,28 @@ void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   json->Add("chordal_stage_seconds", report.chordal_stage_seconds);
   json->Add("certificate_polish_iterations",
             report.certificate_polish_iterations);
+  json->Add("staircase", run.options.staircase);
+  json->Add("staircase_max_rank", run.options.staircase_max_rank);
+  json->Add("staircase_ran", report.staircase.has_value());
+  if (report.staircase) {
+    const StaircaseSummary& st = *report.staircase;
+    json->Add("staircase_certified_rank", st.certified_rank);
+    json->Add("staircase_relaxation_objective", st.relaxation_objective);
+    json->Add("staircase_rounded_objective", st.rounded_objective);
+    json->Add("staircase_final_objective", st.final_objective);
+    json->Add("staircase_newton_iterations", st.newton_iterations);
+    json->Add("staircase_seconds", st.seconds);
+    json->Add("staircase_message", st.message);
+    // One row per rank climbed: rank, f at its critical point, λ_min,
+    // certified (0/1), Newton iterations, line-search step, seconds.
+    std::vector<std::vector<double>> rows;
+    for (const StaircaseStep& step : st.steps)
+      rows.push_back({static_cast<double>(step.rank), step.objective,
+                      step.min_eigenvalue, step.certified ? 1.0 : 0.0,
+                      static_cast<double>(step.newton_iterations),
+                      step.line_search_step, step.seconds});
+    json->AddRows("staircase_ranks", rows, 7);
+  }
   json->Add("certified", report.certificate && report.certificate->certified);
   if (!report.certificate) return;  // interrupted before it
   const Certificate& c = *report.certificate;
@@ -96,6 +118,17 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                        ? "the solution"
                        : "the chordal stage's optimum (the final solve "
                          "started from it)";
+  if (report.staircase) {
+    const StaircaseSummary& st = *report.staircase;
+    std::fprintf(out,
+                 "staircase        %d rank%s climbed (up to %d), %s; rounded "
+                 "f = %.9e, refined f = %.9e; %d Newton iterations, %.3f s\n",
+                 static_cast<int>(st.steps.size()),
+                 st.steps.size() == 1 ? "" : "s",
+                 st.steps.empty() ? 0 : st.steps.back().rank,
+                 st.message.c_str(), st.rounded_objective, st.final_objective,
+                 st.newton_iterations, st.seconds);
+  }
   if (!report.certificate) {
     std::fprintf(out, "certificate      none (%s)\n",
                  report.interrupted ? "interrupted" : "no usable solution");

@@ -71,6 +71,8 @@ Status ValidateSolveOptions(const SolveOptions& o) {
               o.gnc_max_iterations),
       Require(o.certify_tolerance > 0 && o.certify_tolerance < 1,
               "certify_tolerance", "in (0, 1)", o.certify_tolerance),
+      Require(o.staircase_max_rank >= 3 && o.staircase_max_rank <= 50,
+              "staircase_max_rank", "in [3, 50]", o.staircase_max_rank),
   };
   for (const Status& status : checks)
     if (!status.ok()) return status;

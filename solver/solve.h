@@ -27,6 +27,7 @@
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/parametrization.h"
 #include "liegraph/solver/robust.h"
+#include "liegraph/solver/staircase.h"
 
 namespace liegraph {
 
@@ -136,7 +137,9 @@ struct GncStep {
 // graph's rules and information), "init" (the initial poses), "build" (the
 // Ceres problem), "solve" (the optimiser, GNC's solves included), and with
 // SolveOptions::certify "certify" (after the chordal solve's "solve"; with
-// another objective the phases of the final solve follow).
+// another objective the phases of the final solve follow), and, when the
+// certificate refuses and SolveOptions::staircase asks, "staircase", the
+// polish's phases and "certify" again.
 struct PhaseProgress {
   std::string phase;
   bool finished = false;
@@ -241,6 +244,14 @@ struct SolveOptions {
   // The suboptimality to prove, relative to the objective, in (0, 1)
   // (CertifyOptions::relative_tolerance).
   double certify_tolerance = 1e-6;
+  // When the certificate refuses the chordal optimum (a local minimum or a
+  // saddle; not when it only stopped short, which the polish mends), climb
+  // SE-Sync's Riemannian staircase (staircase.h) from it, up to rank
+  // staircase_max_rank (in (d, 50]), and certify the rounded, refined
+  // poses. Not with vertices held beyond the gauge (the certificate is for
+  // the free problem).
+  bool staircase = true;
+  int staircase_max_rank = 10;
 
   // Called after every iteration (e.g. to print progress).
   std::function<void(const ceres::IterationSummary&)> on_iteration;
@@ -334,6 +345,11 @@ struct BasicSolveReport {
   // Iterations of the chordal solve's polish, when its first certificate
   // failed (counted in `iterations` or chordal_stage_iterations).
   int certificate_polish_iterations = 0;
+  // The staircase, when it ran (SolveOptions::staircase): its ranks, and the
+  // certificate above is then of the poses it ended at (after their polish,
+  // whose iterations are counted in `iterations` or
+  // chordal_stage_iterations).
+  std::optional<StaircaseSummary> staircase;
 };
 using SolveReport = BasicSolveReport<SE3d>;
 

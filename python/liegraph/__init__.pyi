@@ -150,6 +150,8 @@ def solve(
     chordal_solver: str = "auto",
     certify: bool = False,
     certify_tolerance: float = 1e-06,
+    staircase: bool = True,
+    staircase_max_rank: int = 10,
     information_fix: str = "refuse",
     fix_each_component: bool = False,
     max_iterations: int = 100,

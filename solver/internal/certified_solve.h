@@ -6,15 +6,19 @@
 
 #include <ceres/iteration_callback.h>
 
+#include <algorithm>
 #include <chrono>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/solver/certificate.h"
+#include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/solve.h"
+#include "liegraph/solver/staircase.h"
 
 namespace liegraph {
 namespace internal {
@@ -81,29 +85,12 @@ void AppendContinuation(Report&& more, Report* into) {
 // from its file's start are 10⁶ η and more below).
 inline constexpr double kPolishWithin = 1e3;
 
-// Certifies a chordal solve's report; if that fails close to the
-// tolerance, polishes it first: a solve of the chordal objective may stop
-// (function_tolerance) where the poses are not critical enough for the
-// certificate (λ_min a little below −η), so it goes on with every
-// tolerance at its floor until the cost stops falling, and certifies again.
-// A local minimum stays not certified.
+// The chordal objective from report->poses with every tolerance at its
+// floor, appended to the report (AppendContinuation): the polish of poses
+// that are nearly critical, and the report's costs for the staircase's.
 template <typename Graph, typename Report, typename SolveOnce>
-Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
-                            SolveOnce solve_once, Report* report) {
-  if (report->interrupted) return Status::Ok();  // no certificate
-  Status status = CertifyReport(graph, options, report);
-  if (!status.ok() || !report->certificate || report->certificate->certified)
-    return status;
-  const Certificate& first = *report->certificate;
-  if (!(first.min_eigenvalue > -kPolishWithin * first.eta)) return status;
-  // Vertices held beyond the gauge are constraints the certificate does not
-  // know: no polish makes such poses critical for the free problem.
-  if (report->fixed_vertices > report->components) return status;
-  if (IsCancelled(options.cancel)) {
-    report->interrupted = true;
-    report->termination = "INTERRUPTED";
-    return status;
-  }
+Status PolishChordal(const Graph& graph, const SolveOptions& options,
+                     SolveOnce solve_once, Report* report) {
   SolveOptions polish = options;
   polish.objective = Objective::kChordal;
   polish.init = Initialization::kFile;
@@ -111,17 +98,92 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
   polish.gradient_tolerance = 0;
   polish.parameter_tolerance = 0;
   Report polished;
-  status = solve_once(graph.WithPoses(report->poses), polish, &polished);
+  const Status status =
+      solve_once(graph.WithPoses(report->poses), polish, &polished);
   if (!status.ok()) return status;
-  report->certificate_polish_iterations = polished.iterations;
-  const double first_seconds = report->certificate->seconds;
-  report->certificate.reset();  // of poses the polish moved
+  report->certificate_polish_iterations += polished.iterations;
   AppendContinuation(std::move(polished), report);
-  if (report->interrupted) return Status::Ok();
+  return Status::Ok();
+}
+
+// Climbs the staircase from report->poses, refused by report->certificate
+// (options.staircase), polishes where it ended and certifies that.
+template <typename Graph, typename Report, typename SolveOnce>
+Status ClimbStaircase(const Graph& graph, const SolveOptions& options,
+                      SolveOnce solve_once, Report* report) {
+  if (options.on_phase) options.on_phase({"staircase", false, 0});
+  const OpenMpThreadCap cap(options.openmp_threads);
+  StaircaseOptions staircase;
+  staircase.max_rank = options.staircase_max_rank;
+  staircase.certify.relative_tolerance = options.certify_tolerance;
+  staircase.certify.cancel = options.cancel;
+  staircase.newton.max_iterations = std::max(100, options.max_iterations);
+  StaircaseSummary summary;
+  auto poses = report->poses;
+  Status status =
+      EscapeByStaircase(graph, GaugeVertices(graph, options.fix_each_component),
+                        *report->certificate, staircase, &poses, &summary);
+  if (options.on_phase) options.on_phase({"staircase", true, summary.seconds});
+  if (status.code() == StatusCode::kCancelled) {
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return Status::Ok();  // the refused poses and their certificate
+  }
+  if (!status.ok()) return status;
+  const double first_seconds = report->certificate->seconds;
+  report->staircase = std::move(summary);
+  report->certificate.reset();  // of poses the staircase moved
+  report->poses = std::move(poses);
+  status = PolishChordal(graph, options, solve_once, report);
+  if (!status.ok() || report->interrupted) return status;
   status = CertifyReport(graph, options, report);
   if (status.ok() && report->certificate)
     report->certificate->seconds += first_seconds;
   return status;
+}
+
+// Certifies a chordal solve's report. If that fails close to the
+// tolerance, polishes it first: a solve of the chordal objective may stop
+// (function_tolerance) where the poses are not critical enough for the
+// certificate (λ_min a little below −η), so it goes on with every
+// tolerance at its floor until the cost stops falling, and certifies
+// again. A local minimum or a saddle (refused far from the tolerance, or
+// still after the polish) climbs the staircase when options.staircase asks
+// for it, and stays not certified otherwise.
+template <typename Graph, typename Report, typename SolveOnce>
+Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
+                            SolveOnce solve_once, Report* report) {
+  if (report->interrupted) return Status::Ok();  // no certificate
+  Status status = CertifyReport(graph, options, report);
+  if (!status.ok() || !report->certificate || report->certificate->certified)
+    return status;
+  // Vertices held beyond the gauge are constraints the certificate does not
+  // know: no polish or staircase makes such poses critical for the free
+  // problem.
+  if (report->fixed_vertices > report->components) return status;
+  auto interrupted = [&] {
+    if (!IsCancelled(options.cancel)) return false;
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return true;
+  };
+  if (interrupted()) return status;
+  if (report->certificate->min_eigenvalue >
+      -kPolishWithin * report->certificate->eta) {
+    const double first_seconds = report->certificate->seconds;
+    report->certificate.reset();  // of poses the polish moves
+    status = PolishChordal(graph, options, solve_once, report);
+    if (!status.ok() || report->interrupted) return status;
+    status = CertifyReport(graph, options, report);
+    if (!status.ok() || !report->certificate) return status;
+    report->certificate->seconds += first_seconds;
+    if (report->certificate->certified || interrupted()) return status;
+  }
+  const int dimension = std::is_same_v<Graph, PoseGraph> ? 3 : 2;
+  if (!options.staircase || options.staircase_max_rank <= dimension ||
+      report->certificate->negative_curvature_direction.empty())
+    return status;
+  return ClimbStaircase(graph, options, solve_once, report);
 }
 
 // `options` are those the solve runs with (for planar graphs
@@ -173,6 +235,7 @@ Status SolveAndCertify(const Graph& graph, const SolveOptions& options,
   result.certificate_of = "chordal_stage";
   result.chordal_stage_iterations = stage.iterations;
   result.certificate_polish_iterations = stage.certificate_polish_iterations;
+  result.staircase = std::move(stage.staircase);
   result.chordal_stage_seconds = stage_seconds;
   *report = std::move(result);
   return Status::Ok();

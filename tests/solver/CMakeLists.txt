@@ -22,3 +22,4 @@ liegraph_test(solver_planar_public_graphs_test SOURCES planar_public_graphs_test
 liegraph_test(solver_certificate_test SOURCES certificate_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_chordal_newton_test SOURCES chordal_newton_test.cc DEPS liegraph::solver liegraph::datasets)
 liegraph_test(solver_jacobi_cg_test SOURCES jacobi_cg_test.cc DEPS liegraph::solver)
+liegraph_test(solver_staircase_test SOURCES staircase_test.cc DEPS liegraph::solver liegraph::datasets)

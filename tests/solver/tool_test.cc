@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +155,48 @@ TEST_F(SolveTool, CertifyReportsTheCertificate) {
   EXPECT_EQ(robust.exit_code, 2);
   EXPECT_EQ(Lines(robust.err), 1) << robust.err;
   EXPECT_THAT(robust.err, HasSubstr("certify needs robust none"));
+}
+
+// --certify from a saddle (an 8-cycle of identity measurements whose file
+// poses wind once about z): the staircase climbs, and the certified optimum
+// (0) is in the JSON and the text; --nostaircase leaves the refusal.
+TEST_F(SolveTool, CertifyClimbsTheStaircaseFromASaddle) {
+  std::ostringstream file;
+  file.precision(17);
+  const int n = 8;
+  for (int k = 0; k < n; ++k) {
+    const double half = 3.14159265358979323846 * k / n;
+    file << "VERTEX_SE3:QUAT " << k << " 0 0 0 0 0 " << std::sin(half) << " "
+         << std::cos(half) << "\n";
+  }
+  for (int k = 0; k < n; ++k) {
+    file << "EDGE_SE3:QUAT " << k << " " << (k + 1) % n << " 0 0 0 0 0 0 1";
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) file << (r == c ? " 1" : " 0");
+    file << "\n";
+  }
+  Write("w.g2o", file.str());
+  const std::string common = "--input=" + Path("w.g2o") +
+                             " --objective=chordal --init=file --certify "
+                             "--summary_json=" +
+                             Path("s.json");
+  const RunResult run = RunSolve(common);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("staircase "));
+  EXPECT_THAT(run.out, HasSubstr("is the global optimum"));
+  std::string json = Slurp(Path("s.json"));
+  EXPECT_THAT(json, HasSubstr("\"staircase_ran\": true"));
+  EXPECT_THAT(json, HasSubstr("\"certified\": true"));
+  EXPECT_GE(testing::JsonNumber(json, "staircase_certified_rank"), 4);
+  EXPECT_LT(testing::JsonNumber(json, "chordal_final"), 1e-12);
+  EXPECT_LT(testing::JsonNumber(json, "chordal_final"),
+            testing::JsonNumber(json, "chordal_initial"));
+  const RunResult off = RunSolve(common + " --nostaircase");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_THAT(off.out, HasSubstr("NOT certified"));
+  json = Slurp(Path("s.json"));
+  EXPECT_THAT(json, HasSubstr("\"staircase_ran\": false"));
+  EXPECT_THAT(json, HasSubstr("\"certified\": false"));
 }
 
 TEST_F(SolveTool, BadFlagsExitWithTwoAndOneLine) {

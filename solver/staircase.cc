@@ -1,0 +1,425 @@
+// EscapeByStaircase(): SE-Sync's Riemannian staircase (staircase.h,
+// docs/math.md §15).
+#include "liegraph/solver/staircase.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "liegraph/manifold/stiefel.h"
+#include "liegraph/solver/internal/certificate_matrices.h"
+#include "liegraph/solver/internal/damped_newton.h"
+
+namespace liegraph {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+using Sparse = Eigen::SparseMatrix<double>;
+using internal::ChordalProblem;
+
+// m ⊗ I_r: m acting on columns of X, on vec(X) (column-major, r rows).
+Matrix KroneckerIdentity(const Matrix& m, int r) {
+  Matrix k = Matrix::Zero(m.rows() * r, m.cols() * r);
+  for (int b = 0; b < m.cols(); ++b)
+    for (int a = 0; a < m.rows(); ++a)
+      if (m(a, b) != 0)
+        k.block(a * r, b * r, r, r).diagonal().setConstant(m(a, b));
+  return k;
+}
+
+// The SE-Sync objective on stacks X = [t_1 … t_n | Y_1 … Y_n] of rank r =
+// X.rows(), Y_i ∈ St(d, r), as f, ∇ and Hessian of f ∘ Retract in the
+// coordinates [δt_v (r); δ_v (stiefel::TangentSize)] of every free vertex.
+// Vertex v's columns of X are t_v and Y_v's d columns, in that order; a
+// term's are vertex i's then vertex j's, the order of TermMatrix.
+class LiftedObjective {
+ public:
+  LiftedObjective(const ChordalProblem& problem, const std::vector<int>& held)
+      : problem_(problem), M_(internal::DataMatrix(problem)) {
+    offset_.assign(problem.num_poses, 0);
+    for (const int v : held) offset_[v] = -1;
+    terms_.reserve(problem.terms.size());
+    for (const internal::ChordalTerm& term : problem.terms)
+      terms_.push_back(internal::TermMatrix(term, problem.dimension));
+  }
+
+  // Numbers the unknowns for rank r.
+  void SetRank(int r) {
+    rank_ = r;
+    per_vertex_ = r + stiefel::TangentSize(problem_.dimension, r);
+    unknowns_ = 0;
+    for (int& offset : offset_)
+      if (offset >= 0) offset = per_vertex_ * unknowns_++;
+    unknowns_ *= per_vertex_;
+  }
+
+  double Objective(const Matrix& X) const {
+    return internal::ObjectiveOfStack(problem_, X);
+  }
+
+  void Assemble(const Matrix& X, Vector* gradient, Sparse* hessian) const {
+    const int n = problem_.num_poses;
+    const int d = problem_.dimension;
+    const int r = rank_;
+    const Matrix XM = X * M_;
+    std::vector<Matrix> basis(n);
+    for (int v = 0; v < n; ++v) basis[v] = VertexBasis(X, v);
+    gradient->setZero(unknowns_);
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(problem_.terms.size() * 4 * per_vertex_ * per_vertex_ +
+                     static_cast<size_t>(n) * per_vertex_ * per_vertex_);
+    auto scatter = [&](int row, int col, const Matrix& block) {
+      for (int c = 0; c < block.cols(); ++c)
+        for (int a = 0; a < block.rows(); ++a)
+          triplets.emplace_back(row + a, col + c, block(a, c));
+    };
+    for (int v = 0; v < n; ++v) {
+      const int k = offset_[v];
+      if (k < 0) continue;
+      Matrix columns(r, 1 + d);
+      columns.col(0) = XM.col(v);
+      columns.rightCols(d) = XM.middleCols(n + d * v, d);
+      gradient->segment(k, per_vertex_) =
+          2 * basis[v].transpose() *
+          Eigen::Map<const Vector>(columns.data(), columns.size());
+      // The retraction's curvature: −2 tr(ξ_v Λ_v ξ_vᵀ), Λ_v = sym(Y_vᵀ
+      // (X M)_v).
+      const Matrix G =
+          X.middleCols(n + d * v, d).transpose() * XM.middleCols(n + d * v, d);
+      Matrix lambda = Matrix::Zero(1 + d, 1 + d);
+      lambda.bottomRightCorner(d, d) = 0.5 * (G + G.transpose());
+      scatter(
+          k, k,
+          -2 * basis[v].transpose() * KroneckerIdentity(lambda, r) * basis[v]);
+    }
+    const int block = r * (1 + d);
+    Matrix edge_basis = Matrix::Zero(2 * block, 2 * per_vertex_);
+    for (size_t e = 0; e < problem_.terms.size(); ++e) {
+      const internal::ChordalTerm& term = problem_.terms[e];
+      const int at[2] = {offset_[term.i], offset_[term.j]};
+      if (at[0] < 0 && at[1] < 0) continue;
+      edge_basis.topLeftCorner(block, per_vertex_) = basis[term.i];
+      edge_basis.bottomRightCorner(block, per_vertex_) = basis[term.j];
+      const Matrix H = 2 * edge_basis.transpose() *
+                       KroneckerIdentity(terms_[e], r) * edge_basis;
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+          if (at[a] >= 0 && at[b] >= 0)
+            scatter(at[a], at[b],
+                    H.block(a * per_vertex_, b * per_vertex_, per_vertex_,
+                            per_vertex_));
+    }
+    hessian->resize(unknowns_, unknowns_);
+    hessian->setFromTriplets(triplets.begin(), triplets.end());
+  }
+
+  Matrix Retract(const Matrix& X, const Vector& step) const {
+    const int n = problem_.num_poses;
+    const int d = problem_.dimension;
+    Matrix moved = X;
+    for (int v = 0; v < n; ++v) {
+      const int k = offset_[v];
+      if (k < 0) continue;
+      moved.col(v) += step.segment(k, rank_);
+      moved.middleCols(n + d * v, d) =
+          stiefel::Retract(X.middleCols(n + d * v, d),
+                           step.segment(k + rank_, per_vertex_ - rank_));
+    }
+    return moved;
+  }
+
+ private:
+  // ∂ vec(vertex v's columns) / ∂ its coordinates: I_r for t_v, the
+  // Stiefel tangent basis for Y_v.
+  Matrix VertexBasis(const Matrix& X, int v) const {
+    const int n = problem_.num_poses;
+    const int d = problem_.dimension;
+    const int r = rank_;
+    Matrix basis = Matrix::Zero(r * (1 + d), per_vertex_);
+    basis.topLeftCorner(r, r).setIdentity();
+    basis.bottomRightCorner(r * d, per_vertex_ - r) =
+        stiefel::TangentBasis(X.middleCols(n + d * v, d));
+    return basis;
+  }
+
+  const ChordalProblem& problem_;
+  internal::CertificateMatrix M_;
+  std::vector<Matrix> terms_;
+  std::vector<int> offset_;  // -1 for held vertices
+  int rank_ = 0;
+  int per_vertex_ = 0;
+  int unknowns_ = 0;
+};
+
+// [X; 0] + α e_{r+1} wᵀ, w = [translations, rotations] of the certificate's
+// direction, each rotation block then projected back onto St(d, r + 1)
+// (the polar retraction of that tangent step: w's rows are orthogonal to
+// [Y_i; 0]).
+Matrix Lift(const Matrix& X, const Certificate& direction, int d,
+            double alpha) {
+  const int r = static_cast<int>(X.rows());
+  const int n =
+      static_cast<int>(direction.negative_curvature_translations.size());
+  Matrix lifted = Matrix::Zero(r + 1, X.cols());
+  lifted.topRows(r) = X;
+  for (int v = 0; v < n; ++v)
+    lifted(r, v) = alpha * direction.negative_curvature_translations[v];
+  for (int k = 0; k < d * n; ++k)
+    lifted(r, n + k) = alpha * direction.negative_curvature_direction[k];
+  for (int v = 0; v < n; ++v)
+    lifted.middleCols(n + d * v, d) =
+        stiefel::Project(lifted.middleCols(n + d * v, d));
+  return lifted;
+}
+
+// The nearest rotation to A (d × d): U diag(1, …, det(U Vᵀ)) Vᵀ.
+Matrix NearestRotation(const Matrix& A) {
+  const Eigen::JacobiSVD<Matrix> svd(A,
+                                     Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0)
+    U.col(A.cols() - 1) *= -1;
+  return U * svd.matrixV().transpose();
+}
+
+// A rank-r stack to rank d: the d leading left singular directions of the
+// rotation columns, reflected if most blocks would otherwise have det < 0,
+// and each block to its nearest rotation (SE-Sync's rounding).
+Matrix Round(const Matrix& X, int n, int d) {
+  const Matrix rotations = X.rightCols(d * n);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(rotations *
+                                                  rotations.transpose());
+  // Ascending eigenvalues: the leading d directions are the last columns.
+  const Matrix leading = eig.eigenvectors().rightCols(d).rowwise().reverse();
+  Matrix rounded = leading.transpose() * X;
+  int positive = 0;
+  for (int v = 0; v < n; ++v)
+    positive += rounded.middleCols(n + d * v, d).determinant() > 0;
+  if (2 * positive < n) rounded.row(d - 1) *= -1;
+  for (int v = 0; v < n; ++v)
+    rounded.middleCols(n + d * v, d) =
+        NearestRotation(rounded.middleCols(n + d * v, d));
+  return rounded;
+}
+
+// Newton on the lifted objective at X's rank; the iterations it took.
+int Minimise(LiftedObjective* objective, const ChordalNewtonOptions& options,
+             Matrix* X) {
+  objective->SetRank(static_cast<int>(X->rows()));
+  ChordalNewtonSummary summary;
+  internal::RunDampedNewton(
+      options, [&](const Matrix& at) { return objective->Objective(at); },
+      [&](const Matrix& at, Vector* g, Sparse* H) {
+        objective->Assemble(at, g, H);
+      },
+      [&](const Matrix& at, const Vector& step) {
+        return objective->Retract(at, step);
+      },
+      std::chrono::steady_clock::now(), X, &summary);
+  return static_cast<int>(summary.iterations.size()) - 1;
+}
+
+// The climb from X (rank d, refused by `refused`) up to the certified
+// rank, then the rounding and its refinement; *X is the refined rank-d
+// stack, or unchanged if that is not lower than where it started.
+Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
+             const Certificate& refused, const StaircaseOptions& options,
+             Matrix* X, StaircaseSummary* summary) {
+  const int n = problem.num_poses;
+  const int d = problem.dimension;
+  const auto start = std::chrono::steady_clock::now();
+  LiftedObjective objective(problem, held);
+  ChordalNewtonOptions newton = options.newton;
+  newton.cancel = options.certify.cancel;
+  const double start_objective = objective.Objective(*X);
+  Certificate certificate = refused;
+  Matrix lifted = *X;
+  for (int r = d + 1; r <= options.max_rank; ++r) {
+    const auto rank_start = std::chrono::steady_clock::now();
+    // Along the new row f falls as α² λ_min: the largest α of a halving
+    // sequence from √n (rotation entries of order one) that lowers it.
+    const double f = objective.Objective(lifted);
+    double alpha = std::sqrt(static_cast<double>(n));
+    Matrix trial;
+    bool descended = false;
+    for (int k = 0; k < 60 && !descended; ++k, alpha /= 2) {
+      trial = Lift(lifted, certificate, d, alpha);
+      descended = objective.Objective(trial) < f;
+    }
+    if (!descended) {
+      summary->message =
+          "no descent along the direction of negative "
+          "curvature at rank " +
+          std::to_string(r - 1);
+      break;
+    }
+    StaircaseStep step;
+    step.rank = r;
+    step.line_search_step = 2 * alpha;  // the loop halved it once more
+    lifted = std::move(trial);
+    step.newton_iterations = Minimise(&objective, newton, &lifted);
+    if (IsCancelled(options.certify.cancel))
+      return CancelledError("interrupted during the staircase");
+    certificate = Certificate();
+    const Status status =
+        internal::CertifyStack(problem, lifted, options.certify, &certificate);
+    if (!status.ok()) return status;
+    step.objective = certificate.objective;
+    step.min_eigenvalue = certificate.min_eigenvalue;
+    step.certified = certificate.certified;
+    step.seconds = internal::SecondsSince(rank_start);
+    summary->newton_iterations += step.newton_iterations;
+    summary->steps.push_back(step);
+    if (certificate.certified) {
+      summary->certified_rank = r;
+      summary->relaxation_objective = certificate.objective;
+      break;
+    }
+    if (certificate.negative_curvature_direction.empty()) {
+      summary->message = "no direction of negative curvature at rank " +
+                         std::to_string(r) + " (Lanczos did not converge)";
+      break;
+    }
+  }
+  if (summary->certified_rank == 0 && summary->message.empty())
+    summary->message =
+        "not certified up to rank " + std::to_string(options.max_rank);
+  if (summary->steps.empty()) {
+    summary->final_objective = start_objective;
+    summary->seconds = internal::SecondsSince(start);
+    return Status::Ok();
+  }
+  Matrix rounded = Round(lifted, n, d);
+  summary->rounded_objective = objective.Objective(rounded);
+  summary->newton_iterations += Minimise(&objective, newton, &rounded);
+  if (IsCancelled(options.certify.cancel))
+    return CancelledError("interrupted during the staircase");
+  const double refined = objective.Objective(rounded);
+  if (refined < start_objective) {
+    *X = std::move(rounded);
+    summary->final_objective = refined;
+  } else {
+    summary->final_objective = start_objective;
+    summary->message += summary->message.empty() ? "" : "; ";
+    summary->message += "the rounded poses were not lower: kept the start";
+  }
+  if (summary->certified_rank > 0 && summary->message.empty())
+    summary->message =
+        "certified at rank " + std::to_string(summary->certified_rank);
+  summary->seconds = internal::SecondsSince(start);
+  return Status::Ok();
+}
+
+// The rigid motion per connected component that brings its first held
+// vertex back to where it started: the objective does not see it, the
+// user's gauge (the fixed vertex) does.
+template <typename Group>
+void RestoreGauge(const ChordalProblem& problem, const std::vector<int>& held,
+                  const std::vector<Group>& before, std::vector<Group>* after) {
+  std::vector<int> parent(problem.num_poses);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&parent](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const internal::ChordalTerm& term : problem.terms)
+    parent[root(term.i)] = root(term.j);
+  std::vector<int> anchor(problem.num_poses, -1);
+  for (const int v : held)
+    if (anchor[root(v)] < 0) anchor[root(v)] = v;
+  std::vector<Group> motion(problem.num_poses);
+  for (int v = 0; v < problem.num_poses; ++v)
+    if (anchor[v] >= 0)
+      motion[v] = before[anchor[v]] * (*after)[anchor[v]].Inverse();
+  for (int v = 0; v < problem.num_poses; ++v) {
+    const int a = anchor[root(v)];
+    if (a >= 0) (*after)[v] = motion[root(v)] * (*after)[v];
+  }
+}
+
+SE3d PoseOf(const Matrix& X, int n, int v, const SE3d&) {
+  return SE3d(Eigen::Matrix3d(X.middleCols<3>(n + 3 * v)),
+              Eigen::Vector3d(X.col(v)));
+}
+SE2d PoseOf(const Matrix& X, int n, int v, const SE2d&) {
+  return SE2d(Eigen::Matrix2d(X.middleCols<2>(n + 2 * v)),
+              Eigen::Vector2d(X.col(v)));
+}
+
+template <typename Graph, typename Group>
+Status EscapeGraph(const Graph& graph, const std::vector<int>& held,
+                   const Certificate& refused, const StaircaseOptions& options,
+                   std::vector<Group>* poses, StaircaseSummary* summary) {
+  if (poses == nullptr || summary == nullptr)
+    return InvalidArgumentError("poses and summary must not be null");
+  const int n = graph.num_vertices();
+  const ChordalProblem problem = internal::ChordalProblemOf(graph);
+  const int d = problem.dimension;
+  if (static_cast<int>(poses->size()) != n)
+    return InvalidArgumentError("staircase: a pose per vertex is needed");
+  if (options.max_rank <= d)
+    return InvalidArgumentError("staircase: max_rank must exceed " +
+                                std::to_string(d));
+  if (static_cast<int>(refused.negative_curvature_direction.size()) != d * n ||
+      static_cast<int>(refused.negative_curvature_translations.size()) != n)
+    return InvalidArgumentError(
+        "staircase: the certificate carries no direction of negative "
+        "curvature for this graph");
+  for (const int v : held)
+    if (v < 0 || v >= n)
+      return InvalidArgumentError("staircase: held vertex out of range");
+  *summary = StaircaseSummary();
+  Matrix X = internal::StackPoses(*poses);
+  const Status status = Climb(problem, held, refused, options, &X, summary);
+  if (!status.ok()) return status;
+  const std::vector<Group> before = *poses;
+  for (int v = 0; v < n; ++v) (*poses)[v] = PoseOf(X, n, v, before[v]);
+  RestoreGauge(problem, held, before, poses);
+  return Status::Ok();
+}
+
+}  // namespace
+
+namespace internal {
+void LiftedGradientAndHessian(const ChordalProblem& problem, const Matrix& X,
+                              Vector* gradient, Sparse* hessian) {
+  LiftedObjective objective(problem, {});
+  objective.SetRank(static_cast<int>(X.rows()));
+  objective.Assemble(X, gradient, hessian);
+}
+Matrix LiftedRetract(const ChordalProblem& problem, const Matrix& X,
+                     const Vector& step) {
+  LiftedObjective objective(problem, {});
+  objective.SetRank(static_cast<int>(X.rows()));
+  return objective.Retract(X, step);
+}
+Matrix LiftStack(const Matrix& X, const Certificate& direction, int dimension,
+                 double alpha) {
+  return Lift(X, direction, dimension, alpha);
+}
+Matrix RoundStack(const Matrix& X, int dimension) {
+  return Round(X, static_cast<int>(X.cols()) / (1 + dimension), dimension);
+}
+}  // namespace internal
+
+Status EscapeByStaircase(const PoseGraph& graph, const std::vector<int>& held,
+                         const Certificate& refused,
+                         const StaircaseOptions& options,
+                         std::vector<SE3d>* poses, StaircaseSummary* summary) {
+  return EscapeGraph(graph, held, refused, options, poses, summary);
+}
+
+Status EscapeByStaircase(const PoseGraph2D& graph, const std::vector<int>& held,
+                         const Certificate& refused,
+                         const StaircaseOptions& options,
+                         std::vector<SE2d>* poses, StaircaseSummary* summary) {
+  return EscapeGraph(graph, held, refused, options, poses, summary);
+}
+
+}  // namespace liegraph
