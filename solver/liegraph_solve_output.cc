@@ -77,6 +77,8 @@ void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   json->Add("staircase_ran", report.staircase.has_value());
   if (report.staircase) {
     const StaircaseSummary& st = *report.staircase;
+    json->Add("staircase_start_objective", st.start_objective);
+    json->Add("staircase_start_min_eigenvalue", st.start_min_eigenvalue);
     json->Add("staircase_certified_rank", st.certified_rank);
     json->Add("staircase_relaxation_objective", st.relaxation_objective);
     json->Add("staircase_rounded_objective", st.rounded_objective);
@@ -121,8 +123,10 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
   if (report.staircase) {
     const StaircaseSummary& st = *report.staircase;
     std::fprintf(out,
-                 "staircase        %d rank%s climbed (up to %d), %s; rounded "
-                 "f = %.9e, refined f = %.9e; %d Newton iterations, %.3f s\n",
+                 "staircase        from f = %.9e (lambda_min %.3e): %d rank%s "
+                 "climbed (up to %d), %s; rounded f = %.9e, refined f = %.9e; "
+                 "%d Newton iterations, %.3f s\n",
+                 st.start_objective, st.start_min_eigenvalue,
                  static_cast<int>(st.steps.size()),
                  st.steps.size() == 1 ? "" : "s",
                  st.steps.empty() ? 0 : st.steps.back().rank,

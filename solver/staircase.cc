@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -23,14 +24,15 @@ using Vector = Eigen::VectorXd;
 using Sparse = Eigen::SparseMatrix<double>;
 using internal::ChordalProblem;
 
-// m ⊗ I_r: m acting on columns of X, on vec(X) (column-major, r rows).
-Matrix KroneckerIdentity(const Matrix& m, int r) {
-  Matrix k = Matrix::Zero(m.rows() * r, m.cols() * r);
+// (m ⊗ I_r) B for m acting on columns of X (k × k) and B with r k rows
+// (vec of r × k matrices, column-major): row block a is Σ_b m_ab B_b.
+Matrix KroneckerTimes(const Matrix& m, const Matrix& B, int r) {
+  Matrix out = Matrix::Zero(B.rows(), B.cols());
   for (int b = 0; b < m.cols(); ++b)
     for (int a = 0; a < m.rows(); ++a)
       if (m(a, b) != 0)
-        k.block(a * r, b * r, r, r).diagonal().setConstant(m(a, b));
-  return k;
+        out.middleRows(a * r, r) += m(a, b) * B.middleRows(b * r, r);
+  return out;
 }
 
 // The SE-Sync objective on stacks X = [t_1 … t_n | Y_1 … Y_n] of rank r =
@@ -49,7 +51,7 @@ class LiftedObjective {
       terms_.push_back(internal::TermMatrix(term, problem.dimension));
   }
 
-  // Numbers the unknowns for rank r.
+  // Numbers the unknowns for rank r and lays out the Hessian's pattern.
   void SetRank(int r) {
     rank_ = r;
     per_vertex_ = r + stiefel::TangentSize(problem_.dimension, r);
@@ -57,6 +59,7 @@ class LiftedObjective {
     for (int& offset : offset_)
       if (offset >= 0) offset = per_vertex_ * unknowns_++;
     unknowns_ *= per_vertex_;
+    BuildPattern();
   }
 
   double Objective(const Matrix& X) const {
@@ -69,16 +72,21 @@ class LiftedObjective {
     const int r = rank_;
     const Matrix XM = X * M_;
     std::vector<Matrix> basis(n);
-    for (int v = 0; v < n; ++v) basis[v] = VertexBasis(X, v);
+    for (int v = 0; v < n; ++v)
+      if (offset_[v] >= 0) basis[v] = VertexBasis(X, v);
     gradient->setZero(unknowns_);
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(problem_.terms.size() * 4 * per_vertex_ * per_vertex_ +
-                     static_cast<size_t>(n) * per_vertex_ * per_vertex_);
-    auto scatter = [&](int row, int col, const Matrix& block) {
-      for (int c = 0; c < block.cols(); ++c)
-        for (int a = 0; a < block.rows(); ++a)
-          triplets.emplace_back(row + a, col + c, block(a, c));
+    *hessian = pattern_;  // zero values, the fixed pattern
+    double* values = hessian->valuePtr();
+    const int* outer = hessian->outerIndexPtr();
+    // Adds `block` (per_vertex² ) at rows of vertex p, columns of vertex q,
+    // p being the slot-th of q's neighbours.
+    auto add = [&](int q, int slot, const Matrix& block) {
+      for (int c = 0; c < per_vertex_; ++c) {
+        double* column = values + outer[offset_[q] + c] + slot * per_vertex_;
+        for (int a = 0; a < per_vertex_; ++a) column[a] += block(a, c);
+      }
     };
+    const int skew = per_vertex_ - r;  // the Stiefel coordinates
     for (int v = 0; v < n; ++v) {
       const int k = offset_[v];
       if (k < 0) continue;
@@ -89,34 +97,35 @@ class LiftedObjective {
           2 * basis[v].transpose() *
           Eigen::Map<const Vector>(columns.data(), columns.size());
       // The retraction's curvature: −2 tr(ξ_v Λ_v ξ_vᵀ), Λ_v = sym(Y_vᵀ
-      // (X M)_v).
+      // (X M)_v), on the Stiefel coordinates.
       const Matrix G =
           X.middleCols(n + d * v, d).transpose() * XM.middleCols(n + d * v, d);
-      Matrix lambda = Matrix::Zero(1 + d, 1 + d);
-      lambda.bottomRightCorner(d, d) = 0.5 * (G + G.transpose());
-      scatter(
-          k, k,
-          -2 * basis[v].transpose() * KroneckerIdentity(lambda, r) * basis[v]);
+      const Matrix lambda = 0.5 * (G + G.transpose());
+      const auto T = basis[v].bottomRightCorner(r * d, skew);
+      Matrix block = Matrix::Zero(per_vertex_, per_vertex_);
+      block.bottomRightCorner(skew, skew) =
+          -2 * T.transpose() * KroneckerTimes(lambda, T, r);
+      add(v, self_slot_[v], block);
     }
-    const int block = r * (1 + d);
-    Matrix edge_basis = Matrix::Zero(2 * block, 2 * per_vertex_);
+    const int columns_per_vertex = 1 + d;
     for (size_t e = 0; e < problem_.terms.size(); ++e) {
       const internal::ChordalTerm& term = problem_.terms[e];
-      const int at[2] = {offset_[term.i], offset_[term.j]};
-      if (at[0] < 0 && at[1] < 0) continue;
-      edge_basis.topLeftCorner(block, per_vertex_) = basis[term.i];
-      edge_basis.bottomRightCorner(block, per_vertex_) = basis[term.j];
-      const Matrix H = 2 * edge_basis.transpose() *
-                       KroneckerIdentity(terms_[e], r) * edge_basis;
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-          if (at[a] >= 0 && at[b] >= 0)
-            scatter(at[a], at[b],
-                    H.block(a * per_vertex_, b * per_vertex_, per_vertex_,
-                            per_vertex_));
+      const int vertex[2] = {term.i, term.j};
+      for (int b = 0; b < 2; ++b) {
+        if (offset_[vertex[b]] < 0) continue;
+        for (int a = 0; a < 2; ++a) {
+          if (offset_[vertex[a]] < 0) continue;
+          // 2 B_aᵀ (m_ab ⊗ I_r) B_b, m_ab the term's share on vertex a's
+          // and vertex b's columns.
+          const Matrix m =
+              terms_[e].block(a * columns_per_vertex, b * columns_per_vertex,
+                              columns_per_vertex, columns_per_vertex);
+          add(vertex[b], term_slots_[e][2 * b + a],
+              2 * basis[vertex[a]].transpose() *
+                  KroneckerTimes(m, basis[vertex[b]], r));
+        }
+      }
     }
-    hessian->resize(unknowns_, unknowns_);
-    hessian->setFromTriplets(triplets.begin(), triplets.end());
   }
 
   Matrix Retract(const Matrix& X, const Vector& step) const {
@@ -148,6 +157,66 @@ class LiftedObjective {
     return basis;
   }
 
+  // Dense per_vertex² blocks for the free vertices that share a term and
+  // for each free vertex itself; vertex q's columns list its neighbours'
+  // rows in ascending order (the free vertices' offsets ascend with their
+  // indices), so block (p, q) is a run of per_vertex entries in each of q's
+  // columns, at p's slot among q's neighbours.
+  void BuildPattern() {
+    const int n = problem_.num_poses;
+    std::vector<std::vector<int>> neighbours(n);
+    for (int v = 0; v < n; ++v)
+      if (offset_[v] >= 0) neighbours[v].push_back(v);
+    for (const internal::ChordalTerm& term : problem_.terms)
+      if (offset_[term.i] >= 0 && offset_[term.j] >= 0) {
+        neighbours[term.i].push_back(term.j);
+        neighbours[term.j].push_back(term.i);
+      }
+    size_t nonzeros = 0;
+    for (std::vector<int>& list : neighbours) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      nonzeros += list.size() * per_vertex_ * per_vertex_;
+    }
+    auto slot = [&neighbours](int p, int q) {
+      const std::vector<int>& list = neighbours[q];
+      return static_cast<int>(std::lower_bound(list.begin(), list.end(), p) -
+                              list.begin());
+    };
+    pattern_.resize(unknowns_, unknowns_);
+    pattern_.resizeNonZeros(static_cast<Eigen::Index>(nonzeros));
+    int* outer = pattern_.outerIndexPtr();
+    int* inner = pattern_.innerIndexPtr();
+    int next = 0;
+    for (int q = 0; q < n; ++q) {
+      if (offset_[q] < 0) continue;
+      for (int c = 0; c < per_vertex_; ++c) {
+        outer[offset_[q] + c] = next;
+        for (const int p : neighbours[q])
+          for (int a = 0; a < per_vertex_; ++a) inner[next++] = offset_[p] + a;
+      }
+    }
+    outer[unknowns_] = next;
+    std::fill(pattern_.valuePtr(), pattern_.valuePtr() + next, 0.0);
+    self_slot_.assign(n, 0);
+    for (int v = 0; v < n; ++v)
+      if (offset_[v] >= 0) self_slot_[v] = slot(v, v);
+    term_slots_.assign(problem_.terms.size(), {0, 0, 0, 0});
+    for (size_t e = 0; e < problem_.terms.size(); ++e) {
+      const internal::ChordalTerm& term = problem_.terms[e];
+      if (offset_[term.i] < 0 || offset_[term.j] < 0) {
+        // Only the free vertex's own block: its self slot.
+        const int v = offset_[term.i] >= 0 ? term.i : term.j;
+        term_slots_[e] = {self_slot_[v], self_slot_[v], self_slot_[v],
+                          self_slot_[v]};
+        continue;
+      }
+      // [2 b + a]: vertex a's slot among vertex b's neighbours.
+      term_slots_[e] = {slot(term.i, term.i), slot(term.j, term.i),
+                        slot(term.i, term.j), slot(term.j, term.j)};
+    }
+  }
+
   const ChordalProblem& problem_;
   internal::CertificateMatrix M_;
   std::vector<Matrix> terms_;
@@ -155,6 +224,9 @@ class LiftedObjective {
   int rank_ = 0;
   int per_vertex_ = 0;
   int unknowns_ = 0;
+  Sparse pattern_;
+  std::vector<int> self_slot_;
+  std::vector<std::array<int, 4>> term_slots_;
 };
 
 // [X; 0] + α e_{r+1} wᵀ, w = [translations, rotations] of the certificate's
@@ -238,6 +310,8 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
   ChordalNewtonOptions newton = options.newton;
   newton.cancel = options.certify.cancel;
   const double start_objective = objective.Objective(*X);
+  summary->start_objective = start_objective;
+  summary->start_min_eigenvalue = refused.min_eigenvalue;
   Certificate certificate = refused;
   Matrix lifted = *X;
   for (int r = d + 1; r <= options.max_rank; ++r) {

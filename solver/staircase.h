@@ -48,6 +48,9 @@ struct StaircaseStep {
 };
 
 struct StaircaseSummary {
+  // Where it started: the refused critical point's f and λ_min.
+  double start_objective = 0;
+  double start_min_eigenvalue = 0;
   std::vector<StaircaseStep> steps;  // each rank above d, in order
   // The rank whose critical point was certified; 0 if none up to max_rank.
   int certified_rank = 0;
