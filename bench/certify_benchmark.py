@@ -14,8 +14,10 @@ runs each:
 and, for the default objective, the cost of --certify's chordal stage:
   default            liegraph_solve (se3log / g2o)
   default --certify  chordal stage, certificate, then the default objective
-Deliberately bad starts (--init=file on torus3D, odometry on a noisy grid)
-show what the certificate says about where a local solver stops.
+Deliberately bad starts (--init=file on torus3D and MIT, odometry on
+torus3D and a noisy grid) show the certificate refusing where a local
+solver stops, and the Riemannian staircase (on by default with --certify)
+escaping to the certified optimum.
 
 SE-Sync's times are those of ../shared/datasets/README.md and issue 13
 (single-threaded, the same machine class), not measured in this run.
@@ -52,7 +54,12 @@ GENERATED = {
     "gen-random": ["--shape=random", "--seed=1"],
     "gen-manhattan": ["--shape=manhattan", "--seed=1"],
 }
-BAD_STARTS = [("torus3D", ["--init=file"]), ("gen-grid-noisy", ["--init=odometry"])]
+# Starts where a local solver may stop short: each runs with the staircase
+# (the default) and, for the refusal it escapes, once with --nostaircase.
+BAD_STARTS = [("torus3D", ["--init=file"]), ("torus3D", ["--init=file", "--nostaircase"]),
+              ("torus3D", ["--init=odometry"]), ("MIT", ["--init=file"]),
+              ("MIT", ["--init=file", "--nostaircase"]),
+              ("gen-grid-noisy", ["--init=odometry"])]
 
 
 def graphs(args, tools):
@@ -98,14 +105,19 @@ def g(x, digits=7):
     return f"{x:.{digits}g}"
 
 
+def staircase_seconds(c):
+    return c.get("staircase_seconds", 0.0) if c.get("staircase_ran") else 0.0
+
+
 def certificate_cells(c):
     if "error" in c:
-        return [c["error"]] + [""] * 6
+        return [c["error"]] + [""] * 7
     verdict = "yes" if c["certified"] else "**no**"
     lam = ("= " if c.get("min_eigenvalue_exact") else "≥ ") + f"{c['min_eigenvalue']:.1e}"
     return [verdict, f"{c['relative_suboptimality_bound']:.1e}", lam,
             f"{c['iterations']} (+{c['certificate_polish_iterations']})",
-            f"{c['solve_seconds']:.3f}", f"{c['certify_seconds']:.3f}"]
+            f"{c['solve_seconds']:.3f}", f"{c['certify_seconds']:.3f}",
+            f"{staircase_seconds(c):.3f}"]
 
 
 def write_report(results, path):
@@ -124,11 +136,13 @@ def write_report(results, path):
              "against Ceres' LM on the same objective, `--chordal_solver=ceres` (\"LM\", "
              "no certificate). f is the certified value; \"vs recorded\" is its relative "
              "difference from the f* recorded for the file. Iterations: the solve's (+ the "
-             "polish's, when the first certificate failed); LM's in the next column.", "",
+             "polish's, when the first certificate failed); LM's in the next column. The "
+             "staircase column is the time of the Riemannian staircase, 0 where the first "
+             "certificate (or its polish) succeeded.", "",
              "| graph | poses | f | vs recorded | certified | bound (rel.) | λ_min(Q − Λ) | "
-             "iterations | solve s | verify s | wall certify s | wall plain s | certify / plain | "
-             "LM iterations | wall LM s | certify / LM | SE-Sync s (recorded) |",
-             "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "iterations | solve s | verify s | staircase s | wall certify s | wall plain s | "
+             "certify / plain | LM iterations | wall LM s | certify / LM | SE-Sync s (recorded) |",
+             "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in results["rows"]:
         name = row["dataset"]
         c = row["cells"]["chordal_certify"]
@@ -136,7 +150,7 @@ def write_report(results, path):
         lm = row["cells"]["chordal_ceres"]
         if "error" in c or "error" in p or "error" in lm:
             lines.append(f"| {name} | {c.get('error') or p.get('error') or lm.get('error')} |"
-                         + " |" * 15)
+                         + " |" * 16)
             continue
         recorded = RECORDED.get(name)
         versus = f"{(c['chordal_final'] - recorded) / recorded:+.1e}" if recorded else "—"
@@ -164,16 +178,34 @@ def write_report(results, path):
     if results.get("bad"):
         lines += ["", "## Bad starts", "",
                   "`--objective=chordal --certify` from a start where a local solver may stop "
-                  "short (one run each).", "",
-                  "| graph | start | termination | f | certified | bound (rel.) | λ_min(Q − Λ) | "
-                  "iterations | solve s | verify s |", "|---|---|---|---:|---|---:|---:|---:|---:|---:|"]
+                  "short (one run each). \"refused\": the critical point the first solve "
+                  "stopped at and the λ_min of its certificate, when it was refused; then the "
+                  "ranks the staircase climbed and where its rounded, refined poses ended. "
+                  "Iterations are those of the rank-d solves (the staircase's Newton "
+                  "iterations at the lifted ranks in the ranks column).", "",
+                  "| graph | start | refused f (λ_min) | ranks climbed (Newton it.) | f | "
+                  "vs recorded | certified | bound (rel.) | λ_min(Q − Λ) | iterations | solve s | "
+                  "verify s | staircase s | wall s |",
+                  "|---|---|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
         for b in results["bad"]:
             c = b["cell"]
             if "error" in c:
-                lines.append(f"| {b['dataset']} | {' '.join(b['flags'])} | {c['error']} |" + " |" * 7)
+                lines.append(f"| {b['dataset']} | {' '.join(b['flags'])} | {c['error']} |" + " |" * 11)
                 continue
-            lines.append("| " + " | ".join([b["dataset"], " ".join(b["flags"]), c["termination"],
-                                            g(c["chordal_final"])] + certificate_cells(c)) + " |")
+            refused, climbed = "—", "—"
+            if c.get("staircase_ran"):
+                refused = (f"{g(c['staircase_start_objective'])} "
+                           f"({c['staircase_start_min_eigenvalue']:.1e})")
+                ranks = [int(r[0]) for r in c.get("staircase_ranks", [])]
+                climbed = (", ".join(map(str, ranks)) or "none") + \
+                    f" ({c['staircase_newton_iterations']})"
+            elif not c["certified"]:
+                refused = f"{g(c['chordal_final'])} ({c['min_eigenvalue']:.1e})"
+            recorded = RECORDED.get(b["dataset"])
+            versus = f"{(c['chordal_final'] - recorded) / recorded:+.1e}" if recorded else "—"
+            lines.append("| " + " | ".join([b["dataset"], " ".join(b["flags"]), refused, climbed,
+                                            g(c["chordal_final"]), versus] +
+                                           certificate_cells(c) + [f"{c['wall']:.3f}"]) + " |")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(path + ".tmp", path)

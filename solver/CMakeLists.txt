@@ -11,6 +11,11 @@
 #                                  planar_costs.cc, planar_solve.cc)
 #   internal/openmp_thread_cap.h   SuiteSparse's OpenMP threads
 #   internal/blas.h                which BLAS the factorisation calls
+#   internal/damped_newton.h       Newton's damped loop, for the chordal
+#                                  objective at rank d (chordal_newton.cc)
+#                                  and the staircase's ranks (staircase.cc)
+#   internal/certified_solve.h     SolveOptions::certify: certificate,
+#                                  polish, staircase
 #   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
 #   liegraph_solve_output.cc       its progress lines, summaries and outputs
 #                                  (internal/liegraph_solve_output.h)
