@@ -181,16 +181,18 @@ def write_report(results, path):
                   "short (one run each). \"refused\": the critical point the first solve "
                   "stopped at and the λ_min of its certificate, when it was refused; then the "
                   "ranks the staircase climbed and where its rounded, refined poses ended. "
-                  "Iterations are those of the rank-d solves (the staircase's Newton "
-                  "iterations at the lifted ranks in the ranks column).", "",
-                  "| graph | start | refused f (λ_min) | ranks climbed (Newton it.) | f | "
-                  "vs recorded | certified | bound (rel.) | λ_min(Q − Λ) | iterations | solve s | "
-                  "verify s | staircase s | wall s |",
-                  "|---|---|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+                  "Termination is the last solve's (with --nostaircase the only one; with the "
+                  "staircase its polish's). Iterations are those of the rank-d "
+                  "solves (+ the polishes'); the ranks column has the staircase's Newton "
+                  "iterations at the lifted ranks + at rank d after rounding.", "",
+                  "| graph | start | termination | refused f (λ_min) | ranks climbed (Newton it.) | "
+                  "f | vs recorded | certified | bound (rel.) | λ_min(Q − Λ) | iterations | "
+                  "solve s | verify s | staircase s | wall s |",
+                  "|---|---|---|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
         for b in results["bad"]:
             c = b["cell"]
             if "error" in c:
-                lines.append(f"| {b['dataset']} | {' '.join(b['flags'])} | {c['error']} |" + " |" * 11)
+                lines.append(f"| {b['dataset']} | {' '.join(b['flags'])} | {c['error']} |" + " |" * 12)
                 continue
             refused, climbed = "—", "—"
             if c.get("staircase_ran"):
@@ -198,12 +200,13 @@ def write_report(results, path):
                            f"({c['staircase_start_min_eigenvalue']:.1e})")
                 ranks = [int(r[0]) for r in c.get("staircase_ranks", [])]
                 climbed = (", ".join(map(str, ranks)) or "none") + \
-                    f" ({c['staircase_newton_iterations']})"
+                    f" ({c['staircase_newton_iterations']} + {c['staircase_refinement_iterations']})"
             elif not c["certified"]:
                 refused = f"{g(c['chordal_final'])} ({c['min_eigenvalue']:.1e})"
             recorded = RECORDED.get(b["dataset"])
             versus = f"{(c['chordal_final'] - recorded) / recorded:+.1e}" if recorded else "—"
-            lines.append("| " + " | ".join([b["dataset"], " ".join(b["flags"]), refused, climbed,
+            lines.append("| " + " | ".join([b["dataset"], " ".join(b["flags"]), c["termination"],
+                                            refused, climbed,
                                             g(c["chordal_final"]), versus] +
                                            certificate_cells(c) + [f"{c['wall']:.3f}"]) + " |")
     with open(path + ".tmp", "w") as f:

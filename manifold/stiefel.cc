@@ -1,6 +1,7 @@
 // St(d, r) with the polar retraction (stiefel.h, docs/math.md §15).
 #include "liegraph/manifold/stiefel.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -130,6 +131,9 @@ bool InverseRetract(const Matrix& Y, const Matrix& Z, Vector* delta) {
       lu.solve(2 * Eigen::Map<const Vector>(identity.data(), d * d));
   Matrix P = Eigen::Map<const Matrix>(p.data(), d, d);
   P = 0.5 * (P + P.transpose());
+  // P = (I + ξᵀξ)^{1/2} must be positive definite; otherwise Z is not a
+  // retraction of any tangent vector at Y (Z = −Y gives P = −I).
+  if (Eigen::LLT<Matrix>(P).info() != Eigen::Success) return false;
   *delta = CoordinatesOf(Y, Complement(Y), Z * P - Y);
   return delta->allFinite();
 }

@@ -40,7 +40,9 @@ Eigen::MatrixXd Retract(const Eigen::MatrixXd& Y, const Eigen::VectorXd& delta);
 
 // The coordinates δ with Retract(Y, δ) = Z (Z on the manifold, near Y);
 // for Z off it, those of ZP − Y with P from the same Lyapunov equation.
-// False if the equation has no solution (Z orthogonal to Y's columns).
+// False if the equation has no solution (Z orthogonal to Y's columns) or
+// its P is not positive definite (no tangent vector retracts to Z, as for
+// Z = −Y).
 bool InverseRetract(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& Z,
                     Eigen::VectorXd* delta);
 

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <string>
 
 #include "liegraph/solver/internal/certificate_matrices.h"
@@ -26,20 +25,13 @@ using Factor = Eigen::CholmodSupernodalLLT<CertificateMatrix, Eigen::Lower>;
 // definite without changing Q − Λ (S's form does not change when a
 // component's translations move together).
 std::vector<char> TranslationAnchors(const ChordalProblem& problem) {
-  std::vector<int> parent(problem.num_poses);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&parent](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const internal::ChordalTerm& term : problem.terms)
-    if (term.tau > 0) parent[root(term.i)] = root(term.j);
+  const std::vector<int> root =
+      internal::ComponentRoots(problem, /*translations_only=*/true);
   std::vector<char> anchor(problem.num_poses, 0);
   std::vector<char> seen(problem.num_poses, 0);
   for (int v = 0; v < problem.num_poses; ++v) {
-    const int r = root(v);
-    if (!seen[r]) anchor[v] = 1;
-    seen[r] = 1;
+    if (!seen[root[v]]) anchor[v] = 1;
+    seen[root[v]] = 1;
   }
   return anchor;
 }

@@ -1,6 +1,8 @@
 // The certificate's matrices (internal/certificate_matrices.h).
 #include "liegraph/solver/internal/certificate_matrices.h"
 
+#include <numeric>
+
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/planar.h"
 
@@ -57,6 +59,20 @@ ChordalProblem ChordalProblemOf(const PoseGraph2D& graph) {
     problem.terms.push_back(term);
   }
   return problem;
+}
+
+std::vector<int> ComponentRoots(const ChordalProblem& problem,
+                                bool translations_only) {
+  std::vector<int> parent(problem.num_poses);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&parent](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const ChordalTerm& term : problem.terms)
+    if (!translations_only || term.tau > 0) parent[root(term.i)] = root(term.j);
+  for (int v = 0; v < problem.num_poses; ++v) parent[v] = root(v);
+  return parent;
 }
 
 Eigen::MatrixXd StackPoses(const std::vector<SE3d>& poses) {

@@ -81,20 +81,24 @@ void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
     json->Add("staircase_start_min_eigenvalue", st.start_min_eigenvalue);
     json->Add("staircase_certified_rank", st.certified_rank);
     json->Add("staircase_relaxation_objective", st.relaxation_objective);
+    json->Add("staircase_relaxation_lower_bound", st.relaxation_lower_bound);
     json->Add("staircase_rounded_objective", st.rounded_objective);
     json->Add("staircase_final_objective", st.final_objective);
     json->Add("staircase_newton_iterations", st.newton_iterations);
+    json->Add("staircase_refinement_iterations", st.refinement_iterations);
     json->Add("staircase_seconds", st.seconds);
     json->Add("staircase_message", st.message);
     // One row per rank climbed: rank, f at its critical point, λ_min,
-    // certified (0/1), Newton iterations, line-search step, seconds.
+    // certified (0/1), Newton iterations, Newton converged (0/1),
+    // line-search step, seconds.
     std::vector<std::vector<double>> rows;
     for (const StaircaseStep& step : st.steps)
       rows.push_back({static_cast<double>(step.rank), step.objective,
                       step.min_eigenvalue, step.certified ? 1.0 : 0.0,
                       static_cast<double>(step.newton_iterations),
+                      step.newton_termination == "CONVERGENCE" ? 1.0 : 0.0,
                       step.line_search_step, step.seconds});
-    json->AddRows("staircase_ranks", rows, 7);
+    json->AddRows("staircase_ranks", rows, 8);
   }
   json->Add("certified", report.certificate && report.certificate->certified);
   if (!report.certificate) return;  // interrupted before it
@@ -125,13 +129,13 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
     std::fprintf(out,
                  "staircase        from f = %.9e (lambda_min %.3e): %d rank%s "
                  "climbed (up to %d), %s; rounded f = %.9e, refined f = %.9e; "
-                 "%d Newton iterations, %.3f s\n",
+                 "%d + %d Newton iterations, %.3f s\n",
                  st.start_objective, st.start_min_eigenvalue,
                  static_cast<int>(st.steps.size()),
                  st.steps.size() == 1 ? "" : "s",
                  st.steps.empty() ? 0 : st.steps.back().rank,
                  st.message.c_str(), st.rounded_objective, st.final_objective,
-                 st.newton_iterations, st.seconds);
+                 st.newton_iterations, st.refinement_iterations, st.seconds);
   }
   if (!report.certificate) {
     std::fprintf(out, "certificate      none (%s)\n",

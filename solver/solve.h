@@ -247,9 +247,9 @@ struct SolveOptions {
   // When the certificate refuses the chordal optimum (a local minimum or a
   // saddle; not when it only stopped short, which the polish mends), climb
   // SE-Sync's Riemannian staircase (staircase.h) from it, up to rank
-  // staircase_max_rank (in (d, 50]), and certify the rounded, refined
-  // poses. Not with vertices held beyond the gauge (the certificate is for
-  // the free problem).
+  // staircase_max_rank (in [3, 50]; a rank no higher than the graph's
+  // dimension climbs nothing), and certify the rounded, refined poses. Not with
+  // vertices held beyond the gauge (the certificate is for the free problem).
   bool staircase = true;
   int staircase_max_rank = 10;
 
@@ -342,8 +342,9 @@ struct BasicSolveReport {
   bool chordal_newton = false;
   int chordal_stage_iterations = 0;
   double chordal_stage_seconds = 0;
-  // Iterations of the chordal solve's polish, when its first certificate
-  // failed (counted in `iterations` or chordal_stage_iterations).
+  // Iterations of the chordal solve's polishes: when its first certificate
+  // failed near the tolerance, and after the staircase (counted in
+  // `iterations` or chordal_stage_iterations).
   int certificate_polish_iterations = 0;
   // The staircase, when it ran (SolveOptions::staircase): its ranks, and the
   // certificate above is then of the poses it ended at (after their polish,

@@ -9,7 +9,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <numeric>
+#include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "liegraph/manifold/stiefel.h"
@@ -183,6 +184,10 @@ class LiftedObjective {
       return static_cast<int>(std::lower_bound(list.begin(), list.end(), p) -
                               list.begin());
     };
+    if (nonzeros > static_cast<size_t>(std::numeric_limits<int>::max()))
+      throw std::length_error(
+          "staircase: the lifted Hessian has more than "
+          "2^31 entries");
     pattern_.resize(unknowns_, unknowns_);
     pattern_.resizeNonZeros(static_cast<Eigen::Index>(nonzeros));
     int* outer = pattern_.outerIndexPtr();
@@ -260,29 +265,46 @@ Matrix NearestRotation(const Matrix& A) {
   return U * svd.matrixV().transpose();
 }
 
-// A rank-r stack to rank d: the d leading left singular directions of the
-// rotation columns, reflected if most blocks would otherwise have det < 0,
-// and each block to its nearest rotation (SE-Sync's rounding).
-Matrix Round(const Matrix& X, int n, int d) {
-  const Matrix rotations = X.rightCols(d * n);
-  const Eigen::SelfAdjointEigenSolver<Matrix> eig(rotations *
-                                                  rotations.transpose());
-  // Ascending eigenvalues: the leading d directions are the last columns.
-  const Matrix leading = eig.eigenvectors().rightCols(d).rowwise().reverse();
-  Matrix rounded = leading.transpose() * X;
-  int positive = 0;
-  for (int v = 0; v < n; ++v)
-    positive += rounded.middleCols(n + d * v, d).determinant() > 0;
-  if (2 * positive < n) rounded.row(d - 1) *= -1;
-  for (int v = 0; v < n; ++v)
-    rounded.middleCols(n + d * v, d) =
-        NearestRotation(rounded.middleCols(n + d * v, d));
+// A rank-r stack to rank d, per connected component (each has its own
+// O(r) gauge): the d leading left singular directions of the component's
+// rotation columns, reflected if most of its blocks would otherwise have
+// det < 0, and each block to its nearest rotation (SE-Sync's rounding).
+Matrix Round(const ChordalProblem& problem, const Matrix& X) {
+  const int n = problem.num_poses;
+  const int d = problem.dimension;
+  const std::vector<int> root =
+      internal::ComponentRoots(problem, /*translations_only=*/false);
+  std::vector<std::vector<int>> members(n);
+  for (int v = 0; v < n; ++v) members[root[v]].push_back(v);
+  Matrix rounded(d, X.cols());
+  for (const std::vector<int>& component : members) {
+    if (component.empty()) continue;
+    Matrix gram = Matrix::Zero(X.rows(), X.rows());
+    for (const int v : component) {
+      const auto Y = X.middleCols(n + d * v, d);
+      gram += Y * Y.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(gram);
+    // Ascending eigenvalues: the leading d directions are the last columns.
+    Matrix leading =
+        eig.eigenvectors().rightCols(d).rowwise().reverse().transpose();
+    int positive = 0;
+    for (const int v : component)
+      positive += (leading * X.middleCols(n + d * v, d)).determinant() > 0;
+    if (2 * positive < static_cast<int>(component.size()))
+      leading.row(d - 1) *= -1;
+    for (const int v : component) {
+      rounded.col(v) = leading * X.col(v);
+      rounded.middleCols(n + d * v, d) =
+          NearestRotation(leading * X.middleCols(n + d * v, d));
+    }
+  }
   return rounded;
 }
 
-// Newton on the lifted objective at X's rank; the iterations it took.
-int Minimise(LiftedObjective* objective, const ChordalNewtonOptions& options,
-             Matrix* X) {
+// Newton on the lifted objective at X's rank; how it ended.
+ChordalNewtonSummary Minimise(LiftedObjective* objective,
+                              const ChordalNewtonOptions& options, Matrix* X) {
   objective->SetRank(static_cast<int>(X->rows()));
   ChordalNewtonSummary summary;
   internal::RunDampedNewton(
@@ -294,6 +316,10 @@ int Minimise(LiftedObjective* objective, const ChordalNewtonOptions& options,
         return objective->Retract(at, step);
       },
       std::chrono::steady_clock::now(), X, &summary);
+  return summary;
+}
+
+int IterationsOf(const ChordalNewtonSummary& summary) {
   return static_cast<int>(summary.iterations.size()) - 1;
 }
 
@@ -337,7 +363,9 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
     step.rank = r;
     step.line_search_step = 2 * alpha;  // the loop halved it once more
     lifted = std::move(trial);
-    step.newton_iterations = Minimise(&objective, newton, &lifted);
+    const ChordalNewtonSummary solve = Minimise(&objective, newton, &lifted);
+    step.newton_iterations = IterationsOf(solve);
+    step.newton_termination = solve.termination;
     if (IsCancelled(options.certify.cancel))
       return CancelledError("interrupted during the staircase");
     certificate = Certificate();
@@ -353,11 +381,17 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
     if (certificate.certified) {
       summary->certified_rank = r;
       summary->relaxation_objective = certificate.objective;
+      summary->relaxation_lower_bound = certificate.lower_bound;
+      break;
+    }
+    if (solve.termination == "FAILURE") {
+      summary->message =
+          "Newton failed at rank " + std::to_string(r) + ": " + solve.message;
       break;
     }
     if (certificate.negative_curvature_direction.empty()) {
-      summary->message = "no direction of negative curvature at rank " +
-                         std::to_string(r) + " (Lanczos did not converge)";
+      summary->message = "the certificate at rank " + std::to_string(r) +
+                         " found no direction of negative curvature";
       break;
     }
   }
@@ -369,9 +403,10 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
     summary->seconds = internal::SecondsSince(start);
     return Status::Ok();
   }
-  Matrix rounded = Round(lifted, n, d);
+  Matrix rounded = Round(problem, lifted);
   summary->rounded_objective = objective.Objective(rounded);
-  summary->newton_iterations += Minimise(&objective, newton, &rounded);
+  summary->refinement_iterations =
+      IterationsOf(Minimise(&objective, newton, &rounded));
   if (IsCancelled(options.certify.cancel))
     return CancelledError("interrupted during the staircase");
   const double refined = objective.Objective(rounded);
@@ -396,24 +431,17 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
 template <typename Group>
 void RestoreGauge(const ChordalProblem& problem, const std::vector<int>& held,
                   const std::vector<Group>& before, std::vector<Group>* after) {
-  std::vector<int> parent(problem.num_poses);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&parent](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const internal::ChordalTerm& term : problem.terms)
-    parent[root(term.i)] = root(term.j);
+  const std::vector<int> root =
+      internal::ComponentRoots(problem, /*translations_only=*/false);
   std::vector<int> anchor(problem.num_poses, -1);
   for (const int v : held)
-    if (anchor[root(v)] < 0) anchor[root(v)] = v;
+    if (anchor[root[v]] < 0) anchor[root[v]] = v;
   std::vector<Group> motion(problem.num_poses);
   for (int v = 0; v < problem.num_poses; ++v)
     if (anchor[v] >= 0)
       motion[v] = before[anchor[v]] * (*after)[anchor[v]].Inverse();
   for (int v = 0; v < problem.num_poses; ++v) {
-    const int a = anchor[root(v)];
-    if (a >= 0) (*after)[v] = motion[root(v)] * (*after)[v];
+    if (anchor[root[v]] >= 0) (*after)[v] = motion[root[v]] * (*after)[v];
   }
 }
 
@@ -449,6 +477,20 @@ Status EscapeGraph(const Graph& graph, const std::vector<int>& held,
     if (v < 0 || v >= n)
       return InvalidArgumentError("staircase: held vertex out of range");
   *summary = StaircaseSummary();
+  const std::vector<int> root =
+      internal::ComponentRoots(problem, /*translations_only=*/false);
+  std::vector<char> holds(n, 0);
+  for (const int v : held) {
+    if (holds[root[v]]) {
+      summary->message =
+          "not climbed: a connected component holds more than one vertex";
+      summary->start_objective = refused.objective;
+      summary->final_objective = refused.objective;
+      summary->start_min_eigenvalue = refused.min_eigenvalue;
+      return Status::Ok();
+    }
+    holds[root[v]] = 1;
+  }
   Matrix X = internal::StackPoses(*poses);
   const Status status = Climb(problem, held, refused, options, &X, summary);
   if (!status.ok()) return status;
@@ -461,15 +503,17 @@ Status EscapeGraph(const Graph& graph, const std::vector<int>& held,
 }  // namespace
 
 namespace internal {
-void LiftedGradientAndHessian(const ChordalProblem& problem, const Matrix& X,
+void LiftedGradientAndHessian(const ChordalProblem& problem,
+                              const std::vector<int>& held, const Matrix& X,
                               Vector* gradient, Sparse* hessian) {
-  LiftedObjective objective(problem, {});
+  LiftedObjective objective(problem, held);
   objective.SetRank(static_cast<int>(X.rows()));
   objective.Assemble(X, gradient, hessian);
 }
-Matrix LiftedRetract(const ChordalProblem& problem, const Matrix& X,
+Matrix LiftedRetract(const ChordalProblem& problem,
+                     const std::vector<int>& held, const Matrix& X,
                      const Vector& step) {
-  LiftedObjective objective(problem, {});
+  LiftedObjective objective(problem, held);
   objective.SetRank(static_cast<int>(X.rows()));
   return objective.Retract(X, step);
 }
@@ -477,8 +521,8 @@ Matrix LiftStack(const Matrix& X, const Certificate& direction, int dimension,
                  double alpha) {
   return Lift(X, direction, dimension, alpha);
 }
-Matrix RoundStack(const Matrix& X, int dimension) {
-  return Round(X, static_cast<int>(X.cols()) / (1 + dimension), dimension);
+Matrix RoundStack(const ChordalProblem& problem, const Matrix& X) {
+  return Round(problem, X);
 }
 }  // namespace internal
 

@@ -44,6 +44,10 @@ struct StaircaseStep {
   bool certified = false;
   int newton_iterations = 0;
   double line_search_step = 0;  // α of the lift into this rank
+  // How Newton's solve at this rank ended (ChordalNewtonSummary's
+  // termination). The certificate is tried whatever it says; a FAILURE
+  // ends the climb.
+  std::string newton_termination;
   double seconds = 0;
 };
 
@@ -54,11 +58,16 @@ struct StaircaseSummary {
   std::vector<StaircaseStep> steps;  // each rank above d, in order
   // The rank whose critical point was certified; 0 if none up to max_rank.
   int certified_rank = 0;
-  // f there: the relaxation's optimum, a lower bound on f* (when certified).
+  // f there, within the certificate's tolerance of the relaxation's optimum
+  // (which is ≤ f*), and that certificate's proved lower bound tr Λ − n d η
+  // on the relaxation's optimum, hence on f*.
   double relaxation_objective = 0;
+  double relaxation_lower_bound = 0;
   double rounded_objective = 0;  // f after rounding, before the refinement
   double final_objective = 0;    // f after the refinement at rank d
-  int newton_iterations = 0;     // summed over the ranks and the refinement
+  // Newton's iterations at the lifted ranks, and in the refinement at rank d.
+  int newton_iterations = 0;
+  int refinement_iterations = 0;
   double seconds = 0;
   std::string message;
 };
@@ -66,7 +75,10 @@ struct StaircaseSummary {
 // From *poses, a critical point that `refused` (its certificate, with
 // negative_curvature_direction and _translations) did not certify, climbs
 // the staircase and writes the refined rounded poses into *poses. `held`
-// (vertex indices) are held fixed in every Newton solve: the gauge.
+// (vertex indices, at most one per connected component) are held fixed in
+// every Newton solve, the gauge, and keep their poses. With a component
+// holding more than one vertex (constraints the certificate does not
+// know) it climbs nothing and says so in summary->message.
 // Without a direction in `refused`, or one whose length is not the graph's,
 // invalid argument. Cancelled when options.certify.cancel is set during it
 // (the poses are then those it started from).
@@ -82,21 +94,24 @@ Status EscapeByStaircase(const PoseGraph2D& graph, const std::vector<int>& held,
 namespace internal {
 struct ChordalProblem;
 // For tests, on stacks X = [t_1 … t_n | Y_1 … Y_n] of rank r = X.rows()
-// with nothing held: the gradient and the exact Hessian of f ∘ Retract at 0
-// in the coordinates [δt_v (r); δ_v (stiefel::TangentSize)] per vertex; the
-// retraction; the lift along a certificate's direction with step α; and
-// the rounding to rank d.
+// with the vertices `held` fixed: the gradient and the exact Hessian of f ∘
+// Retract at 0 in the coordinates [δt_v (r); δ_v (stiefel::TangentSize)] per
+// free vertex; the retraction; the lift along a certificate's direction with
+// step α; and the rounding to rank d.
 void LiftedGradientAndHessian(const ChordalProblem& problem,
+                              const std::vector<int>& held,
                               const Eigen::MatrixXd& X,
                               Eigen::VectorXd* gradient,
                               Eigen::SparseMatrix<double>* hessian);
 Eigen::MatrixXd LiftedRetract(const ChordalProblem& problem,
+                              const std::vector<int>& held,
                               const Eigen::MatrixXd& X,
                               const Eigen::VectorXd& step);
 Eigen::MatrixXd LiftStack(const Eigen::MatrixXd& X,
                           const Certificate& direction, int dimension,
                           double alpha);
-Eigen::MatrixXd RoundStack(const Eigen::MatrixXd& X, int dimension);
+Eigen::MatrixXd RoundStack(const ChordalProblem& problem,
+                           const Eigen::MatrixXd& X);
 }  // namespace internal
 
 }  // namespace liegraph

@@ -44,6 +44,11 @@ struct ChordalProblem {
 ChordalProblem ChordalProblemOf(const PoseGraph& graph);
 ChordalProblem ChordalProblemOf(const PoseGraph2D& graph);
 
+// The connected components of the terms with τ > 0 (translations_only) or
+// of all terms: each vertex's component root, one vertex of it.
+std::vector<int> ComponentRoots(const ChordalProblem& problem,
+                                bool translations_only);
+
 // X = [t_1 … t_n | R_1 … R_n], d × (n + d n).
 Eigen::MatrixXd StackPoses(const std::vector<SE3d>& poses);
 Eigen::MatrixXd StackPoses(const std::vector<SE2d>& poses);

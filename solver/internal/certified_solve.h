@@ -100,6 +100,12 @@ Status PolishChordal(const Graph& graph, const SolveOptions& options,
   Report polished;
   const Status status =
       solve_once(graph.WithPoses(report->poses), polish, &polished);
+  if (status.code() == StatusCode::kCancelled) {
+    // Stopped before its first iteration: the poses stand as they are.
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return Status::Ok();
+  }
   if (!status.ok()) return status;
   report->certificate_polish_iterations += polished.iterations;
   AppendContinuation(std::move(polished), report);
@@ -130,8 +136,18 @@ Status ClimbStaircase(const Graph& graph, const SolveOptions& options,
     return Status::Ok();  // the refused poses and their certificate
   }
   if (!status.ok()) return status;
-  const double first_seconds = report->certificate->seconds;
+  const bool moved = !summary.steps.empty();
   report->staircase = std::move(summary);
+  // Nothing climbed: the poses and their refused certificate stand.
+  if (!moved) return Status::Ok();
+  if (IsCancelled(options.cancel)) {
+    // The report's costs are of the refused poses: they and their
+    // certificate stand.
+    report->interrupted = true;
+    report->termination = "INTERRUPTED";
+    return Status::Ok();
+  }
+  const double first_seconds = report->certificate->seconds;
   report->certificate.reset();  // of poses the staircase moved
   report->poses = std::move(poses);
   status = PolishChordal(graph, options, solve_once, report);
@@ -161,15 +177,16 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
   // know: no polish or staircase makes such poses critical for the free
   // problem.
   if (report->fixed_vertices > report->components) return status;
+  // A cancel before more work keeps the refused certificate.
   auto interrupted = [&] {
     if (!IsCancelled(options.cancel)) return false;
     report->interrupted = true;
     report->termination = "INTERRUPTED";
     return true;
   };
-  if (interrupted()) return status;
   if (report->certificate->min_eigenvalue >
       -kPolishWithin * report->certificate->eta) {
+    if (interrupted()) return status;
     const double first_seconds = report->certificate->seconds;
     report->certificate.reset();  // of poses the polish moves
     status = PolishChordal(graph, options, solve_once, report);
@@ -177,12 +194,13 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
     status = CertifyReport(graph, options, report);
     if (!status.ok() || !report->certificate) return status;
     report->certificate->seconds += first_seconds;
-    if (report->certificate->certified || interrupted()) return status;
+    if (report->certificate->certified) return status;
   }
   const int dimension = std::is_same_v<Graph, PoseGraph> ? 3 : 2;
   if (!options.staircase || options.staircase_max_rank <= dimension ||
       report->certificate->negative_curvature_direction.empty())
     return status;
+  if (interrupted()) return status;
   return ClimbStaircase(graph, options, solve_once, report);
 }
 

@@ -122,12 +122,14 @@ TEST(StiefelManifold, RefusesBadSizes) {
   EXPECT_THROW(StiefelManifold(3, 2), std::invalid_argument);
 }
 
-TEST(StiefelManifold, InverseRetractFailsForOrthogonalPoints) {
+TEST(StiefelManifold, InverseRetractFailsWhereNoTangentVectorReaches) {
   MatrixXd Y = MatrixXd::Zero(6, 3), Z = MatrixXd::Zero(6, 3);
   Y.topRows(3).setIdentity();
   Z.bottomRows(3).setIdentity();
   VectorXd delta;
   EXPECT_FALSE(stiefel::InverseRetract(Y, Z, &delta));
+  // −Y solves the equation with P = −I, which no tangent vector gives.
+  EXPECT_FALSE(stiefel::InverseRetract(Y, -Y, &delta));
 }
 
 }  // namespace

@@ -235,21 +235,7 @@ TEST(CertifyChordal, CertifiesANoiseFreeGraphAtItsTruePoses) {
   EXPECT_GE(certificate.lower_bound, 0);
 }
 
-// A cycle of n poses whose measurements are all the identity, the rotations
-// winding once around z: R_k = Rz(2πk/n), every translation 0. A critical
-// point (R_kᵀ(R_k−1 + R_k+1) is symmetric) of objective 8 n κ sin²(π/n)
-// whose global optimum is 0.
-PoseGraph WindingCycle(int n) {
-  testing::GraphDraft draft;
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(2 * kPi * k / n, Eigen::Vector3d::UnitZ())
-            .toRotationMatrix();
-    draft.vertices.push_back({k, SE3d(R, Eigen::Vector3d::Zero())});
-    draft.edges.push_back(testing::MakeEdge(k, (k + 1) % n));
-  }
-  return draft.Build();
-}
+using testing::WindingCycle;
 
 void ExpectNegativeCurvatureLikeDense(const ChordalProblem& problem,
                                       const Eigen::MatrixXd& X,

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"
@@ -37,20 +38,7 @@ using internal::ChordalProblem;
 using internal::ChordalProblemOf;
 using internal::StackPoses;
 
-// A cycle of n poses, identity measurements, the rotations winding once
-// about z: a critical point (a saddle) of f = 8 n κ sin²(π/n), whose
-// optimum is 0.
-PoseGraph WindingCycle(int n) {
-  testing::GraphDraft draft;
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(2 * kPi * k / n, Eigen::Vector3d::UnitZ())
-            .toRotationMatrix();
-    draft.vertices.push_back({k, SE3d(R, Eigen::Vector3d::Zero())});
-    draft.edges.push_back(testing::MakeEdge(k, (k + 1) % n));
-  }
-  return draft.Build();
-}
+using testing::WindingCycle;
 
 // A planar 8-cycle whose edges step forward without turning, the poses
 // winding once around a circle: rotation weight 100 against translation
@@ -99,17 +87,18 @@ MatrixXd RandomStack(const ChordalProblem& problem, int r, std::mt19937* rng) {
 }
 
 void ExpectDerivativesLikeCentralDifferences(const ChordalProblem& problem,
-                                             int r) {
+                                             int r,
+                                             const std::vector<int>& held) {
   std::mt19937 rng(7 * r + problem.dimension);
   const MatrixXd X = RandomStack(problem, r, &rng);
   VectorXd g;
   Eigen::SparseMatrix<double> H;
-  internal::LiftedGradientAndHessian(problem, X, &g, &H);
+  internal::LiftedGradientAndHessian(problem, held, X, &g, &H);
   const MatrixXd dense = H;
   ASSERT_EQ(g.size(), dense.rows());
   auto f = [&](const VectorXd& step) {
     return internal::ObjectiveOfStack(
-        problem, internal::LiftedRetract(problem, X, step));
+        problem, internal::LiftedRetract(problem, held, X, step));
   };
   const int size = static_cast<int>(g.size());
   const double h = 1e-4;
@@ -120,9 +109,9 @@ void ExpectDerivativesLikeCentralDifferences(const ChordalProblem& problem,
     e(a) = h;
     EXPECT_NEAR(g(a), (f(e) - f(-e)) / (2 * h), 1e-6 * scale) << "entry " << a;
   }
-  // The Hessian, a sample of its entries (all of them for small graphs).
-  for (int a = 0; a < size; a += 3)
-    for (int b = a; b < size; b += 2) {
+  // Every entry of the Hessian.
+  for (int a = 0; a < size; ++a)
+    for (int b = a; b < size; ++b) {
       VectorXd pp = VectorXd::Zero(size), pm = pp, mp = pp, mm = pp;
       pp(a) += h, pp(b) += h;
       pm(a) += h, pm(b) -= h;
@@ -136,14 +125,20 @@ void ExpectDerivativesLikeCentralDifferences(const ChordalProblem& problem,
 
 TEST(LiftedObjective, DerivativesMatchCentralDifferences3D) {
   const ChordalProblem problem = ChordalProblemOf(SmallGrid(3));
-  for (const int r : {3, 4, 5})
-    ExpectDerivativesLikeCentralDifferences(problem, r);
+  ASSERT_EQ(problem.terms[0].i + problem.terms[0].j, 1);  // an edge 0–1
+  for (const int r : {3, 4, 5}) {
+    ExpectDerivativesLikeCentralDifferences(problem, r, {});
+    // Held vertices, a term with both ends held among them.
+    ExpectDerivativesLikeCentralDifferences(problem, r, {0, 1});
+  }
 }
 
 TEST(LiftedObjective, DerivativesMatchCentralDifferencesPlanar) {
   const ChordalProblem problem = ChordalProblemOf(PlanarWindingCycle());
-  for (const int r : {2, 3, 4})
-    ExpectDerivativesLikeCentralDifferences(problem, r);
+  for (const int r : {2, 3, 4}) {
+    ExpectDerivativesLikeCentralDifferences(problem, r, {});
+    ExpectDerivativesLikeCentralDifferences(problem, r, {5});
+  }
 }
 
 // The planar winding cycle at its local minimum (LM from the winding).
@@ -199,31 +194,18 @@ TEST(Lift, DescendsWithTheCurvatureOfTheCertificate) {
   EXPECT_GT(curvature, certificate.min_eigenvalue + 1e-3);
 }
 
-TEST(Round, RecoversARotatedReflectedEmbedding) {
-  const PoseGraph graph = SmallGrid(5);
-  SolveOptions options;
-  options.objective = Objective::kChordal;
-  SolveReport report;
-  ASSERT_TRUE(Solve(graph, options, &report).ok());
-  const ChordalProblem problem = ChordalProblemOf(graph);
-  const MatrixXd X = StackPoses(report.poses);
-  const int r = 5;
-  std::mt19937 rng(2);
+// A random orthogonal r × r matrix with determinant `sign`.
+MatrixXd RandomOrthogonal(int r, double sign, std::mt19937* rng) {
   std::normal_distribution<double> normal;
   MatrixXd A(r, r);
-  for (int k = 0; k < A.size(); ++k) A.data()[k] = normal(rng);
+  for (int k = 0; k < A.size(); ++k) A.data()[k] = normal(*rng);
   MatrixXd Q = stiefel::Project(A);
-  if (Q.determinant() > 0) Q.col(0) *= -1;  // a reflection, too
-  MatrixXd embedded = MatrixXd::Zero(r, X.cols());
-  embedded.topRows(3) = X;
-  embedded = Q * embedded;
-  // Reflect the rank-3 picture too: the rounding must undo it.
-  embedded.row(0) *= -1;
-  const MatrixXd rounded = internal::RoundStack(embedded, 3);
+  if (Q.determinant() * sign < 0) Q.col(0) *= -1;
+  return Q;
+}
+
+void ExpectProperRotations(const MatrixXd& rounded, int n) {
   ASSERT_EQ(rounded.rows(), 3);
-  const double f = internal::ObjectiveOfStack(problem, X);
-  EXPECT_NEAR(internal::ObjectiveOfStack(problem, rounded), f, 1e-9 * f);
-  const int n = problem.num_poses;
   for (int v = 0; v < n; ++v) {
     const MatrixXd R = rounded.middleCols(n + 3 * v, 3);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
@@ -231,22 +213,97 @@ TEST(Round, RecoversARotatedReflectedEmbedding) {
   }
 }
 
+// The certified optimum of a small grid's SE-Sync objective, stacked.
+MatrixXd SolvedStack(const PoseGraph& graph) {
+  SolveOptions options;
+  options.objective = Objective::kChordal;
+  SolveReport report;
+  EXPECT_TRUE(Solve(graph, options, &report).ok());
+  return StackPoses(report.poses);
+}
+
+TEST(Round, RecoversARotatedReflectedEmbedding) {
+  const PoseGraph graph = SmallGrid(5);
+  const ChordalProblem problem = ChordalProblemOf(graph);
+  const MatrixXd X = SolvedStack(graph);
+  const int r = 5;
+  std::mt19937 rng(2);
+  MatrixXd embedded = MatrixXd::Zero(r, X.cols());
+  embedded.topRows(3) = X;
+  embedded = RandomOrthogonal(r, -1, &rng) * embedded;
+  const double f = internal::ObjectiveOfStack(problem, X);
+  // X and −X have the same leading directions and, in 3-D, blocks of
+  // opposite determinants: one of the two needs the reflection.
+  for (const double sign : {1.0, -1.0}) {
+    const MatrixXd rounded = internal::RoundStack(problem, sign * embedded);
+    EXPECT_NEAR(internal::ObjectiveOfStack(problem, rounded), f, 1e-9 * f);
+    ExpectProperRotations(rounded, problem.num_poses);
+  }
+}
+
+// Two components, each in its own rotated (one reflected) rank-5 frame:
+// one global subspace would mix them; per component nothing is lost.
+TEST(Round, RoundsEachComponentInItsOwnFrame) {
+  const PoseGraph graph = SmallGrid(5);
+  const ChordalProblem one = ChordalProblemOf(graph);
+  const MatrixXd X = SolvedStack(graph);
+  const int n = one.num_poses;
+  ChordalProblem two = one;
+  two.num_poses = 2 * n;
+  for (internal::ChordalTerm term : one.terms) {
+    term.i += n;
+    term.j += n;
+    two.terms.push_back(term);
+  }
+  const int r = 5;
+  std::mt19937 rng(4);
+  const MatrixXd Qa = RandomOrthogonal(r, 1, &rng);
+  const MatrixXd Qb = RandomOrthogonal(r, -1, &rng);
+  MatrixXd lifted = MatrixXd::Zero(r, 2 * n * 4);
+  for (int v = 0; v < n; ++v) {
+    lifted.col(v) = Qa.leftCols(3) * X.col(v);
+    lifted.col(n + v) = Qb.leftCols(3) * X.col(v);
+    lifted.middleCols(2 * n + 3 * v, 3) =
+        Qa.leftCols(3) * X.middleCols(n + 3 * v, 3);
+    lifted.middleCols(2 * n + 3 * (n + v), 3) =
+        Qb.leftCols(3) * X.middleCols(n + 3 * v, 3);
+  }
+  const double f = 2 * internal::ObjectiveOfStack(one, X);
+  ASSERT_NEAR(internal::ObjectiveOfStack(two, lifted), f, 1e-9 * f);
+  const MatrixXd rounded = internal::RoundStack(two, lifted);
+  EXPECT_NEAR(internal::ObjectiveOfStack(two, rounded), f, 1e-9 * f);
+  ExpectProperRotations(rounded, 2 * n);
+}
+
 StaircaseOptions DefaultStaircase() { return StaircaseOptions(); }
+
+// Certifies *poses (expecting a refusal), climbs the staircase from them
+// into *poses and checks the climb ended at a certified rank; the refused
+// certificate.
+template <typename Graph, typename Group>
+Certificate RefuseThenEscape(const Graph& graph, std::vector<Group>* poses,
+                             StaircaseSummary* summary) {
+  Certificate refused;
+  EXPECT_TRUE(CertifyChordal(graph, *poses, CertifyOptions(), &refused).ok());
+  EXPECT_FALSE(refused.certified);
+  EXPECT_TRUE(
+      EscapeByStaircase(graph, {0}, refused, DefaultStaircase(), poses, summary)
+          .ok());
+  EXPECT_GT(summary->certified_rank, 0) << summary->message;
+  EXPECT_FALSE(summary->steps.empty());
+  if (!summary->steps.empty()) {
+    EXPECT_TRUE(summary->steps.back().certified);
+    EXPECT_EQ(summary->steps.back().rank, summary->certified_rank);
+  }
+  return refused;
+}
 
 TEST(EscapeByStaircase, TakesAWindingCriticalPointToTheOptimum) {
   const PoseGraph graph = WindingCycle(8);
   std::vector<SE3d> poses = graph.poses();
-  Certificate refused;
-  ASSERT_TRUE(CertifyChordal(graph, poses, CertifyOptions(), &refused).ok());
-  ASSERT_FALSE(refused.certified);
   StaircaseSummary summary;
-  ASSERT_TRUE(EscapeByStaircase(graph, {0}, refused, DefaultStaircase(), &poses,
-                                &summary)
-                  .ok());
-  EXPECT_GE(summary.certified_rank, 4) << summary.message;
-  ASSERT_FALSE(summary.steps.empty());
-  EXPECT_TRUE(summary.steps.back().certified);
-  EXPECT_EQ(summary.steps.back().rank, summary.certified_rank);
+  RefuseThenEscape(graph, &poses, &summary);
+  EXPECT_GE(summary.certified_rank, 4);
   EXPECT_LT(summary.final_objective, 1e-12);
   Certificate certificate;
   ASSERT_TRUE(
@@ -264,14 +321,9 @@ TEST(EscapeByStaircase, TakesAWindingCriticalPointToTheOptimum) {
 TEST(EscapeByStaircase, TakesAPlanarLocalMinimumToTheCertifiedOptimum) {
   const PoseGraph2D graph = PlanarWindingCycle();
   std::vector<SE2d> poses = PlanarLocalMinimum(graph);
-  Certificate refused;
-  ASSERT_TRUE(CertifyChordal(graph, poses, CertifyOptions(), &refused).ok());
-  ASSERT_FALSE(refused.certified);
   StaircaseSummary summary;
-  ASSERT_TRUE(EscapeByStaircase(graph, {0}, refused, DefaultStaircase(), &poses,
-                                &summary)
-                  .ok());
-  EXPECT_GE(summary.certified_rank, 3) << summary.message;
+  const Certificate refused = RefuseThenEscape(graph, &poses, &summary);
+  EXPECT_GE(summary.certified_rank, 3);
   EXPECT_LT(summary.final_objective, refused.objective);
   // The optimum: the certified solve from the chordal initialisation.
   SolveOptions options;
@@ -286,6 +338,9 @@ TEST(EscapeByStaircase, TakesAPlanarLocalMinimumToTheCertifiedOptimum) {
   // The relaxation is exact here: its value is the optimum too.
   EXPECT_NEAR(summary.relaxation_objective, optimum.chordal_final,
               1e-8 * optimum.chordal_final);
+  // Its certificate's bound is below the optimum, within the tolerance.
+  EXPECT_LE(summary.relaxation_lower_bound, optimum.chordal_final);
+  EXPECT_GE(summary.relaxation_lower_bound, (1 - 1e-6) * optimum.chordal_final);
   Certificate certificate;
   ASSERT_TRUE(
       CertifyChordal(graph, poses, CertifyOptions(), &certificate).ok());
@@ -318,6 +373,21 @@ TEST(EscapeByStaircase, RunsFromSolveWhenTheCertificateRefuses) {
   options.staircase_max_rank = 51;
   EXPECT_EQ(Solve(graph, options, &report).code(),
             StatusCode::kInvalidArgument);
+}
+
+TEST(EscapeByStaircase, ClimbsNothingWithTwoVerticesHeldInAComponent) {
+  const PoseGraph graph = WindingCycle(8);
+  std::vector<SE3d> poses = graph.poses();
+  Certificate refused;
+  ASSERT_TRUE(CertifyChordal(graph, poses, CertifyOptions(), &refused).ok());
+  StaircaseSummary summary;
+  ASSERT_TRUE(EscapeByStaircase(graph, {0, 4}, refused, DefaultStaircase(),
+                                &poses, &summary)
+                  .ok());
+  EXPECT_TRUE(summary.steps.empty());
+  EXPECT_EQ(summary.certified_rank, 0);
+  EXPECT_NE(summary.message.find("more than one vertex"), std::string::npos);
+  EXPECT_EQ(poses[2].RotationMatrix(), graph.poses()[2].RotationMatrix());
 }
 
 TEST(EscapeByStaircase, RefusesBadArgumentsAndStopsWhenCancelled) {

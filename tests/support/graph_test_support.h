@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <set>
 #include <string>
@@ -72,6 +73,23 @@ inline GraphDraft DraftOf(const PoseGraph& graph) {
     draft.fixed.push_back(graph.vertices()[v].id);
   draft.source = graph.source();
   return draft;
+}
+
+// A cycle of n poses whose measurements are all the identity, the rotations
+// winding once around z: R_k = Rz(2πk/n), every translation 0. A critical
+// point of the SE-Sync objective (R_kᵀ(R_k−1 + R_k+1) is symmetric) of
+// value 8 n κ sin²(π/n), whose global optimum is 0: a saddle in 3-D.
+inline PoseGraph WindingCycle(int n) {
+  GraphDraft draft;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(2 * 3.14159265358979323846 * k / n,
+                          Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    draft.vertices.push_back({k, SE3d(R, Eigen::Vector3d::Zero())});
+    draft.edges.push_back(MakeEdge(k, (k + 1) % n));
+  }
+  return draft.Build();
 }
 
 // The ids of the fixed vertices.
