@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "liegraph/manifold/stiefel.h"
@@ -52,15 +51,16 @@ class LiftedObjective {
       terms_.push_back(internal::TermMatrix(term, problem.dimension));
   }
 
-  // Numbers the unknowns for rank r and lays out the Hessian's pattern.
-  void SetRank(int r) {
+  // Numbers the unknowns for rank r and lays out the Hessian's pattern;
+  // false if that pattern would pass 2^31 entries.
+  bool SetRank(int r) {
     rank_ = r;
     per_vertex_ = r + stiefel::TangentSize(problem_.dimension, r);
     unknowns_ = 0;
     for (int& offset : offset_)
       if (offset >= 0) offset = per_vertex_ * unknowns_++;
     unknowns_ *= per_vertex_;
-    BuildPattern();
+    return BuildPattern();
   }
 
   double Objective(const Matrix& X) const {
@@ -163,7 +163,7 @@ class LiftedObjective {
   // rows in ascending order (the free vertices' offsets ascend with their
   // indices), so block (p, q) is a run of per_vertex entries in each of q's
   // columns, at p's slot among q's neighbours.
-  void BuildPattern() {
+  bool BuildPattern() {
     const int n = problem_.num_poses;
     std::vector<std::vector<int>> neighbours(n);
     for (int v = 0; v < n; ++v)
@@ -185,9 +185,7 @@ class LiftedObjective {
                               list.begin());
     };
     if (nonzeros > static_cast<size_t>(std::numeric_limits<int>::max()))
-      throw std::length_error(
-          "staircase: the lifted Hessian has more than "
-          "2^31 entries");
+      return false;  // beyond the sparse matrix's int indices
     pattern_.resize(unknowns_, unknowns_);
     pattern_.resizeNonZeros(static_cast<Eigen::Index>(nonzeros));
     int* outer = pattern_.outerIndexPtr();
@@ -220,6 +218,7 @@ class LiftedObjective {
       term_slots_[e] = {slot(term.i, term.i), slot(term.j, term.i),
                         slot(term.i, term.j), slot(term.j, term.j)};
     }
+    return true;
   }
 
   const ChordalProblem& problem_;
@@ -305,8 +304,13 @@ Matrix Round(const ChordalProblem& problem, const Matrix& X) {
 // Newton on the lifted objective at X's rank; how it ended.
 ChordalNewtonSummary Minimise(LiftedObjective* objective,
                               const ChordalNewtonOptions& options, Matrix* X) {
-  objective->SetRank(static_cast<int>(X->rows()));
   ChordalNewtonSummary summary;
+  if (!objective->SetRank(static_cast<int>(X->rows()))) {
+    summary.termination = "FAILURE";
+    summary.message = "the Hessian at rank " + std::to_string(X->rows()) +
+                      " would have more than 2^31 entries";
+    return summary;
+  }
   internal::RunDampedNewton(
       options, [&](const Matrix& at) { return objective->Objective(at); },
       [&](const Matrix& at, Vector* g, Sparse* H) {
@@ -465,6 +469,12 @@ Status EscapeGraph(const Graph& graph, const std::vector<int>& held,
   const int d = problem.dimension;
   if (static_cast<int>(poses->size()) != n)
     return InvalidArgumentError("staircase: a pose per vertex is needed");
+  if (!(options.certify.relative_tolerance > 0 &&
+        options.certify.relative_tolerance < 1) ||
+      options.certify.max_lanczos_iterations < 1)
+    return InvalidArgumentError(
+        "staircase: certify options out of range (relative_tolerance in "
+        "(0, 1), max_lanczos_iterations >= 1)");
   if (options.max_rank <= d)
     return InvalidArgumentError("staircase: max_rank must exceed " +
                                 std::to_string(d));

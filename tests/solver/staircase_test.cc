@@ -409,6 +409,11 @@ TEST(EscapeByStaircase, RefusesBadArgumentsAndStopsWhenCancelled) {
                               &summary)
                 .code(),
             StatusCode::kInvalidArgument);
+  options = DefaultStaircase();
+  options.certify.relative_tolerance = 0;
+  EXPECT_EQ(
+      EscapeByStaircase(graph, {0}, refused, options, &poses, &summary).code(),
+      StatusCode::kInvalidArgument);
   CancelFlag cancel{true};
   options = DefaultStaircase();
   options.certify.cancel = &cancel;
