@@ -81,6 +81,28 @@ def test_sphere2500_from_python_equals_the_tool(tmp_path):
     assert report.final_cost == summary["final_cost"]
 
 
+def test_certify_climbs_the_staircase_from_a_saddle():
+    # An 8-cycle of identity measurements whose poses wind once about z: a
+    # saddle of the SE-Sync objective, whose optimum is 0.
+    lines = []
+    for k in range(8):
+        half = np.pi * k / 8
+        lines.append(f"VERTEX_SE3:QUAT {k} 0 0 0 0 0 {np.sin(half)!r} "
+                     f"{np.cos(half)!r}")
+    info = " ".join("1" if r == c else "0" for r in range(6) for c in range(r, 6))
+    for k in range(8):
+        lines.append(f"EDGE_SE3:QUAT {k} {(k + 1) % 8} 0 0 0 0 0 0 1 {info}")
+    graph = liegraph.parse_g2o("\n".join(lines) + "\n")
+    report = liegraph.solve(graph, objective="chordal", init="file", certify=True)
+    assert report.certified and report.staircase_ran
+    assert report.staircase_certified_rank >= 4
+    assert report.chordal_final < 1e-12 < report.chordal_initial
+    assert report.staircase_ranks.shape[1] == 8
+    refused = liegraph.solve(graph, objective="chordal", init="file",
+                             certify=True, staircase=False)
+    assert not refused.certified and not refused.staircase_ran
+
+
 def test_the_report_carries_the_summary_and_the_metrics_agree():
     graph, truth = liegraph.generate(shape="grid", poses=300, seed=1)
     report = liegraph.solve(graph, ground_truth=truth, certify=True)
