@@ -9,12 +9,5 @@
 # --work (default /tmp/liegraph-bench-scale). The default (grids of
 # 10k-300k poses) takes about 3 minutes; 1 000 000 poses (opt-in) about 6 more.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build="$root/build-bench"
-if [[ " $* " != *" --help "* && " $* " != *" --report_only "* ]]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j"${JOBS:-1}" --target liegraph_solve liegraph_generate >/dev/null
-fi
-command="scripts/benchmark-scale.sh"
-for arg in "$@"; do command+=" $(printf '%q' "$arg")"; done
-exec /usr/bin/python3 "$root/bench/scale_benchmark.py" --build="$build" --command="$command" "$@"
+source "$(dirname "$0")/bench-runner.sh"
+run_benchmark benchmark-scale.sh scale_benchmark.py "$@"

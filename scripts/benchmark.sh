@@ -8,12 +8,5 @@
 # Public graphs are read from ../shared/datasets (skipped when absent);
 # generated graphs and raw results go to --work (default /tmp/liegraph-bench).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build="$root/build-bench"
-if [[ " $* " != *" --help "* && " $* " != *" --report_only "* ]]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j"${JOBS:-1}" --target liegraph_solve liegraph_generate >/dev/null
-fi
-command="scripts/benchmark.sh"
-for arg in "$@"; do command+=" $(printf '%q' "$arg")"; done
-exec /usr/bin/python3 "$root/bench/benchmark.py" --build="$build" --command="$command" "$@"
+source "$(dirname "$0")/bench-runner.sh"
+run_benchmark benchmark.sh benchmark.py "$@"
