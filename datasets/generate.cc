@@ -437,9 +437,19 @@ Status AddOutliersTo(const BasicPoseGraph<Group>& graph, int count,
   if (count < 0)
     return InvalidArgumentError("add_outliers must be >= 0 (got " +
                                 std::to_string(count) + ")");
-  if (count > 0 && (graph.num_vertices() < 2 || graph.num_edges() == 0))
+  // A loop closure joins ids that are not consecutive: an edge between
+  // consecutive ids is odometry, which GNC trusts by default
+  // (TrustedEdges::kOdometry), so a wrong one there is not the protocol's
+  // wrong loop closure. Three vertices always have such a pair.
+  const auto consecutive = [&graph](uint64_t i, uint64_t j) {
+    const int64_t gap = graph.vertices()[i].id - graph.vertices()[j].id;
+    return gap == 1 || gap == -1;
+  };
+  if (count > 0 && (graph.num_edges() == 0 || graph.num_vertices() < 2 ||
+                    (graph.num_vertices() == 2 && consecutive(0, 1))))
     return InvalidArgumentError(
-        "add_outliers needs a graph with at least 2 vertices and an edge");
+        "add_outliers needs a graph with an edge and two vertices whose ids "
+        "are not consecutive (a loop closure, not odometry)");
   BasicPoseGraphBuilder<Group> builder(
       graph.source() + " with " + std::to_string(count) + " outliers (seed " +
       std::to_string(seed) + ")");
@@ -465,8 +475,11 @@ Status AddOutliersTo(const BasicPoseGraph<Group>& graph, int count,
     Random random(Random::StreamSeed(seed, kOutlierStream));
     const uint64_t n = static_cast<uint64_t>(graph.num_vertices());
     for (int k = 0; k < count; ++k) {
-      const uint64_t i = random.UniformIndex(n);
-      const uint64_t j = (i + 1 + random.UniformIndex(n - 1)) % n;  // ≠ i
+      uint64_t i = 0, j = 0;
+      do {
+        i = random.UniformIndex(n);
+        j = (i + 1 + random.UniformIndex(n - 1)) % n;  // ≠ i
+      } while (consecutive(i, j));
       builder.AddEdge(graph.vertices()[i].id, graph.vertices()[j].id,
                       Noise<Group>::RandomRelativePose(scale, &random),
                       information);

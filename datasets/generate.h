@@ -124,7 +124,8 @@ PoseGraph2D TrueGraph(const GeneratedGraph2D& generated);
 
 // The benchmark protocol of the robust-SLAM papers (Sünderhauf & Protzel's
 // Vertigo): `graph` with `count` wrong loop closures appended, each between
-// two random distinct vertices, with a random relative pose (a uniform
+// two random vertices whose ids are not consecutive (consecutive ids are
+// odometry, which GNC trusts), with a random relative pose (a uniform
 // rotation, a translation uniform in a cube whose side is the diagonal of
 // the bounding box of the vertices' positions) and the information of a
 // typical edge of the graph (the one of median trace). Reproducible from

@@ -429,6 +429,8 @@ TEST(AddOutliersTest, AppendsReproducibleWrongClosures) {
   for (int e = graph.num_edges(); e < a.num_edges(); ++e) {
     const Edge& edge = a.edges()[e];
     EXPECT_NE(edge.from, edge.to);
+    // A loop closure: consecutive ids would be odometry, which GNC trusts.
+    EXPECT_NE(std::abs(edge.from - edge.to), 1);
     EXPECT_EQ(edge.information, graph.edges()[0].information);
     const SE3d truth =
         generated.ground_truth.vertices()[a.ends(e).from].pose.Inverse() *
@@ -447,6 +449,23 @@ TEST(AddOutliersTest, RefusesWhatItCannotDo) {
   EXPECT_EQ(AddOutliers(one, -1, 1, &out, nullptr).code(),
             StatusCode::kInvalidArgument);
   EXPECT_TRUE(AddOutliers(one, 0, 1, &out, nullptr).ok());
+  // Two vertices with consecutive ids have no pair a loop closure can join;
+  // with ids 0 and 2 they have one, and with three vertices there is always
+  // one.
+  const PoseGraph pair = testing::BuildGraph({{0, SE3d()}, {1, SE3d()}},
+                                             {testing::MakeEdge(0, 1)});
+  EXPECT_EQ(AddOutliers(pair, 1, 1, &out, nullptr).code(),
+            StatusCode::kInvalidArgument);
+  const PoseGraph apart = testing::BuildGraph({{0, SE3d()}, {2, SE3d()}},
+                                              {testing::MakeEdge(0, 2)});
+  ASSERT_TRUE(AddOutliers(apart, 5, 1, &out, nullptr).ok());
+  EXPECT_EQ(out.num_edges(), 6);
+  const PoseGraph three =
+      testing::BuildGraph({{0, SE3d()}, {1, SE3d()}, {2, SE3d()}},
+                          {testing::MakeEdge(0, 1), testing::MakeEdge(1, 2)});
+  ASSERT_TRUE(AddOutliers(three, 20, 1, &out, nullptr).ok());
+  for (int e = 2; e < out.num_edges(); ++e)
+    EXPECT_EQ(std::abs(out.edges()[e].from - out.edges()[e].to), 2);
 }
 
 TEST(TrueGraphTest, LeavesTheOutliersOut) {
