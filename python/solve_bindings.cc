@@ -173,6 +173,9 @@ const std::vector<Keyword>& Keywords() {
     k.push_back(
         DoubleKeyword("inlier_threshold", &SolveOptions::inlier_threshold));
     k.push_back(EnumKeyword("trusted_edges", &SolveOptions::trusted_edges));
+    k.push_back(EnumKeyword("inlier_scale", &SolveOptions::inlier_scale));
+    k.push_back(DoubleKeyword("inlier_scale_margin",
+                              &SolveOptions::inlier_scale_margin));
     k.push_back({"trusted_edge_indices", [] { return py::tuple(); },
                  [](py::handle value, SolveOptions* options, CallbackState*) {
                    std::vector<int> indices;

@@ -41,6 +41,27 @@ void SolveTotals::Add(const ceres::Solver::Summary& s) {
   linear_solver_seconds += s.linear_solver_time_in_seconds;
 }
 
+std::vector<char> EdgeMaskOf(const std::vector<int>& edges, size_t size) {
+  std::vector<char> mask(size, 0);
+  for (const int e : edges) mask[e] = 1;
+  return mask;
+}
+
+double EstimatedInlierScale(const std::vector<double>& squared,
+                            const std::vector<char>& excluded,
+                            const std::vector<char>& trusted, int dof,
+                            double margin) {
+  std::vector<double> kept;
+  kept.reserve(squared.size());
+  for (size_t e = 0; e < squared.size(); ++e)
+    if (!excluded[e] && !trusted[e]) kept.push_back(squared[e]);
+  if (kept.size() < static_cast<size_t>(kMinimumScaleEdges)) return 1;
+  const auto middle = kept.begin() + kept.size() / 2;
+  std::nth_element(kept.begin(), middle, kept.end());
+  const double scale = *middle / ChiSquareQuantile(0.5, dof);
+  return std::clamp(margin * scale, kMinimumInlierScale, 1.0);
+}
+
 EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
                      const std::vector<char>& trusted) {
   EdgeMask wanted(graph.num_edges(), 1);
@@ -57,7 +78,8 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
   GncSchedule schedule;
   schedule.cost_tolerance = cost_tolerance;
   schedule.kind = kind;
-  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, 6);
+  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, 6) *
+                       report->inlier_scale_factor;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
   schedule.initial_mu = initial_mu;

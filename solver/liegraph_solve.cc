@@ -110,6 +110,16 @@ DEFINE_double(inlier_threshold, lg::SolveOptions().inlier_threshold,
               "robust: probability of the chi-squared distribution (6 dof; 3 "
               "for planar graphs) of an edge's whitened squared residual "
               "below which it is an inlier (0.9999: 27.86; planar 21.11)");
+DEFINE_string(inlier_scale, "estimated",
+              lg::ChoicesHelp<lg::InlierScale>(
+                  "robust: what the threshold is measured against "
+                  "(information: the edges' information as given; "
+                  "estimated: its scale estimated from the residuals once "
+                  "GNC has run, never above the information's)"));
+DEFINE_validator(inlier_scale, &lg::IsNameOf<lg::InlierScale>);
+DEFINE_double(inlier_scale_margin, lg::SolveOptions().inlier_scale_margin,
+              "robust, inlier_scale estimated: the estimated scale is taken "
+              "this many times (>= 1), for heavy-tailed residuals");
 DEFINE_string(trusted_edges, "odometry",
               lg::ChoicesHelp<lg::TrustedEdges>(
                   "robust: edges held as known inliers (odometry: between "
@@ -228,6 +238,8 @@ Status SolveOptionsFromFlags(SolveOptions* options) {
   ParseName(FLAGS_trust_region, &options->trust_region);
   ParseName(FLAGS_robust, &options->robust);
   ParseName(FLAGS_trusted_edges, &options->trusted_edges);
+  ParseName(FLAGS_inlier_scale, &options->inlier_scale);
+  options->inlier_scale_margin = FLAGS_inlier_scale_margin;
   ParseName(FLAGS_gnc_start, &options->gnc_start);
   options->inlier_threshold = FLAGS_inlier_threshold;
   options->gnc_mu_step = FLAGS_gnc_mu_step;

@@ -26,6 +26,10 @@ void AddRobust(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   const auto& report = run.report;
   json->Add("inlier_threshold", run.options.inlier_threshold);
   json->Add("inlier_threshold_squared", report.inlier_threshold_squared);
+  json->Add("inlier_scale", NameOf(run.options.inlier_scale));
+  json->Add("inlier_scale_margin", run.options.inlier_scale_margin);
+  json->Add("inlier_scale_factor", report.inlier_scale_factor);
+  json->Add("inlier_scale_rounds", report.inlier_scale_rounds);
   json->Add("trusted_edges", NameOf(run.options.trusted_edges));
   json->Add("gnc_iterations", report.gnc_iterations);
   json->Add("gnc_solves", report.gnc_solves);
@@ -322,6 +326,13 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                  report.outlier_edges.size(), run.graph->num_edges(),
                  report.inlier_threshold_squared, report.gnc_iterations,
                  report.gnc_solves);
+    if (report.inlier_scale_rounds > 0)
+      std::fprintf(out,
+                   "inlier scale     estimated from the residuals: the "
+                   "threshold is %.3g x the information's, after %d more "
+                   "GNC run%s\n",
+                   report.inlier_scale_factor, report.inlier_scale_rounds,
+                   report.inlier_scale_rounds == 1 ? "" : "s");
     if (run.classification)
       std::fprintf(out,
                    "vs ground truth  %d true outliers: precision %.4f, recall "

@@ -592,7 +592,8 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   internal::GncSchedule schedule;
   schedule.cost_tolerance = cost_tolerance;
   schedule.kind = kind;
-  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, SE2d::kDof);
+  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, SE2d::kDof) *
+                       report->inlier_scale_factor;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
   schedule.initial_mu = initial_mu;
@@ -713,12 +714,15 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    status = internal::RunRobustStages(
-        options, !robust_start.outliers.empty(), robust_start.mu, &result,
-        [&](Robust kind, std::optional<double> mu, double tolerance) {
-          return RunPlanarGnc(graph, options, kind, mu, tolerance, setup,
-                              &problem, &totals, &result);
-        });
+    const auto run = [&](Robust kind, std::optional<double> mu,
+                         double tolerance) {
+      return RunPlanarGnc(graph, options, kind, mu, tolerance, setup, &problem,
+                          &totals, &result);
+    };
+    status = internal::RunRobustStagesWithScale(
+        options, SE2d::kDof, internal::TrustedEdgeMask(graph, options),
+        robust_start.outliers, robust_start.mu,
+        [&] { return problem.SquaredResiduals(); }, run, &result);
     if (!status.ok()) return status;
   }
   phase("solve", true, Seconds(start));

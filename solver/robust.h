@@ -46,6 +46,34 @@ enum class GncStart {
   kTrustedTree,
 };
 
+// What the inlier threshold is measured against:
+enum class InlierScale {
+  // The edges' information as given: c̄² on the whitened residual.
+  kInformation,
+  // The information's scale estimated from the data once GNC has run: the
+  // threshold becomes c̄² · min(1, margin · s²), where s² is the median
+  // squared whitened residual of the edges GNC kept over the median of its
+  // χ² distribution (1 when the information is right); GNC runs again from
+  // its solution with that threshold, until the estimate stops falling by
+  // half (at most 3 rounds). Public graphs' information is often far looser
+  // than their residuals (parking-garage's claims σ = 1 m where the solved
+  // residuals are about 1000× smaller), and a wrong closure a few metres
+  // off is then a statistical inlier. The margin (100: 10× in the residual)
+  // allows for the heavy tails of real data (parking-garage's largest right
+  // closure has 218× the median squared residual; a χ²₆ sample of that size,
+  // about 5×), and with it no threshold is raised and none of the generated
+  // graphs, whose information is right, moves.
+  kEstimated,
+};
+
+template <>
+struct EnumNames<InlierScale> {
+  static constexpr std::array<EnumName<InlierScale>, 2> kTable{{
+      {InlierScale::kInformation, "information"},
+      {InlierScale::kEstimated, "estimated"},
+  }};
+};
+
 template <>
 struct EnumNames<GncStart> {
   static constexpr std::array<EnumName<GncStart>, 4> kTable{{

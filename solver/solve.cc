@@ -65,6 +65,9 @@ Status ValidateSolveOptions(const SolveOptions& o) {
               o.max_trust_region_radius),
       Require(o.inlier_threshold > 0 && o.inlier_threshold < 1,
               "inlier_threshold", "in (0, 1)", o.inlier_threshold),
+      Require(
+          o.inlier_scale_margin >= 1 && std::isfinite(o.inlier_scale_margin),
+          "inlier_scale_margin", ">= 1", o.inlier_scale_margin),
       Require(std::isfinite(o.gnc_mu_step) && o.gnc_mu_step > 1, "gnc_mu_step",
               "finite and > 1", o.gnc_mu_step),
       Require(o.gnc_max_iterations >= 1, "gnc_max_iterations", ">= 1",
@@ -327,13 +330,16 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    status = internal::RunRobustStages(
-        options, !start.outliers.empty(), start.mu, &result,
-        [&](Robust kind, std::optional<double> mu, double tolerance) {
-          return internal::RunGnc(graph, options, kind, anchors, mu, tolerance,
-                                  &problem, &setup, &result.summary, &totals,
-                                  &result);
-        });
+    const auto run = [&](Robust kind, std::optional<double> mu,
+                         double tolerance) {
+      return internal::RunGnc(graph, options, kind, anchors, mu, tolerance,
+                              &problem, &setup, &result.summary, &totals,
+                              &result);
+    };
+    status = internal::RunRobustStagesWithScale(
+        options, SE3d::kDof, internal::TrustedEdgeMask(graph, options),
+        start.outliers, start.mu, [&] { return problem.SquaredResiduals(); },
+        run, &result);
     if (!status.ok()) return status;
   }
   clock.End();

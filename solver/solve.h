@@ -214,6 +214,10 @@ struct SolveOptions {
   // counts as an inlier, in (0, 1): c̄² = ChiSquareQuantile(inlier_threshold,
   // 6).
   double inlier_threshold = 0.9999;
+  // Whether that threshold trusts the information's scale or estimates it
+  // from the data (robust.h), and the estimate's margin (≥ 1).
+  InlierScale inlier_scale = InlierScale::kEstimated;
+  double inlier_scale_margin = 100;
   // Edges GNC holds as known inliers: the odometry (consecutive ids), or
   // none; plus those listed here (edge indices).
   TrustedEdges trusted_edges = TrustedEdges::kOdometry;
@@ -321,6 +325,10 @@ struct BasicSolveReport {
   // final weight (indexed like graph.edges()), the edges judged outliers
   // (ascending indices), and GNC's steps and Ceres solves.
   double inlier_threshold_squared = 0;
+  // The factor on the information's threshold (1, or below with
+  // InlierScale::kEstimated), and the rounds of GNC it took to estimate.
+  double inlier_scale_factor = 1;
+  int inlier_scale_rounds = 0;
   std::vector<double> edge_weights;
   std::vector<int> outlier_edges;
   int gnc_iterations = 0;

@@ -143,6 +143,8 @@ def solve(
     robust: str = "none",
     inlier_threshold: float = 0.9999,
     trusted_edges: str = "odometry",
+    inlier_scale: str = "estimated",
+    inlier_scale_margin: float = 100.0,
     trusted_edge_indices: Sequence[int] = (),
     gnc_start: str = "chordal",
     gnc_mu_step: float = 1.4,

@@ -295,6 +295,69 @@ Status RunRobustStages(const SolveOptions& options, bool classified,
   return run(options.robust, mu, kFinalCostTolerance);
 }
 
+// InlierScale::kEstimated (robust.h): min(1, margin · s²), with s² the
+// median of `squared` over the edges neither `excluded` nor `trusted`
+// divided by the median of χ² with `dof` degrees of freedom, and at least
+// kMinimumInlierScale. Trusted edges are left out because along a
+// spanning tree of them (the trusted-tree start) their residuals vanish
+// whatever the noise; 1 when fewer than kMinimumScaleEdges edges are left.
+constexpr int kMinimumScaleEdges = 10;
+constexpr double kMinimumInlierScale = 1e-8;
+double EstimatedInlierScale(const std::vector<double>& squared,
+                            const std::vector<char>& excluded,
+                            const std::vector<char>& trusted, int dof,
+                            double margin);
+// The mask of `edges` (indices) among `size` edges.
+std::vector<char> EdgeMaskOf(const std::vector<int>& edges, size_t size);
+
+// The robust stages (RunRobustStages) with SolveOptions::inlier_scale.
+// With kEstimated, from a classified start (`start_outliers` not empty):
+// the first estimate is taken at the start's first solve, without the
+// start's outliers, and kStartScaleMargin times larger, because that
+// solve is still pulled by the wrong closures the start let in and bent
+// by its drift (on parking-garage with 50 % wrong closures, from the
+// trusted tree: ×1 ends at 0.67 m ATE with 139 right closures rejected;
+// ×10 at the outlier-free solve in 1.5 s; ×100 there too, in 12 s;
+// without a first estimate, 108 s). After the stages, while the estimate
+// at their solution is below half of report->inlier_scale_factor, it
+// becomes the factor and the stages run again from that solution (TLS
+// from μ = 1 after a Geman–McClure pass), at most kMaxScaleRounds times.
+// Every GNC run's threshold is c̄² times the factor. `residuals()` gives
+// ‖r_e‖² at the current solution.
+constexpr double kStartScaleMargin = 10;
+constexpr int kMaxScaleRounds = 3;
+template <typename Report, typename Residuals, typename RunSchedule>
+Status RunRobustStagesWithScale(const SolveOptions& options, int dof,
+                                const std::vector<char>& trusted,
+                                const std::vector<char>& start_outliers,
+                                double start_mu, const Residuals& residuals,
+                                const RunSchedule& run, Report* report) {
+  const bool estimated = options.inlier_scale == InlierScale::kEstimated;
+  const bool classified = !start_outliers.empty();
+  const auto adopt = [report](double factor) {
+    if (!(factor < 0.5 * report->inlier_scale_factor)) return false;
+    report->inlier_scale_factor = factor;
+    ++report->inlier_scale_rounds;
+    return true;
+  };
+  if (estimated && classified)
+    adopt(
+        EstimatedInlierScale(residuals(), start_outliers, trusted, dof,
+                             kStartScaleMargin * options.inlier_scale_margin));
+  Status status = RunRobustStages(options, classified, start_mu, report, run);
+  for (int round = 0; estimated && status.ok() && !report->interrupted &&
+                      round < kMaxScaleRounds;
+       ++round) {
+    const std::vector<double> squared = residuals();
+    if (!adopt(EstimatedInlierScale(
+            squared, EdgeMaskOf(report->outlier_edges, squared.size()), trusted,
+            dof, options.inlier_scale_margin)))
+      break;
+    status = RunRobustStages(options, true, 1.0, report, run);
+  }
+  return status;
+}
+
 // Which edges GNC holds at weight 1: the trusted ones of the options.
 template <typename Graph>
 std::vector<char> TrustedEdgeMask(const Graph& graph,
