@@ -11,9 +11,11 @@
 #include <cmath>
 #include <utility>
 
+#include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/generate.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 
@@ -200,6 +202,114 @@ TEST(RobustSolveTest, TrustedTreeStartNeedsTrustedEdgesEverywhere) {
                                    "trusted edges"));
 }
 
+TEST(EstimatedInlierScaleTest, MedianOfTheKeptUntrustedEdges) {
+  // 21 kept untrusted edges with r² = k·10⁻³ (median 0.011), with excluded
+  // and trusted edges around them that must not count.
+  std::vector<double> squared;
+  std::vector<char> excluded, trusted;
+  for (int k = 1; k <= 21; ++k) {
+    squared.push_back(k * 1e-3);
+    excluded.push_back(0);
+    trusted.push_back(0);
+    squared.push_back(1e6);  // an outlier
+    excluded.push_back(1);
+    trusted.push_back(0);
+    squared.push_back(0);  // a trusted edge along a tree: no residual
+    excluded.push_back(0);
+    trusted.push_back(1);
+  }
+  const double median_chi2 = ChiSquareQuantile(0.5, 6);  // 5.348
+  EXPECT_NEAR(internal::EstimatedInlierScale(squared, excluded, trusted, 6, 10),
+              10 * 0.011 / median_chi2, 1e-15);
+  // Never above the information's scale.
+  EXPECT_EQ(internal::EstimatedInlierScale(squared, excluded, trusted, 6, 1e4),
+            1.0);
+  // Another dof, another median.
+  EXPECT_NEAR(internal::EstimatedInlierScale(squared, excluded, trusted, 3, 10),
+              10 * 0.011 / ChiSquareQuantile(0.5, 3), 1e-15);
+  // Residuals that vanish give the floor, not 0.
+  std::vector<double> zero(squared.size(), 0.0);
+  EXPECT_EQ(internal::EstimatedInlierScale(zero, excluded, trusted, 6, 100),
+            internal::kMinimumInlierScale);
+  // Fewer than kMinimumScaleEdges kept: no estimate.
+  std::vector<char> most(squared.size(), 1);
+  for (int k = 0; k < internal::kMinimumScaleEdges - 1; ++k) most[3 * k] = 0;
+  EXPECT_EQ(internal::EstimatedInlierScale(squared, most, trusted, 6, 10), 1.0);
+}
+
+// A sphere whose noise is 100× (σ) smaller than its information says, and
+// `count` wrong loop closures 0.5 m off the truth: 2.5 stated σ, inliers by
+// the information (χ² ≈ 6 < 27.9), but 250 true σ.
+PoseGraph LooseInformationWithNearOutliers(int count,
+                                           std::vector<int>* planted) {
+  GenerateOptions options;
+  options.shape = GeneratorShape::kSphere;
+  options.poses = 400;
+  options.translation_sigma = 0.002;
+  options.rotation_sigma = 0.0005;
+  options.seed = 11;
+  GeneratedGraph generated;
+  EXPECT_TRUE(Generate(options, &generated).ok());
+  const PoseGraph& graph = generated.graph;
+  PoseGraphBuilder builder("loose information");
+  for (const auto& vertex : graph.vertices())
+    builder.AddVertex(vertex.id, vertex.pose);
+  for (const auto& edge : graph.edges())
+    builder.AddEdge(edge.from, edge.to, edge.measurement,
+                    1e-4 * edge.information);
+  const auto& truth = generated.ground_truth.vertices();
+  const int n = graph.num_vertices();
+  planted->clear();
+  for (int k = 0; k < count; ++k) {
+    const int i = (37 * k) % n, j = (i + 50 + 13 * k) % n;
+    const SE3d wrong = truth[i].pose.Inverse() * truth[j].pose *
+                       SE3d(Eigen::Quaterniond::Identity(),
+                            Eigen::Vector3d(0.3, -0.3, 0.2828));
+    builder.AddEdge(graph.vertices()[i].id, graph.vertices()[j].id, wrong,
+                    1e-4 * graph.edges()[0].information);
+    planted->push_back(graph.num_edges() + k);
+  }
+  PoseGraph loose;
+  EXPECT_TRUE(builder.Build(&loose).ok());
+  return loose;
+}
+
+TEST(RobustSolveTest, EstimatedInlierScaleFindsOutliersTheInformationHides) {
+  // Three such closures among 380 right ones. With eight, their pull on
+  // the solution inflates the right closures' residuals 20-fold, the
+  // estimate stops at 0.12 and some stay in: the estimate needs the
+  // closures the information cannot tell to be few.
+  std::vector<int> planted;
+  const PoseGraph graph = LooseInformationWithNearOutliers(3, &planted);
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  options.gnc_start = GncStart::kTrustedTree;
+  // By the information as given, the near outliers are inliers.
+  options.inlier_scale = InlierScale::kInformation;
+  SolveReport given;
+  ASSERT_TRUE(Solve(graph, options, &given).ok());
+  EXPECT_EQ(given.inlier_scale_factor, 1.0);
+  EXPECT_EQ(given.inlier_scale_rounds, 0);
+  int found = 0;
+  for (const int e : planted)
+    found +=
+        std::count(given.outlier_edges.begin(), given.outlier_edges.end(), e);
+  EXPECT_LT(found, 5);
+  // Measured against the residuals, every one is found, and nothing else.
+  options.inlier_scale = InlierScale::kEstimated;
+  SolveReport estimated;
+  ASSERT_TRUE(Solve(graph, options, &estimated).ok());
+  EXPECT_THAT(estimated.outlier_edges, ElementsAreArray(planted));
+  // σ is 100× smaller than stated: χ² scale 1e-4, times the margin 100.
+  EXPECT_GT(estimated.inlier_scale_factor, 1e-3);
+  EXPECT_LT(estimated.inlier_scale_factor, 1e-1);
+  EXPECT_GE(estimated.inlier_scale_rounds, 1);
+  EXPECT_NEAR(estimated.inlier_threshold_squared,
+              ChiSquareQuantile(options.inlier_threshold, 6) *
+                  estimated.inlier_scale_factor,
+              1e-12);
+}
+
 TEST(RobustSolveTest, PublishedScheduleFromALeastSquaresStartRunsToo) {
   // The published form (every edge in a least-squares start) on a mildly
   // corrupted graph: it runs the whole schedule and finds the outliers.
@@ -241,6 +351,10 @@ TEST(RobustSolveTest, BadOptionsAreInvalidArguments) {
   EXPECT_EQ(Solve(generated.graph, options, &report).code(),
             StatusCode::kInvalidArgument);
   options.trusted_edge_indices = {};
+  options.inlier_scale_margin = 0.5;
+  EXPECT_EQ(Solve(generated.graph, options, &report).code(),
+            StatusCode::kInvalidArgument);
+  options.inlier_scale_margin = 100;
   options.gnc_start = GncStart::kTrustedTree;  // makes its own start
   options.init = Initialization::kFile;
   EXPECT_EQ(Solve(generated.graph, options, &report).code(),

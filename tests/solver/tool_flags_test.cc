@@ -268,6 +268,10 @@ TEST_F(SolveFlags, RobustSolveReportsAndWritesItsOutliers) {
   EXPECT_EQ(JsonNumber(json, "outliers"), planted);
   EXPECT_EQ(JsonNumber(json, "outlier_precision"), 1.0);
   EXPECT_EQ(JsonNumber(json, "true_outliers"), planted);
+  // A generated graph's information is right: the estimate keeps it.
+  EXPECT_THAT(json, HasSubstr("\"inlier_scale\": \"estimated\""));
+  EXPECT_EQ(JsonNumber(json, "inlier_scale_factor"), 1.0);
+  EXPECT_EQ(JsonNumber(json, "inlier_scale_rounds"), 0);
   // One row per outlier: from, to, line, weight.
   const size_t begin = json.find("\"outlier_edges\": [");
   ASSERT_NE(begin, std::string::npos);
@@ -288,6 +292,10 @@ TEST_F(SolveFlags, RobustFlagsRefuseBadValues) {
                  "inlier_threshold must be in (0, 1)");
   ExpectBadValue("--robust=gnc_tls --trusted_edges=loops",
                  "unknown value 'loops' for --trusted_edges");
+  ExpectBadValue("--robust=gnc_tls --inlier_scale=median",
+                 "unknown value 'median' for --inlier_scale");
+  ExpectBadValue("--robust=gnc_tls --inlier_scale_margin=0.5",
+                 "inlier_scale_margin must be >= 1");
   ExpectBadValue("--robust=gnc_tls --gnc_mu_step=1",
                  "gnc_mu_step must be finite and > 1");
   ExpectBadValue("--robust=gnc_tls --loss=cauchy",
