@@ -125,9 +125,12 @@ DEFINE_string(trusted_edges, "odometry",
                   "robust: edges held as known inliers (odometry: between "
                   "consecutive ids)"));
 DEFINE_validator(trusted_edges, &lg::IsNameOf<lg::TrustedEdges>);
-DEFINE_string(gnc_start, "chordal",
+DEFINE_string(gnc_start, "auto",
               lg::ChoicesHelp<lg::GncStart>(
-                  "robust: where GNC starts (chordal: its schedule on the "
+                  "robust: where GNC starts (auto: trusted_tree where the "
+                  "trusted edges reach every vertex and init is not file, "
+                  "else chordal or least_squares; chordal: its schedule on "
+                  "the "
                   "chordal initialisation's rotation, then translation "
                   "stage; joint_chordal: on one chordal system of rotations "
                   "and translations; trusted_tree: the trusted edges' "

@@ -31,6 +31,7 @@ void AddRobust(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   json->Add("inlier_scale_factor", report.inlier_scale_factor);
   json->Add("inlier_scale_rounds", report.inlier_scale_rounds);
   json->Add("trusted_edges", NameOf(run.options.trusted_edges));
+  json->Add("gnc_start", NameOf(report.gnc_start));
   json->Add("gnc_iterations", report.gnc_iterations);
   json->Add("gnc_solves", report.gnc_solves);
   json->Add("start_gnc_iterations", report.start_gnc_iterations);
@@ -322,10 +323,11 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
   if (options.robust != Robust::kNone) {
     std::fprintf(out,
                  "robust           %zu outliers of %d edges (threshold %.4g) "
-                 "after %d GNC steps, %d solves\n",
+                 "after %d GNC steps, %d solves, from the %s start\n",
                  report.outlier_edges.size(), run.graph->num_edges(),
                  report.inlier_threshold_squared, report.gnc_iterations,
-                 report.gnc_solves);
+                 report.gnc_solves,
+                 std::string(NameOf(report.gnc_start)).c_str());
     if (report.inlier_scale_rounds > 0)
       std::fprintf(out,
                    "inlier scale     estimated from the residuals: the "

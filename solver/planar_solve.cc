@@ -648,11 +648,13 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
                               PlanarSolveReport* report) {
   Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
-  const SolveOptions options = PlanarOptions(given);
+  const SolveOptions options =
+      internal::ResolveGncStart(graph, PlanarOptions(given));
   auto phase = [&options](const char* name, bool finished, double seconds) {
     if (options.on_phase) options.on_phase({name, finished, seconds});
   };
   PlanarSolveReport result;
+  result.gnc_start = options.gnc_start;
   auto start = std::chrono::steady_clock::now();
   phase("check", false, 0);
   std::vector<Eigen::Matrix3d> information;

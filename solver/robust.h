@@ -26,8 +26,18 @@ enum class TrustedEdges {
   kNone,
 };
 
-// Where GNC starts (with the chordal initialisation, the default one):
+// Where GNC starts:
 enum class GncStart {
+  // kTrustedTree when it can run (robust on, init not file, and the
+  // trusted edges reach every vertex of each connected component);
+  // otherwise kChordal with the chordal initialisation, kLeastSquares with
+  // another. The trusted tree is the start that is not misled by loose
+  // information: with 50 % wrong closures added, the robust chordal start
+  // ends 0.7 m off on sphere2500 and 42 m off on parking-garage, the
+  // trusted tree at the outlier-free solve on both and on torus3D; on the
+  // generated graphs, whose information is right, the chordal start is the
+  // better one (bench/robust.md).
+  kAuto,
   // GNC on the chordal initialisation's two linear stages, whose schedule
   // classifies the edges; the nonlinear solves go on from its end, from
   // that robust start and its weights.
@@ -76,7 +86,8 @@ struct EnumNames<InlierScale> {
 
 template <>
 struct EnumNames<GncStart> {
-  static constexpr std::array<EnumName<GncStart>, 4> kTable{{
+  static constexpr std::array<EnumName<GncStart>, 5> kTable{{
+      {GncStart::kAuto, "auto"},
       {GncStart::kChordal, "chordal"},
       {GncStart::kLeastSquares, "least_squares"},
       {GncStart::kJointChordal, "joint_chordal"},

@@ -270,12 +270,14 @@ Status Solve(const PoseGraph& graph, const SolveOptions& options,
 
 namespace internal {
 
-Status SolveUncertified(const PoseGraph& graph, const SolveOptions& options,
+Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
                         SolveReport* report) {
-  Status status = ValidateSolveOptions(options);
+  Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
+  const SolveOptions options = internal::ResolveGncStart(graph, given);
   PhaseClock clock(options);
   SolveReport result;
+  result.gnc_start = options.gnc_start;
   clock.Begin("check");
   internal::CheckedGraph checked;
   status = internal::CheckGraph(graph, options, &checked);

@@ -227,8 +227,9 @@ struct SolveOptions {
   double gnc_mu_step = 1.4;
   int gnc_max_iterations = 100;
   // Where GNC starts (robust.h). kChordal needs init chordal; with another
-  // init GNC starts from a least-squares solve from it.
-  GncStart gnc_start = GncStart::kChordal;
+  // init GNC starts from a least-squares solve from it. kAuto: the trusted
+  // tree where it can run.
+  GncStart gnc_start = GncStart::kAuto;
 
   // Objective chordal: Ceres or Newton (ChordalSolver). Newton uses
   // max_iterations, function_tolerance (default 1e-15), gradient_tolerance,
@@ -325,6 +326,8 @@ struct BasicSolveReport {
   // final weight (indexed like graph.edges()), the edges judged outliers
   // (ascending indices), and GNC's steps and Ceres solves.
   double inlier_threshold_squared = 0;
+  // The start GNC ran from (SolveOptions::gnc_start, kAuto resolved).
+  GncStart gnc_start = GncStart::kAuto;
   // The factor on the information's threshold (1, or below with
   // InlierScale::kEstimated), and the rounds of GNC it took to estimate.
   double inlier_scale_factor = 1;

@@ -146,7 +146,7 @@ def solve(
     inlier_scale: str = "estimated",
     inlier_scale_margin: float = 100.0,
     trusted_edge_indices: Sequence[int] = (),
-    gnc_start: str = "chordal",
+    gnc_start: str = "auto",
     gnc_mu_step: float = 1.4,
     gnc_max_iterations: int = 100,
     chordal_solver: str = "auto",

@@ -126,6 +126,10 @@ inline bool UsesTrustedTreeStart(const SolveOptions& options) {
          options.gnc_start == GncStart::kTrustedTree;
 }
 
+// `options` with GncStart::kAuto resolved for this graph (robust.h).
+template <typename Graph>
+SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options);
+
 struct RobustStart {
   std::vector<char> outliers;  // empty: no robust start
   double mu = 0;
@@ -371,6 +375,23 @@ std::vector<char> TrustedEdgeMask(const Graph& graph,
   }
   for (const int e : options.trusted_edge_indices) trusted[e] = 1;
   return trusted;
+}
+
+template <typename Graph>
+SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options) {
+  SolveOptions resolved = options;
+  if (options.gnc_start != GncStart::kAuto) return resolved;
+  resolved.gnc_start = options.init == Initialization::kChordal
+                           ? GncStart::kChordal
+                           : GncStart::kLeastSquares;
+  if (options.robust == Robust::kNone || options.init == Initialization::kFile)
+    return resolved;
+  // The trusted edges reach every vertex when no other edge is needed to
+  // connect them as the whole graph is connected.
+  const std::vector<char> trusted = TrustedEdgeMask(graph, options);
+  if (KeepConnected(graph.topology(), trusted) == trusted)
+    resolved.gnc_start = GncStart::kTrustedTree;
+  return resolved;
 }
 
 // The edges a weighted solve needs: the trusted ones, those weighted above

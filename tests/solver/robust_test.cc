@@ -160,6 +160,48 @@ TEST(RobustSolveTest, WithoutOutliersItIsThePlainSolve) {
   }
 }
 
+TEST(RobustSolveTest, AutoStartIsTheTrustedTreeWhereItCanRun) {
+  const GeneratedGraph generated = Sphere(0.2, 9);
+  const auto start_of = [](const PoseGraph& graph, SolveOptions options) {
+    options.robust = Robust::kGncTls;
+    SolveReport report;
+    EXPECT_TRUE(Solve(graph, options, &report).ok());
+    return report.gnc_start;
+  };
+  SolveOptions options;
+  EXPECT_EQ(options.gnc_start, GncStart::kAuto);
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kTrustedTree);
+  options.trusted_edges = TrustedEdges::kNone;
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kChordal);
+  options.init = Initialization::kOdometry;
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kLeastSquares);
+  options.trusted_edges = TrustedEdges::kOdometry;
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kTrustedTree);
+  options.init = Initialization::kFile;  // the tree would replace the file
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kLeastSquares);
+  // Without one odometry edge the trusted edges leave a vertex behind.
+  PoseGraphBuilder builder("broken chain");
+  for (const auto& vertex : generated.graph.vertices())
+    builder.AddVertex(vertex.id, vertex.pose);
+  bool dropped = false;
+  for (int e = 0; e < generated.graph.num_edges(); ++e) {
+    const Edge& edge = generated.graph.edges()[e];
+    if (generated.edge_is_odometry[e] && edge.from == 100 && !dropped) {
+      dropped = true;
+      continue;
+    }
+    builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information);
+  }
+  ASSERT_TRUE(dropped);
+  PoseGraph broken;
+  ASSERT_TRUE(builder.Build(&broken).ok());
+  EXPECT_EQ(start_of(broken, SolveOptions()), GncStart::kChordal);
+  // Named starts are kept as they are.
+  options = SolveOptions();
+  options.gnc_start = GncStart::kJointChordal;
+  EXPECT_EQ(start_of(generated.graph, options), GncStart::kJointChordal);
+}
+
 TEST(RobustSolveTest, TrustedTreeStartComposesTheOdometryAlone) {
   // The start is the trusted chain composed from the anchor, whatever the
   // other edges say: with the solver held at its start (no iteration), the
