@@ -649,7 +649,7 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
   Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
   const SolveOptions options =
-      internal::ResolveGncStart(graph, PlanarOptions(given));
+      internal::ResolveGncStart(graph, PlanarOptions(given), true);
   auto phase = [&options](const char* name, bool finished, double seconds) {
     if (options.on_phase) options.on_phase({name, finished, seconds});
   };

@@ -28,15 +28,20 @@ enum class TrustedEdges {
 
 // Where GNC starts:
 enum class GncStart {
-  // kTrustedTree when it can run (robust on, init not file, and the
-  // trusted edges reach every vertex of each connected component);
-  // otherwise kChordal with the chordal initialisation, kLeastSquares with
-  // another. The trusted tree is the start that is not misled by loose
-  // information: with 50 % wrong closures added, the robust chordal start
-  // ends 0.7 m off on sphere2500 and 42 m off on parking-garage, the
-  // trusted tree at the outlier-free solve on both and on torus3D; on the
-  // generated graphs, whose information is right, the chordal start is the
-  // better one (bench/robust.md).
+  // For 3-D graphs kTrustedTree when it can run (robust on, init not
+  // file, and the trusted edges reach every vertex of each connected
+  // component); otherwise, and for planar graphs, kChordal with the
+  // chordal initialisation, kLeastSquares with another. On the 3-D public
+  // graphs the trusted tree is the start that loose information does not
+  // mislead: with 50 % wrong closures added, the robust chordal start ends
+  // 0.7 m off on sphere2500 and 42 m off on parking-garage, the trusted
+  // tree at the outlier-free solve on both and on torus3D. The planar
+  // public graphs drift far along their odometry: from the tree, the right
+  // closures of clean MIT and kitti_00 files (13 and 15) are rejected at
+  // the start and never return, and their χ² goes from 41 to 2.6e9 and
+  // from 98 to 2.1e6; the chordal start keeps every one. On generated
+  // graphs, whose information is right, the chordal start is a little
+  // better (bench/robust.md).
   kAuto,
   // GNC on the chordal initialisation's two linear stages, whose schedule
   // classifies the edges; the nonlinear solves go on from its end, from

@@ -274,7 +274,7 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
                         SolveReport* report) {
   Status status = ValidateSolveOptions(given);
   if (!status.ok()) return status;
-  const SolveOptions options = internal::ResolveGncStart(graph, given);
+  const SolveOptions options = internal::ResolveGncStart(graph, given, false);
   PhaseClock clock(options);
   SolveReport result;
   result.gnc_start = options.gnc_start;

@@ -126,9 +126,11 @@ inline bool UsesTrustedTreeStart(const SolveOptions& options) {
          options.gnc_start == GncStart::kTrustedTree;
 }
 
-// `options` with GncStart::kAuto resolved for this graph (robust.h).
+// `options` with GncStart::kAuto resolved for this graph (robust.h); a
+// planar graph (`planar`) keeps the chordal start.
 template <typename Graph>
-SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options);
+SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options,
+                             bool planar);
 
 struct RobustStart {
   std::vector<char> outliers;  // empty: no robust start
@@ -378,13 +380,15 @@ std::vector<char> TrustedEdgeMask(const Graph& graph,
 }
 
 template <typename Graph>
-SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options) {
+SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options,
+                             bool planar) {
   SolveOptions resolved = options;
   if (options.gnc_start != GncStart::kAuto) return resolved;
   resolved.gnc_start = options.init == Initialization::kChordal
                            ? GncStart::kChordal
                            : GncStart::kLeastSquares;
-  if (options.robust == Robust::kNone || options.init == Initialization::kFile)
+  if (planar || options.robust == Robust::kNone ||
+      options.init == Initialization::kFile)
     return resolved;
   // The trusted edges reach every vertex when no other edge is needed to
   // connect them as the whole graph is connected.

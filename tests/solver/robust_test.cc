@@ -17,6 +17,7 @@
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
 
 namespace liegraph {
@@ -196,6 +197,18 @@ TEST(RobustSolveTest, AutoStartIsTheTrustedTreeWhereItCanRun) {
   PoseGraph broken;
   ASSERT_TRUE(builder.Build(&broken).ok());
   EXPECT_EQ(start_of(broken, SolveOptions()), GncStart::kChordal);
+  // Planar graphs keep the chordal start (robust.h).
+  GenerateOptions planar_options;
+  planar_options.shape = GeneratorShape::kManhattan;
+  planar_options.poses = 300;
+  planar_options.outlier_ratio = 0.2;
+  GeneratedGraph2D planar;
+  ASSERT_TRUE(GeneratePlanar(planar_options, &planar).ok());
+  SolveOptions robust;
+  robust.robust = Robust::kGncTls;
+  PlanarSolveReport planar_report;
+  ASSERT_TRUE(SolvePlanar(planar.graph, robust, &planar_report).ok());
+  EXPECT_EQ(planar_report.gnc_start, GncStart::kChordal);
   // Named starts are kept as they are.
   options = SolveOptions();
   options.gnc_start = GncStart::kJointChordal;
