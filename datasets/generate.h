@@ -125,7 +125,9 @@ PoseGraph2D TrueGraph(const GeneratedGraph2D& generated);
 // The benchmark protocol of the robust-SLAM papers (Sünderhauf & Protzel's
 // Vertigo): `graph` with `count` wrong loop closures appended, each between
 // two random vertices whose ids are not consecutive (consecutive ids are
-// odometry, which GNC trusts), with a random relative pose (a uniform
+// odometry, which GNC trusts; a seed's outliers differ from those of
+// versions before 2026-12-17, which allowed them), with a random relative
+// pose (a uniform
 // rotation, a translation uniform in a cube whose side is the diagonal of
 // the bounding box of the vertices' positions) and the information of a
 // typical edge of the graph (the one of median trace). Reproducible from

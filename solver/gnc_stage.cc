@@ -54,7 +54,8 @@ double EstimatedInlierScale(const std::vector<double>& squared,
   std::vector<double> kept;
   kept.reserve(squared.size());
   for (size_t e = 0; e < squared.size(); ++e)
-    if (!excluded[e] && !trusted[e]) kept.push_back(squared[e]);
+    if (!excluded[e] && !trusted[e] && std::isfinite(squared[e]))
+      kept.push_back(squared[e]);
   if (kept.size() < static_cast<size_t>(kMinimumScaleEdges)) return 1;
   const auto middle = kept.begin() + kept.size() / 2;
   std::nth_element(kept.begin(), middle, kept.end());

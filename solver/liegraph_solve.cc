@@ -114,8 +114,9 @@ DEFINE_string(inlier_scale, "estimated",
               lg::ChoicesHelp<lg::InlierScale>(
                   "robust: what the threshold is measured against "
                   "(information: the edges' information as given; "
-                  "estimated: its scale estimated from the residuals once "
-                  "GNC has run, never above the information's)"));
+                  "estimated: its scale estimated from the residuals of the "
+                  "start's first solve and of each GNC run, never above the "
+                  "information's)"));
 DEFINE_validator(inlier_scale, &lg::IsNameOf<lg::InlierScale>);
 DEFINE_double(inlier_scale_margin, lg::SolveOptions().inlier_scale_margin,
               "robust, inlier_scale estimated: the estimated scale is taken "
@@ -127,9 +128,10 @@ DEFINE_string(trusted_edges, "odometry",
 DEFINE_validator(trusted_edges, &lg::IsNameOf<lg::TrustedEdges>);
 DEFINE_string(gnc_start, "auto",
               lg::ChoicesHelp<lg::GncStart>(
-                  "robust: where GNC starts (auto: trusted_tree where the "
-                  "trusted edges reach every vertex and init is not file, "
-                  "else chordal or least_squares; chordal: its schedule on "
+                  "robust: where GNC starts (auto: trusted_tree on 3-D graphs "
+                  "whose trusted edges reach every vertex, init not file; "
+                  "else chordal with init chordal, least_squares with "
+                  "another; chordal: its schedule on "
                   "the "
                   "chordal initialisation's rotation, then translation "
                   "stage; joint_chordal: on one chordal system of rotations "

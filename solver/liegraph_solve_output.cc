@@ -331,8 +331,8 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
     if (report.inlier_scale_rounds > 0)
       std::fprintf(out,
                    "inlier scale     estimated from the residuals: the "
-                   "threshold is %.3g x the information's, after %d more "
-                   "GNC run%s\n",
+                   "threshold is %.3g x the information's (lowered %d "
+                   "time%s)\n",
                    report.inlier_scale_factor, report.inlier_scale_rounds,
                    report.inlier_scale_rounds == 1 ? "" : "s");
     if (run.classification)

@@ -65,12 +65,14 @@ enum class GncStart {
 enum class InlierScale {
   // The edges' information as given: c̄² on the whitened residual.
   kInformation,
-  // The information's scale estimated from the data once GNC has run: the
-  // threshold becomes c̄² · min(1, margin · s²), where s² is the median
-  // squared whitened residual of the edges GNC kept over the median of its
-  // χ² distribution (1 when the information is right); GNC runs again from
-  // its solution with that threshold, until the estimate stops falling by
-  // half (at most 3 rounds). Public graphs' information is often far looser
+  // The information's scale estimated from the data, at the classified
+  // start's first solve and after each GNC run: the threshold becomes
+  // c̄² · min(1, margin · s²), where s² is the median squared whitened
+  // residual of the untrusted edges GNC kept over the median of its χ²
+  // distribution (about ½ at a solution when the information is right: the
+  // poses absorb part of the noise); GNC runs again from its solution with
+  // that threshold, until the estimate stops falling by half (at most 3
+  // more runs). Public graphs' information is often far looser
   // than their residuals (parking-garage's claims σ = 1 m where the solved
   // residuals are about 1000× smaller), and a wrong closure a few metres
   // off is then a statistical inlier. The margin (100: 10× in the residual)

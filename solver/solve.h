@@ -329,7 +329,8 @@ struct BasicSolveReport {
   // The start GNC ran from (SolveOptions::gnc_start, kAuto resolved).
   GncStart gnc_start = GncStart::kAuto;
   // The factor on the information's threshold (1, or below with
-  // InlierScale::kEstimated), and the rounds of GNC it took to estimate.
+  // InlierScale::kEstimated), and how many estimates lowered it (at the
+  // start's first solve and after each GNC run; at most 1 + 3).
   double inlier_scale_factor = 1;
   int inlier_scale_rounds = 0;
   std::vector<double> edge_weights;

@@ -302,11 +302,12 @@ Status RunRobustStages(const SolveOptions& options, bool classified,
 }
 
 // InlierScale::kEstimated (robust.h): min(1, margin · s²), with s² the
-// median of `squared` over the edges neither `excluded` nor `trusted`
-// divided by the median of χ² with `dof` degrees of freedom, and at least
-// kMinimumInlierScale. Trusted edges are left out because along a
-// spanning tree of them (the trusted-tree start) their residuals vanish
-// whatever the noise; 1 when fewer than kMinimumScaleEdges edges are left.
+// median of the finite `squared` over the edges neither `excluded` nor
+// `trusted` divided by the median of χ² with `dof` degrees of freedom, and
+// at least kMinimumInlierScale; 1 when fewer than kMinimumScaleEdges edges
+// are left. Trusted edges are left out: the threshold judges only the
+// others, and the trusted ones, which the start composes exactly, fit
+// tighter than the rest at any solution near it.
 constexpr int kMinimumScaleEdges = 10;
 constexpr double kMinimumInlierScale = 1e-8;
 double EstimatedInlierScale(const std::vector<double>& squared,
@@ -328,8 +329,9 @@ std::vector<char> EdgeMaskOf(const std::vector<int>& edges, size_t size);
 // at their solution is below half of report->inlier_scale_factor, it
 // becomes the factor and the stages run again from that solution (TLS
 // from μ = 1 after a Geman–McClure pass), at most kMaxScaleRounds times.
-// Every GNC run's threshold is c̄² times the factor. `residuals()` gives
-// ‖r_e‖² at the current solution.
+// Every GNC run's threshold is c̄² times the factor;
+// report->inlier_scale_rounds counts the estimates that lowered it (the
+// start's included). `residuals()` gives ‖r_e‖² at the current solution.
 constexpr double kStartScaleMargin = 10;
 constexpr int kMaxScaleRounds = 3;
 template <typename Report, typename Residuals, typename RunSchedule>
@@ -390,6 +392,9 @@ SolveOptions ResolveGncStart(const Graph& graph, const SolveOptions& options,
   if (planar || options.robust == Robust::kNone ||
       options.init == Initialization::kFile)
     return resolved;
+  // Indices CheckGraph will refuse leave the start as it is.
+  for (const int e : options.trusted_edge_indices)
+    if (e < 0 || e >= graph.num_edges()) return resolved;
   // The trusted edges reach every vertex when no other edge is needed to
   // connect them as the whole graph is connected.
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);

@@ -349,7 +349,7 @@ TEST(RobustSolveTest, EstimatedInlierScaleFindsOutliersTheInformationHides) {
   for (const int e : planted)
     found +=
         std::count(given.outlier_edges.begin(), given.outlier_edges.end(), e);
-  EXPECT_LT(found, 5);
+  EXPECT_EQ(found, 0);
   // Measured against the residuals, every one is found, and nothing else.
   options.inlier_scale = InlierScale::kEstimated;
   SolveReport estimated;
@@ -358,7 +358,10 @@ TEST(RobustSolveTest, EstimatedInlierScaleFindsOutliersTheInformationHides) {
   // σ is 100× smaller than stated: χ² scale 1e-4, times the margin 100.
   EXPECT_GT(estimated.inlier_scale_factor, 1e-3);
   EXPECT_LT(estimated.inlier_scale_factor, 1e-1);
-  EXPECT_GE(estimated.inlier_scale_rounds, 1);
+  // Lowered at the start and at least once more after a GNC run, which
+  // then ran again.
+  EXPECT_GE(estimated.inlier_scale_rounds, 2);
+  EXPECT_GT(estimated.gnc_solves, given.gnc_solves);
   EXPECT_NEAR(estimated.inlier_threshold_squared,
               ChiSquareQuantile(options.inlier_threshold, 6) *
                   estimated.inlier_scale_factor,
