@@ -231,9 +231,9 @@ def plot(table, graphs, ratios, methods, out_dir):
     made = []
     for graph in graphs:
         public = graph in PUBLIC
-        fig, axes = plot_style.figure(1, 2, height_per_row=3.2)
+        fig, axes = plot_style.figure(1, 3, height_per_row=3.2)
         for method in methods:
-            xs, ates, recalls = [], [], []
+            xs, ates, recalls, precisions = [], [], [], []
             for ratio in ratios:
                 e = table.get((graph, ratio, method))
                 if not e:
@@ -244,17 +244,25 @@ def plot(table, graphs, ratios, methods, out_dir):
                 xs.append(100 * ratio)
                 ates.append(median(values))
                 recalls.append(median(e["recall"]) if e["recall"] else None)
+                precisions.append(median(e["precision"]) if e.get("precision") and ratio > 0 else None)
             color, marker = plot_style.METHOD_STYLES.get(method, ("black", "x"))
             axes[0].plot(xs, ates, color=color, marker=marker, ms=4, label=method)
-            if any(r is not None for r in recalls):
-                axes[1].plot([x for x, r in zip(xs, recalls) if r is not None],
-                             [r for r in recalls if r is not None], color=color, marker=marker, ms=4)
+            for axis, values in ((axes[1], recalls), (axes[2], precisions)):
+                if any(v is not None for v in values):
+                    axis.plot([x for x, v in zip(xs, values) if v is not None],
+                              [v for v in values if v is not None], color=color, marker=marker, ms=4)
         axes[0].set_yscale("log")
-        axes[0].set_xlabel("wrong loop closures (% of all closures)")
+        axes[0].set_xlabel("wrong closures (% of closures)")
         axes[0].set_ylabel("ATE vs outlier-free solve (m)" if public else "ATE / outlier-free ATE")
-        axes[1].set_xlabel("wrong loop closures (% of all closures)")
+        axes[1].set_xlabel("wrong closures (% of closures)")
         axes[1].set_ylabel("recall of the wrong closures")
         axes[1].set_ylim(0, 1.05)
+        # At 0 % every rejection is wrong, so precision is 0 or undefined
+        # there: the panel leaves that ratio out.
+        axes[2].set_xlabel("wrong closures (% of closures)")
+        axes[2].set_ylabel("precision of the rejections")
+        axes[2].set_ylim(0, 1.05)
+        axes[2].set_xlim(axes[0].get_xlim())
         fig.suptitle(f"{graph}: median over the seeds")
         handles, labels = axes[0].get_legend_handles_labels()
         plot_style.legend_below(fig, handles, labels, columns=len(labels))

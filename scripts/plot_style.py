@@ -34,6 +34,9 @@ METHOD_STYLES = {  # colour, marker
     "gnc_gm_joint": ("tab:brown", "X"),
     "gnc_tls_tree": ("tab:green", "*"),
     "gnc_gm_tree": ("tab:red", "h"),
+    "gnc_tls_chordal": ("tab:pink", "p"),
+    "gnc_gm_chordal": ("tab:olive", "d"),
+    "gnc_tls_information": ("black", "x"),
 }
 EDGE_COLORS = {
     "trajectory": "tab:blue",
