@@ -71,19 +71,27 @@ EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
   return KeepConnected(graph.topology(), std::move(wanted));
 }
 
-Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
-              const std::vector<int>& anchors, std::optional<double> initial_mu,
-              double cost_tolerance, PoseGraphProblem* problem,
-              LinearSolverSetup* setup, ceres::Solver::Summary* summary,
-              SolveTotals* totals, SolveReport* report) {
+LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
+                                               double tolerance) {
+  LinearSolverSetup loosened = setup;
+  loosened.function_tolerance = std::max(setup.function_tolerance, tolerance);
+  return loosened;
+}
+
+Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
+              const GncPass& pass, const std::vector<int>& anchors,
+              PoseGraphProblem* problem, LinearSolverSetup* setup,
+              ceres::Solver::Summary* summary, SolveTotals* totals,
+              SolveReport* report) {
+  const Robust kind = pass.kind;
   GncSchedule schedule;
-  schedule.cost_tolerance = cost_tolerance;
+  schedule.cost_tolerance = pass.cost_tolerance;
   schedule.kind = kind;
   schedule.threshold = ChiSquareQuantile(options.inlier_threshold, 6) *
                        report->inlier_scale_factor;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
-  schedule.initial_mu = initial_mu;
+  schedule.initial_mu = pass.initial_mu;
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {
@@ -92,7 +100,10 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
     if (problem->SetActiveEdges(ActiveEdges(graph, weights, trusted)))
       *setup = ChooseLinearSolverSetup(graph, anchors, options,
                                        problem->active_edges());
-    const Status status = RunCeresOn(options, *setup, problem, summary);
+    const Status status = RunCeresOn(
+        options,
+        WithFunctionToleranceAtLeast(*setup, pass.min_function_tolerance),
+        problem, summary);
     if (!status.ok()) return status;
     totals->Add(*summary);
     if (IsCancelled(options.cancel))

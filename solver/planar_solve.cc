@@ -584,19 +584,22 @@ class PlanarProblem {
 // Graduated non-convexity on the planar problem (Solve()'s RunGnc, with
 // every edge kept in the problem: planar factorisations are cheap).
 Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
-                    Robust kind, std::optional<double> initial_mu,
-                    double cost_tolerance,
-                    const internal::LinearSolverSetup& setup,
+                    const internal::GncPass& pass,
+                    const internal::LinearSolverSetup& given_setup,
                     PlanarProblem* problem, internal::SolveTotals* totals,
                     PlanarSolveReport* report) {
+  const Robust kind = pass.kind;
+  const internal::LinearSolverSetup setup =
+      internal::WithFunctionToleranceAtLeast(given_setup,
+                                             pass.min_function_tolerance);
   internal::GncSchedule schedule;
-  schedule.cost_tolerance = cost_tolerance;
+  schedule.cost_tolerance = pass.cost_tolerance;
   schedule.kind = kind;
   schedule.threshold = ChiSquareQuantile(options.inlier_threshold, SE2d::kDof) *
                        report->inlier_scale_factor;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
-  schedule.initial_mu = initial_mu;
+  schedule.initial_mu = pass.initial_mu;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
@@ -716,10 +719,9 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    const auto run = [&](Robust kind, std::optional<double> mu,
-                         double tolerance) {
-      return RunPlanarGnc(graph, options, kind, mu, tolerance, setup, &problem,
-                          &totals, &result);
+    const auto run = [&](const internal::GncPass& pass) {
+      return RunPlanarGnc(graph, options, pass, setup, &problem, &totals,
+                          &result);
     };
     status = internal::RunRobustStagesWithScale(
         options, SE2d::kDof, internal::TrustedEdgeMask(graph, options),

@@ -332,11 +332,9 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
-    const auto run = [&](Robust kind, std::optional<double> mu,
-                         double tolerance) {
-      return internal::RunGnc(graph, options, kind, anchors, mu, tolerance,
-                              &problem, &setup, &result.summary, &totals,
-                              &result);
+    const auto run = [&](const internal::GncPass& pass) {
+      return internal::RunGnc(graph, options, pass, anchors, &problem, &setup,
+                              &result.summary, &totals, &result);
     };
     status = internal::RunRobustStagesWithScale(
         options, SE3d::kDof, internal::TrustedEdgeMask(graph, options),

@@ -246,16 +246,27 @@ struct SolveTotals {
   double linear_solver_seconds = 0;
   void Add(const ceres::Solver::Summary& summary);
 };
-// `kind` is the surrogate (TLS or GM) and `initial_mu` where μ starts
-// (unset: the published start from the largest residual); GM stops at
-// μ = 1 once the weighted cost moves by less than `cost_tolerance`. Each
-// solve holds only the ActiveEdges of its weights; *setup is re-chosen for
-// them whenever they change.
-Status RunGnc(const PoseGraph& graph, const SolveOptions& options, Robust kind,
-              const std::vector<int>& anchors, std::optional<double> initial_mu,
-              double cost_tolerance, PoseGraphProblem* problem,
-              LinearSolverSetup* setup, ceres::Solver::Summary* summary,
-              SolveTotals* totals, SolveReport* report);
+// One GNC run: `kind` is the surrogate (TLS or GM) and `initial_mu` where
+// μ starts (unset: the published start from the largest residual); GM
+// stops at μ = 1 once the weighted cost moves by less than
+// `cost_tolerance`. Each Ceres solve stops at the setup's function
+// tolerance or `min_function_tolerance`, whichever is looser.
+struct GncPass {
+  Robust kind = Robust::kGncTls;
+  std::optional<double> initial_mu;
+  double cost_tolerance = 1e-5;
+  double min_function_tolerance = 0;
+};
+// The setup with its function tolerance loosened to at least `tolerance`.
+LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
+                                               double tolerance);
+// Each solve holds only the ActiveEdges of its weights; *setup is re-chosen
+// for them whenever they change.
+Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
+              const GncPass& pass, const std::vector<int>& anchors,
+              PoseGraphProblem* problem, LinearSolverSetup* setup,
+              ceres::Solver::Summary* summary, SolveTotals* totals,
+              SolveReport* report);
 
 // The progress report of one GNC step (SolveOptions::on_gnc_step): the
 // schedule's iteration and μ, the inlier count of its weights, Σ w r² with
@@ -275,15 +286,22 @@ void CopyTotals(const SolveTotals& totals, Report* report) {
 }
 
 // After the first solve of a robust solve (3-D or planar), GNC on the
-// nonlinear problem; `run(kind, initial_mu, cost_tolerance)` runs one
-// schedule (RunGnc's). From a start whose schedule has classified the edges
-// (robust chordal, trusted tree): TLS goes on at the μ that schedule ended
-// at (`start_mu`), after a Geman–McClure pass at μ = 1 (soft weights, which
-// let wrongly rejected inliers pull the solution back before the binary
-// TLS weights settle: on a generated torus with 70 % wrong closures this
-// takes the ATE from up to 8× that of the outlier-free solve back to 1×;
-// bench/robust.md); GM goes on at μ = 1. From a least-squares start: the
-// published schedule.
+// nonlinear problem; `run(pass)` runs one GncPass (RunGnc's). From a start
+// whose schedule has classified the edges (robust chordal, trusted tree):
+// TLS goes on at the μ that schedule ended at (`start_mu`), after a
+// Geman–McClure pass at μ = 1 (soft weights, which let wrongly rejected
+// inliers pull the solution back before the binary TLS weights settle: on
+// a generated torus with 70 % wrong closures this takes the ATE from up to
+// 8× that of the outlier-free solve back to 1×; bench/robust.md); GM goes
+// on at μ = 1. From a least-squares start: the published schedule.
+//
+// The warm-up pass only has to bring the weights near where TLS settles,
+// so its solves stop at kWarmUpFunctionTolerance: the TLS pass after it
+// solves to the setup's tolerance. On torus3D with 50 % wrong closures
+// this takes the warm-up from 90 LM iterations to 30 and the robust solve
+// from 19.7 s to 10.1 s, with the same classification and answer; with
+// 90 %, from 98 s to 29 s (bench/robust-public.md).
+constexpr double kWarmUpFunctionTolerance = 1e-4;
 template <typename Report, typename RunSchedule>
 Status RunRobustStages(const SolveOptions& options, bool classified,
                        double start_mu, const Report* report,
@@ -291,14 +309,15 @@ Status RunRobustStages(const SolveOptions& options, bool classified,
   constexpr double kWarmUpCostTolerance = 1e-3;
   constexpr double kFinalCostTolerance = 1e-5;
   if (!classified)
-    return run(options.robust, std::nullopt, kFinalCostTolerance);
+    return run(GncPass{options.robust, std::nullopt, kFinalCostTolerance});
   if (options.robust == Robust::kGncTls) {
-    const Status status = run(Robust::kGncGm, 1.0, kWarmUpCostTolerance);
+    const Status status = run(GncPass{Robust::kGncGm, 1.0, kWarmUpCostTolerance,
+                                      kWarmUpFunctionTolerance});
     if (!status.ok() || report->interrupted) return status;
   }
   const double mu =
       options.robust == Robust::kGncGm ? 1.0 : std::max(start_mu, 1.0);
-  return run(options.robust, mu, kFinalCostTolerance);
+  return run(GncPass{options.robust, mu, kFinalCostTolerance});
 }
 
 // InlierScale::kEstimated (robust.h): min(1, margin · s²), with s² the
