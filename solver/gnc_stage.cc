@@ -92,6 +92,7 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
   schedule.initial_mu = pass.initial_mu;
+  schedule.readmit = kind == Robust::kGncTls;
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {

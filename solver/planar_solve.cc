@@ -600,6 +600,7 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
   schedule.initial_mu = pass.initial_mu;
+  schedule.readmit = kind == Robust::kGncTls;
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.

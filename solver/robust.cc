@@ -144,6 +144,62 @@ void SetOutcome(std::vector<double> weights, std::vector<double> squared,
 
 }  // namespace
 
+std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
+                                       const std::vector<double>& squared,
+                                       const std::vector<char>& trusted,
+                                       double threshold) {
+  std::vector<int> candidates;
+  for (size_t e = 0; e < weights.size(); ++e)
+    if (!trusted[e] && weights[e] < 0.5 && std::isfinite(squared[e]) &&
+        squared[e] <= kReadmissionBound * threshold)
+      candidates.push_back(static_cast<int>(e));
+  return candidates;
+}
+
+namespace {
+
+// The readmission step (ReadmissionCandidates) from binary *weights with
+// *squared at their solution: on return both describe the solution the
+// problem is left at. *admitted tells whether any edge came back in.
+Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
+               const std::function<Status(const std::vector<double>&)>& solve,
+               const std::function<std::vector<double>()>& residuals,
+               std::vector<double>* weights, std::vector<double>* squared,
+               bool* admitted) {
+  *admitted = false;
+  const std::vector<int> candidates =
+      ReadmissionCandidates(*weights, *squared, trusted, schedule.threshold);
+  if (candidates.empty()) return Status::Ok();
+  std::vector<double> trial = *weights;
+  for (const int e : candidates) trial[e] = 1;
+  Status status = solve(trial);
+  if (!status.ok()) {
+    *weights = std::move(trial);
+    return status;
+  }
+  std::vector<double> included = residuals();
+  std::vector<double> next = *weights;
+  bool all = true;
+  for (const int e : candidates) {
+    const bool in =
+        std::sqrt((*squared)[e] * included[e]) <= schedule.threshold;
+    next[e] = in ? 1 : 0;
+    *admitted = *admitted || in;
+    all = all && in;
+  }
+  *weights = std::move(next);
+  if (all) {
+    *squared = std::move(included);
+    return Status::Ok();
+  }
+  status = solve(*weights);
+  if (!status.ok()) return status;
+  *squared = residuals();
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,
@@ -165,6 +221,7 @@ Status RunGncSchedule(
       GncInitialMu(schedule.kind, max_squared, schedule.threshold));
   std::vector<double> weights(m, -1.0);  // no solve with these yet
   int iteration = 0;
+  bool readmission_done = false;
   while (iteration < schedule.max_iterations) {
     ++iteration;
     std::vector<double> next = StepWeights(schedule, trusted, squared, mu);
@@ -186,7 +243,22 @@ Status RunGncSchedule(
     if (on_step) on_step(iteration, mu, weights, squared);
     const bool binary = schedule.kind == Robust::kGncTls &&
                         WeightsAreBinary(weights, kBinaryTolerance);
-    if (binary && unchanged) break;
+    if (binary && unchanged) {
+      if (!schedule.readmit || readmission_done) break;
+      readmission_done = true;
+      bool admitted = false;
+      const Status status = Readmit(schedule, trusted, solve, residuals,
+                                    &weights, &squared, &admitted);
+      if (status.code() == StatusCode::kCancelled) {
+        SetOutcome(std::move(weights), residuals(), iteration, mu, outcome);
+        return status;
+      }
+      if (!status.ok()) return status;
+      if (!admitted) break;
+      ++iteration;
+      if (on_step) on_step(iteration, mu, weights, squared);
+      continue;  // the schedule goes on from the readmitted solution
+    }
     // GM at its last μ: converged when the weighted cost stops moving
     // (GTSAM's relative cost tolerance).
     const double cost = FiniteWeightedCost(weights, squared);

@@ -61,7 +61,34 @@ struct GncSchedule {
   std::optional<double> initial_mu;
   // GM at μ = 1 stops when Σ w r² moves by less than this, relatively.
   double cost_tolerance = 1e-5;
+  // TLS: once the weights are binary and unchanged, one readmission step
+  // (ReadmissionCandidates) before the schedule stops.
+  bool readmit = false;
 };
+
+// TLS's binary weights are a fixed point of the schedule, and so can be a
+// held-out inlier whose residual only falls below c̄² when the solution
+// fits it: at the solution without edge e its whitened residual is the
+// prediction r_p, with it r_i = S⁻¹ r_p (S = I + J P Jᵀ its innovation
+// covariance, to first order), so the schedule never lets it back in. The
+// truncated least-squares cost Σ min(r², c̄²) is lower with it when
+// including it costs the others and it less than c̄²; that cost is
+// r_pᵀ S⁻¹ r_p = r_pᵀ r_i ≤ |r_p| |r_i| (Cauchy–Schwarz; equal in one
+// dimension). Readmission therefore solves once with every candidate in,
+// admits those with √(r_p² r_i²) ≤ c̄², and solves again with only them.
+// On generated spheres and grids without wrong closures these are the
+// closures whose noise draw sits right at the threshold (r_p² ≈ 55,
+// r_i² ≈ 13 for c̄² = 27.86).
+//
+// The candidates: untrusted edges at weight 0 whose finite r² is at most
+// kReadmissionBound · c̄². A larger prediction residual could only be
+// admitted by a residual below c̄²/kReadmissionBound once it is in, an
+// innovation covariance above kReadmissionBound² in its direction.
+constexpr double kReadmissionBound = 4;
+std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
+                                       const std::vector<double>& squared,
+                                       const std::vector<char>& trusted,
+                                       double threshold);
 struct GncOutcome {
   std::vector<double> weights;
   std::vector<double> squared;  // r² at the last solve
@@ -78,7 +105,9 @@ inline bool IsGncOutlier(Robust kind, double weight, double squared,
 // `solve(weights)` solves the weighted problem; `residuals()` gives r² at
 // its solution; `on_step(iteration, mu, weights, squared)`, with r²
 // at the step's solution, may be empty.
-// `squared` is r² at the start. A cancelled error from `solve` (the caller
+// `squared` is r² at the start (with GncSchedule::readmit, TLS ends with
+// a readmission step; see ReadmissionCandidates). A cancelled error from
+// `solve` (the caller
 // asked to stop) ends the schedule with that error and *outcome filled in
 // at the weights of that solve.
 Status RunGncSchedule(

@@ -17,6 +17,7 @@
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/metrics.h"
+#include "liegraph/solver/objectives.h"
 #include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
 
@@ -82,6 +83,68 @@ TEST(GncScheduleTest, InitialAndNextMu) {
   EXPECT_FALSE(last);
   EXPECT_EQ(GncNextMu(Robust::kGncGm, 1.2, 1.4, &last), 1.0);
   EXPECT_TRUE(last);
+}
+
+// A scalar x measured by a trusted z₀ = 0 and an untrusted z₁ = a, unit
+// information, r_e = z_e − x: the weighted solve is the weighted mean.
+// Without e₁, r₁² = a² (the prediction); with it, x = a/2 and r₁² = a²/4;
+// letting e₁ in costs r₀² + r₁² = a²/2, which is √(a² · a²/4) exactly.
+struct ScalarMean {
+  std::vector<double> z;
+  double x = 0;
+  int solves = 0;
+  std::vector<double> Squared() const {
+    std::vector<double> squared;
+    for (const double value : z) squared.push_back((value - x) * (value - x));
+    return squared;
+  }
+  Status Solve(const std::vector<double>& weights) {
+    double sum = 0, total = 0;
+    for (size_t e = 0; e < z.size(); ++e) {
+      sum += weights[e] * z[e];
+      total += weights[e];
+    }
+    x = sum / total;
+    ++solves;
+    return Status::Ok();
+  }
+};
+
+TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
+  const double c2 = 4;
+  // a² = 6: held out, TLS costs c̄² = 4; let in, 6/2 = 3 (r₁² = 1.5 < c̄²,
+  // so both are fixed points of the schedule). a² = 10: let in costs 5:
+  // stays out. a² = 20 > kReadmissionBound · c̄²: not even tried.
+  for (const double a2 : {6.0, 10.0, 20.0}) {
+    for (const bool readmit : {false, true}) {
+      SCOPED_TRACE("a² = " + std::to_string(a2) +
+                   (readmit ? ", readmit" : ", no readmission"));
+      ScalarMean mean{{0.0, std::sqrt(a2)}};
+      internal::GncSchedule schedule;
+      schedule.threshold = c2;
+      schedule.initial_mu = 1e6;  // binary weights from the first step
+      schedule.readmit = readmit;
+      internal::GncOutcome outcome;
+      ASSERT_TRUE(
+          internal::RunGncSchedule(
+              schedule, {1, 0}, mean.Squared(),
+              [&](const std::vector<double>& w) { return mean.Solve(w); },
+              [&] { return mean.Squared(); }, {}, &outcome)
+              .ok());
+      const bool in = readmit && a2 / 2 <= c2;
+      const double cost = in ? a2 / 2 : c2;  // Σ min(r², c̄²) at the end
+      EXPECT_EQ(outcome.weights[1], in ? 1.0 : 0.0);
+      EXPECT_NEAR(mean.x, in ? std::sqrt(a2) / 2 : 0.0, 1e-12);
+      EXPECT_NEAR(outcome.squared[1], in ? a2 / 4 : a2, 1e-12);
+      EXPECT_NEAR(
+          std::min(outcome.squared[0], c2) + std::min(outcome.squared[1], c2),
+          cost, 1e-12);
+      // One solve at the binary weights; the trial with e₁ in, and (when
+      // it stays out) one more back at the weights it started from.
+      const int tried = readmit && a2 <= internal::kReadmissionBound * c2;
+      EXPECT_EQ(mean.solves, 1 + tried * (in ? 1 : 2));
+    }
+  }
 }
 
 GeneratedGraph Sphere(double outlier_ratio, uint64_t seed) {
@@ -159,6 +222,47 @@ TEST(RobustSolveTest, WithoutOutliersItIsThePlainSolve) {
     EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
                 1e-6 * plain.g2o_chi2_final);
   }
+}
+
+// The robust benchmark's sphere, seed 3, without wrong closures: two
+// closures end up held out at the schedule's fixed point (prediction
+// residuals r² ≈ 55 and 58 against c̄² = 27.86). Letting the first back
+// in costs √(r_p² r_i²) ≈ 26.7 < c̄²: readmitted. The second's 28.1 is
+// above: it stays out, as the truncated cost says it should.
+TEST(RobustSolveTest, ReadmissionKeepsTheInlierWhoseInclusionPays) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kSphere;
+  generate.rings = 30;
+  generate.per_ring = 34;
+  generate.seed = 3;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(generate, &generated).ok());
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  SolveReport report;
+  ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
+  ASSERT_EQ(report.outlier_edges.size(), 1u);
+  const int held_out = report.outlier_edges[0];
+  EXPECT_EQ(report.edge_weights[held_out], 0);
+  // Held out, its prediction is above the threshold, and within the
+  // readmission bound, so it was tried.
+  const double c2 = report.inlier_threshold_squared;
+  SolveReport all_in;
+  ASSERT_TRUE(Solve(generated.graph, SolveOptions(), &all_in).ok());
+  // ‖r‖² of the se3log objective (objectives.h) at either solution.
+  const Edge& edge = generated.graph.edges()[held_out];
+  const EdgeEnds ends = generated.graph.topology().ends(held_out);
+  const auto squared = [&](const std::vector<SE3d>& poses) {
+    const Vector6<double> log =
+        se3::Log(edge.measurement.Inverse() *
+                 (poses[ends.from].Inverse() * poses[ends.to]));
+    return log.dot(InformationOverRotationVector(edge.information) * log);
+  };
+  const double included = squared(all_in.poses);
+  const double predicted = squared(report.poses);
+  EXPECT_GT(predicted, c2);
+  EXPECT_LE(predicted, internal::kReadmissionBound * c2);
+  EXPECT_GT(std::sqrt(predicted * included), c2);
 }
 
 TEST(RobustSolveTest, AutoStartIsTheTrustedTreeWhereItCanRun) {
