@@ -111,6 +111,18 @@ bool WeightsAreBinary(const std::vector<double>& weights, double tolerance) {
   });
 }
 
+std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
+                                       const std::vector<double>& squared,
+                                       const std::vector<char>& trusted,
+                                       double threshold) {
+  std::vector<int> candidates;
+  for (size_t e = 0; e < weights.size(); ++e)
+    if (!trusted[e] && weights[e] < 0.5 && std::isfinite(squared[e]) &&
+        squared[e] <= kReadmissionBound * threshold)
+      candidates.push_back(static_cast<int>(e));
+  return candidates;
+}
+
 namespace {
 
 // The weights of the next step at μ (1 for trusted edges).
@@ -142,25 +154,20 @@ void SetOutcome(std::vector<double> weights, std::vector<double> squared,
   outcome->mu = mu;
 }
 
-}  // namespace
-
-std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
-                                       const std::vector<double>& squared,
-                                       const std::vector<char>& trusted,
-                                       double threshold) {
-  std::vector<int> candidates;
-  for (size_t e = 0; e < weights.size(); ++e)
-    if (!trusted[e] && weights[e] < 0.5 && std::isfinite(squared[e]) &&
-        squared[e] <= kReadmissionBound * threshold)
-      candidates.push_back(static_cast<int>(e));
-  return candidates;
+// Σ min(r², c̄²) over the untrusted edges plus Σ r² over the trusted ones:
+// the truncated least-squares cost, of the poses alone.
+double TruncatedCost(const std::vector<double>& squared,
+                     const std::vector<char>& trusted, double threshold) {
+  double cost = 0;
+  for (size_t e = 0; e < squared.size(); ++e)
+    cost += trusted[e] ? squared[e] : std::min(squared[e], threshold);
+  return cost;
 }
-
-namespace {
 
 // The readmission step (ReadmissionCandidates) from binary *weights with
 // *squared at their solution: on return both describe the solution the
-// problem is left at. *admitted tells whether any edge came back in.
+// problem is left at, and *admitted tells whether an edge came back in.
+// An error leaves *weights as they were.
 Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
                const std::function<Status(const std::vector<double>&)>& solve,
                const std::function<std::vector<double>()>& residuals,
@@ -173,10 +180,7 @@ Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
   std::vector<double> trial = *weights;
   for (const int e : candidates) trial[e] = 1;
   Status status = solve(trial);
-  if (!status.ok()) {
-    *weights = std::move(trial);
-    return status;
-  }
+  if (!status.ok()) return status;
   std::vector<double> included = residuals();
   std::vector<double> next = *weights;
   bool all = true;
@@ -187,11 +191,26 @@ Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
     *admitted = *admitted || in;
     all = all && in;
   }
-  *weights = std::move(next);
-  if (all) {
+  if (!*admitted) {
+    // Back to where the step started (warm: a few iterations).
+    status = solve(*weights);
+    if (!status.ok()) return status;
+    *squared = residuals();
+    return Status::Ok();
+  }
+  if (!all) {
+    status = solve(next);
+    if (!status.ok()) return status;
+    included = residuals();
+  }
+  const double before = TruncatedCost(*squared, trusted, schedule.threshold);
+  if (TruncatedCost(included, trusted, schedule.threshold) < before) {
+    *weights = std::move(next);
     *squared = std::move(included);
     return Status::Ok();
   }
+  // The first-order bound misjudged: the old weights, solved again.
+  *admitted = false;
   status = solve(*weights);
   if (!status.ok()) return status;
   *squared = residuals();
@@ -244,8 +263,11 @@ Status RunGncSchedule(
     const bool binary = schedule.kind == Robust::kGncTls &&
                         WeightsAreBinary(weights, kBinaryTolerance);
     if (binary && unchanged) {
-      if (!schedule.readmit || readmission_done) break;
+      if (!schedule.readmit || readmission_done ||
+          iteration >= schedule.max_iterations)
+        break;
       readmission_done = true;
+      ++iteration;
       bool admitted = false;
       const Status status = Readmit(schedule, trusted, solve, residuals,
                                     &weights, &squared, &admitted);
@@ -254,9 +276,8 @@ Status RunGncSchedule(
         return status;
       }
       if (!status.ok()) return status;
-      if (!admitted) break;
-      ++iteration;
       if (on_step) on_step(iteration, mu, weights, squared);
+      if (!admitted) break;
       continue;  // the schedule goes on from the readmitted solution
     }
     // GM at its last μ: converged when the weighted cost stops moving

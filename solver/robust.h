@@ -4,12 +4,15 @@
 // each other, with one weight per edge updated in closed form from its
 // residual between them while the surrogate of the robust cost is tightened
 // (μ). Truncated least squares (TLS) ends with binary weights: an edge is an
-// inlier or an outlier. Geman–McClure (GM) ends with the GM cost itself.
+// inlier or an outlier, and a readmission step lets back in the held-out
+// edges whose inclusion lowers the truncated cost (internal/gnc.h).
+// Geman–McClure (GM) ends with the GM cost itself.
 //
 // The inlier threshold c̄² is the χ² quantile of the squared whitened
 // residual ‖r_e‖² (6 degrees of freedom for a 3-D edge) at the probability
 // SolveOptions::inlier_threshold (0.9999, the default: c̄² = 27.86): an inlier's
-// residual is below it 99 times in 100 when the information matrices are right.
+// residual is below it 9999 times in 10000 when the information matrices
+// are right.
 #ifndef LIEGRAPH_SOLVER_ROBUST_H_
 #define LIEGRAPH_SOLVER_ROBUST_H_
 

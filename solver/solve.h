@@ -191,7 +191,9 @@ struct SolveOptions {
   // Stop when an LM step lowers the cost by less than this fraction of it.
   // Unset: kDirectFunctionTolerance with a direct linear solver,
   // kIterativeFunctionTolerance with an iterative one, whose inexact steps
-  // approach the minimum only linearly.
+  // approach the minimum only linearly. With robust = gnc_tls the solves
+  // of the Geman–McClure warm-up stop at 1e-4 when this is tighter
+  // (internal/solve_stages.h); the final ones use this.
   std::optional<double> function_tolerance;
   // Stop when ‖x − Plus(x, −g)‖∞, the projected gradient in the stored
   // numbers, is below this.

@@ -42,8 +42,9 @@ bool WeightsAreBinary(const std::vector<double>& weights, double tolerance);
 //   repeat: w_e ← weight(r²_e, μ) (1 for trusted edges); if w changed,
 //           solve the problem weighted by w and take its residuals r²;
 //           μ ← next(μ)
-//   until TLS: w binary and unchanged; GM: μ = 1 and w unchanged; or
-//   max_iterations steps.
+//   until TLS: w binary and unchanged (with GncSchedule::readmit, after
+//   one readmission step that let an edge back in, until that again); GM:
+//   μ = 1 and w unchanged; or max_iterations steps.
 // A weighted solve leaves out an edge weighted below this (unless it is
 // trusted or needed to keep the graph connected): its weight is 0 (TLS), or
 // it belongs to a residual beyond about 10 c̄ √μ (GM), whose loss is within
@@ -62,33 +63,38 @@ struct GncSchedule {
   // GM at μ = 1 stops when Σ w r² moves by less than this, relatively.
   double cost_tolerance = 1e-5;
   // TLS: once the weights are binary and unchanged, one readmission step
-  // (ReadmissionCandidates) before the schedule stops.
+  // (ReadmissionCandidates); the schedule goes on from it if it let an edge
+  // back in.
   bool readmit = false;
 };
 
-// TLS's binary weights are a fixed point of the schedule, and so can be a
-// held-out inlier whose residual only falls below c̄² when the solution
-// fits it: at the solution without edge e its whitened residual is the
+// TLS's binary weights are a fixed point of the schedule, and so can hold
+// out an inlier whose residual only falls below c̄² when the solution fits
+// it: at the solution without edge e its whitened residual is the
 // prediction r_p, with it r_i = S⁻¹ r_p (S = I + J P Jᵀ its innovation
 // covariance, to first order), so the schedule never lets it back in. The
 // truncated least-squares cost Σ min(r², c̄²) is lower with it when
 // including it costs the others and it less than c̄²; that cost is
 // r_pᵀ S⁻¹ r_p = r_pᵀ r_i ≤ |r_p| |r_i| (Cauchy–Schwarz; equal in one
-// dimension). Readmission therefore solves once with every candidate in,
-// admits those with √(r_p² r_i²) ≤ c̄², and solves again with only them.
-// On generated spheres and grids without wrong closures these are the
-// closures whose noise draw sits right at the threshold (r_p² ≈ 55,
-// r_i² ≈ 13 for c̄² = 27.86).
+// dimension). Readmission therefore solves once with every candidate in
+// and keeps those whose bound √(r_p² r_i²) is at most c̄² (sufficient, not
+// necessary), solves again with only them unless that is all of them, and
+// puts the old weights back if Σ min(r², c̄²) (trusted edges at r²) did not
+// fall after all: the bound is per edge and first-order. On generated
+// spheres and grids without wrong closures the edges concerned are right
+// closures whose noise draw sits at the threshold (r_p² ≈ 55, r_i² ≈ 13
+// for c̄² = 27.86).
 //
-// The candidates: untrusted edges at weight 0 whose finite r² is at most
-// kReadmissionBound · c̄². A larger prediction residual could only be
-// admitted by a residual below c̄²/kReadmissionBound once it is in, an
-// innovation covariance above kReadmissionBound² in its direction.
+// The candidates: untrusted edges of TLS weight 0 (below ½) whose finite r²
+// is at most kReadmissionBound · c̄². A larger prediction residual could
+// only be kept by a residual below c̄²/kReadmissionBound once it is in, an
+// innovation covariance above kReadmissionBound in its direction.
 constexpr double kReadmissionBound = 4;
 std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
                                        const std::vector<double>& squared,
                                        const std::vector<char>& trusted,
                                        double threshold);
+
 struct GncOutcome {
   std::vector<double> weights;
   std::vector<double> squared;  // r² at the last solve
@@ -103,13 +109,12 @@ inline bool IsGncOutlier(Robust kind, double weight, double squared,
   return kind == Robust::kGncTls ? weight < 0.5 : squared > threshold;
 }
 // `solve(weights)` solves the weighted problem; `residuals()` gives r² at
-// its solution; `on_step(iteration, mu, weights, squared)`, with r²
-// at the step's solution, may be empty.
-// `squared` is r² at the start (with GncSchedule::readmit, TLS ends with
-// a readmission step; see ReadmissionCandidates). A cancelled error from
-// `solve` (the caller
+// its solution; `on_step(iteration, mu, weights, squared)`, with r² at the
+// step's solution, may be empty (a readmission step is one iteration).
+// `squared` is r² at the start. A cancelled error from `solve` (the caller
 // asked to stop) ends the schedule with that error and *outcome filled in
-// at the weights of that solve.
+// at the weights of that solve, except during readmission, where they are
+// the weights from before it (its candidates stay out).
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,

@@ -298,9 +298,9 @@ void CopyTotals(const SolveTotals& totals, Report* report) {
 // The warm-up pass only has to bring the weights near where TLS settles,
 // so its solves stop at kWarmUpFunctionTolerance: the TLS pass after it
 // solves to the setup's tolerance. On torus3D with 50 % wrong closures
-// this takes the warm-up from 90 LM iterations to 30 and the robust solve
-// from 19.7 s to 10.1 s, with the same classification and answer; with
-// 90 %, from 98 s to 29 s (bench/robust-public.md).
+// this takes the warm-up from 90 LM iterations to about 35 (the whole
+// robust solve from 106 to 50) and from 19.7 s to 10.1 s, with the same
+// classification and answer; with 90 %, from 98 s to 29 s.
 constexpr double kWarmUpFunctionTolerance = 1e-4;
 template <typename Report, typename RunSchedule>
 Status RunRobustStages(const SolveOptions& options, bool classified,
@@ -308,16 +308,22 @@ Status RunRobustStages(const SolveOptions& options, bool classified,
                        const RunSchedule& run) {
   constexpr double kWarmUpCostTolerance = 1e-3;
   constexpr double kFinalCostTolerance = 1e-5;
-  if (!classified)
-    return run(GncPass{options.robust, std::nullopt, kFinalCostTolerance});
+  GncPass final_pass;
+  final_pass.kind = options.robust;
+  final_pass.cost_tolerance = kFinalCostTolerance;
+  if (!classified) return run(final_pass);
   if (options.robust == Robust::kGncTls) {
-    const Status status = run(GncPass{Robust::kGncGm, 1.0, kWarmUpCostTolerance,
-                                      kWarmUpFunctionTolerance});
+    GncPass warm_up;
+    warm_up.kind = Robust::kGncGm;
+    warm_up.initial_mu = 1.0;
+    warm_up.cost_tolerance = kWarmUpCostTolerance;
+    warm_up.min_function_tolerance = kWarmUpFunctionTolerance;
+    const Status status = run(warm_up);
     if (!status.ok() || report->interrupted) return status;
   }
-  const double mu =
+  final_pass.initial_mu =
       options.robust == Robust::kGncGm ? 1.0 : std::max(start_mu, 1.0);
-  return run(GncPass{options.robust, mu, kFinalCostTolerance});
+  return run(final_pass);
 }
 
 // InlierScale::kEstimated (robust.h): min(1, margin · s²), with s² the

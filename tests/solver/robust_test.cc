@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/generate.h"
@@ -141,10 +143,56 @@ TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
           cost, 1e-12);
       // One solve at the binary weights; the trial with e₁ in, and (when
       // it stays out) one more back at the weights it started from.
-      const int tried = readmit && a2 <= internal::kReadmissionBound * c2;
-      EXPECT_EQ(mean.solves, 1 + tried * (in ? 1 : 2));
+      const bool tried = readmit && a2 <= internal::kReadmissionBound * c2;
+      EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 : 2) : 0));
     }
   }
+}
+
+TEST(GncScheduleTest, ReadmissionKeepsTheSubsetThatPays) {
+  // z = 0 (trusted), 2.5, 3.9; c̄² = 4. The fixed point holds both out
+  // (x = 0, truncated cost 0 + 4 + 4 = 8), both candidates (r² = 6.25 and
+  // 15.21 ≤ 4 c̄²). The trial with both in: x = 6.4/3, r₁² = 0.134,
+  // r₂² = 3.12; bounds √(6.25·0.134) = 0.92 (kept) and √(15.21·3.12) = 6.9
+  // (out). With e₁ alone, x = 1.25 and the cost is 1.5625 + 1.5625 + 4 =
+  // 7.125 < 8: kept, and the schedule goes on and stops at once.
+  const double c2 = 4;
+  ScalarMean mean{{0.0, 2.5, 3.9}};
+  internal::GncSchedule schedule;
+  schedule.threshold = c2;
+  schedule.initial_mu = 1e6;
+  schedule.readmit = true;
+  std::vector<int> steps;
+  internal::GncOutcome outcome;
+  ASSERT_TRUE(
+      internal::RunGncSchedule(
+          schedule, {1, 0, 0}, mean.Squared(),
+          [&](const std::vector<double>& w) { return mean.Solve(w); },
+          [&] { return mean.Squared(); },
+          [&](int iteration, double, const std::vector<double>&,
+              const std::vector<double>&) { steps.push_back(iteration); },
+          &outcome)
+          .ok());
+  EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 1.0, 0.0}));
+  EXPECT_NEAR(mean.x, 1.25, 1e-12);
+  EXPECT_NEAR(outcome.squared[2], 2.65 * 2.65, 1e-12);
+  // Solves: the fixed point's, the trial, the kept subset's. Steps: the
+  // solve, the unchanged weights, the readmission, unchanged again.
+  EXPECT_EQ(mean.solves, 3);
+  EXPECT_THAT(steps, ElementsAreArray({1, 2, 3, 4}));
+  EXPECT_EQ(outcome.iterations, 4);
+  // At the last step no readmission: none when the iterations run out.
+  schedule.max_iterations = 2;
+  mean.x = 0;
+  mean.solves = 0;
+  ASSERT_TRUE(internal::RunGncSchedule(
+                  schedule, {1, 0, 0}, mean.Squared(),
+                  [&](const std::vector<double>& w) { return mean.Solve(w); },
+                  [&] { return mean.Squared(); }, {}, &outcome)
+                  .ok());
+  EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 0.0, 0.0}));
+  EXPECT_EQ(outcome.iterations, 2);
+  EXPECT_EQ(mean.solves, 1);
 }
 
 GeneratedGraph Sphere(double outlier_ratio, uint64_t seed) {
@@ -243,7 +291,7 @@ TEST(RobustSolveTest, ReadmissionKeepsTheInlierWhoseInclusionPays) {
   ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
   ASSERT_EQ(report.outlier_edges.size(), 1u);
   const int held_out = report.outlier_edges[0];
-  EXPECT_EQ(report.edge_weights[held_out], 0);
+  EXPECT_EQ(report.edge_weights[held_out], 0.0);
   // Held out, its prediction is above the threshold, and within the
   // readmission bound, so it was tried.
   const double c2 = report.inlier_threshold_squared;
