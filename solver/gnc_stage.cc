@@ -71,6 +71,20 @@ EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
   return KeepConnected(graph.topology(), std::move(wanted));
 }
 
+GncSchedule GncScheduleOf(const GncPass& pass, const SolveOptions& options,
+                          int dof, double inlier_scale_factor) {
+  GncSchedule schedule;
+  schedule.kind = pass.kind;
+  schedule.threshold =
+      ChiSquareQuantile(options.inlier_threshold, dof) * inlier_scale_factor;
+  schedule.mu_step = options.gnc_mu_step;
+  schedule.max_iterations = options.gnc_max_iterations;
+  schedule.initial_mu = pass.initial_mu;
+  schedule.cost_tolerance = pass.cost_tolerance;
+  schedule.readmit = pass.kind == Robust::kGncTls;
+  return schedule;
+}
+
 LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
                                                double tolerance) {
   LinearSolverSetup loosened = setup;
@@ -84,15 +98,8 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
               ceres::Solver::Summary* summary, SolveTotals* totals,
               SolveReport* report) {
   const Robust kind = pass.kind;
-  GncSchedule schedule;
-  schedule.cost_tolerance = pass.cost_tolerance;
-  schedule.kind = kind;
-  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, 6) *
-                       report->inlier_scale_factor;
-  schedule.mu_step = options.gnc_mu_step;
-  schedule.max_iterations = options.gnc_max_iterations;
-  schedule.initial_mu = pass.initial_mu;
-  schedule.readmit = kind == Robust::kGncTls;
+  const GncSchedule schedule =
+      GncScheduleOf(pass, options, 6, report->inlier_scale_factor);
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {

@@ -592,15 +592,8 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   const internal::LinearSolverSetup setup =
       internal::WithFunctionToleranceAtLeast(given_setup,
                                              pass.min_function_tolerance);
-  internal::GncSchedule schedule;
-  schedule.cost_tolerance = pass.cost_tolerance;
-  schedule.kind = kind;
-  schedule.threshold = ChiSquareQuantile(options.inlier_threshold, SE2d::kDof) *
-                       report->inlier_scale_factor;
-  schedule.mu_step = options.gnc_mu_step;
-  schedule.max_iterations = options.gnc_max_iterations;
-  schedule.initial_mu = pass.initial_mu;
-  schedule.readmit = kind == Robust::kGncTls;
+  const internal::GncSchedule schedule = internal::GncScheduleOf(
+      pass, options, SE2d::kDof, report->inlier_scale_factor);
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.

@@ -191,25 +191,19 @@ Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
     *admitted = *admitted || in;
     all = all && in;
   }
-  if (!*admitted) {
-    // Back to where the step started (warm: a few iterations).
-    status = solve(*weights);
-    if (!status.ok()) return status;
-    *squared = residuals();
-    return Status::Ok();
-  }
-  if (!all) {
+  if (*admitted && !all) {
     status = solve(next);
     if (!status.ok()) return status;
     included = residuals();
   }
-  const double before = TruncatedCost(*squared, trusted, schedule.threshold);
-  if (TruncatedCost(included, trusted, schedule.threshold) < before) {
+  if (*admitted && TruncatedCost(included, trusted, schedule.threshold) <
+                       TruncatedCost(*squared, trusted, schedule.threshold)) {
     *weights = std::move(next);
     *squared = std::move(included);
     return Status::Ok();
   }
-  // The first-order bound misjudged: the old weights, solved again.
+  // Nothing kept, or the first-order bound misjudged: back to the old
+  // weights (a warm solve, a few iterations).
   *admitted = false;
   status = solve(*weights);
   if (!status.ok()) return status;

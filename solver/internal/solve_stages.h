@@ -21,6 +21,7 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
+#include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/solve.h"
 
 namespace liegraph {
@@ -257,6 +258,12 @@ struct GncPass {
   double cost_tolerance = 1e-5;
   double min_function_tolerance = 0;
 };
+// The schedule of one pass on a problem whose edges have `dof` degrees of
+// freedom: the options' threshold (times `inlier_scale_factor`), μ step and
+// iteration limit, the pass's surrogate, start and tolerance, and TLS's
+// readmission step.
+GncSchedule GncScheduleOf(const GncPass& pass, const SolveOptions& options,
+                          int dof, double inlier_scale_factor);
 // The setup with its function tolerance loosened to at least `tolerance`.
 LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
                                                double tolerance);
