@@ -1,8 +1,8 @@
 // Initial poses for the solver (see initialize.h): gauge choice, odometry
 // along a breadth-first spanning tree, chordal initialisation by sparse linear
 // least squares with Eigen's sparse Cholesky (SimplicialLDLT, or CHOLMOD
-// through Eigen) or Jacobi-preconditioned conjugate gradients
-// (internal/jacobi_cg.h).
+// through Eigen) or Jacobi-preconditioned conjugate gradients on the Schur
+// complement of an independent set (internal/jacobi_cg.h).
 #include "liegraph/solver/initialize.h"
 
 #include <Eigen/CholmodSupport>
@@ -192,8 +192,8 @@ Status SolveNormalEquations(const SparseMatrix& H, const Unknowns& B,
                                  ? options.cg_max_iterations
                                  : 2 * static_cast<int>(H.rows());
   const internal::CgOutcome outcome =
-      internal::SolveByJacobiCg(H, B, options.cg_relative_tolerance,
-                                max_iterations, options.cg_threads, X);
+      internal::SolveByReducedJacobiCg(H, B, options.cg_relative_tolerance,
+                                       max_iterations, options.cg_threads, X);
   *cg_iterations = std::max(*cg_iterations, outcome.iterations);
   if (!outcome.converged) {
     return NumericalFailureError(

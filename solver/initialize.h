@@ -60,8 +60,10 @@ struct ChordalOptions {
     kSparseCholesky,
     // Conjugate gradients with the diagonal (Jacobi) preconditioner,
     // warm-started from the rotations and translations composed along a
-    // breadth-first tree; the three right-hand sides iterate together, each
-    // product with H shared by them and split over the hardware threads.
+    // breadth-first tree, on the Schur complement of an independent set of
+    // vertices (eliminated exactly; on a lattice half of them, and half the
+    // iterations); the three right-hand sides iterate together, each
+    // product shared by them and split over the hardware threads.
     kConjugateGradient,
   };
   LinearSolver linear_solver = LinearSolver::kAutomatic;

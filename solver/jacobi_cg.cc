@@ -12,47 +12,64 @@ namespace {
 
 // Rows are contiguous: one row of all three columns per unknown.
 using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowMajorSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-// Rows [begin, end) of Q = H P. H is symmetric, so its column k is its row
-// k and the product is a gather: row k of Q reads only column k of H.
-void MultiplyRows(const Eigen::SparseMatrix<double>& H, const Columns& P,
-                  Eigen::Index begin, Eigen::Index end, Columns* Q) {
-  const int* outer = H.outerIndexPtr();
-  const int* inner = H.innerIndexPtr();
-  const double* value = H.valuePtr();
+// Row k of A P added to `out` (three columns). A's outer index runs over
+// the rows of the product: a row-major matrix, or a symmetric column-major
+// one (whose column k is its row k).
+template <typename Sparse>
+void AddRowProduct(const Sparse& A, const Columns& P, Eigen::Index k,
+                   double* out) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* value = A.valuePtr();
+  double q0 = 0, q1 = 0, q2 = 0;
+  for (int p = outer[k]; p < outer[k + 1]; ++p) {
+    const double* row = P.data() + 3 * static_cast<Eigen::Index>(inner[p]);
+    q0 += value[p] * row[0];
+    q1 += value[p] * row[1];
+    q2 += value[p] * row[2];
+  }
+  out[0] += q0;
+  out[1] += q1;
+  out[2] += q2;
+}
+
+// Rows [begin, end) of Q = A P (+ C T when C is given): a gather, row k of
+// Q reads only row k of A and of C.
+template <typename Sparse>
+void MultiplyRows(const Sparse& A, const Columns& P, const RowMajorSparse* C,
+                  const Columns* T, Eigen::Index begin, Eigen::Index end,
+                  Columns* Q) {
   for (Eigen::Index k = begin; k < end; ++k) {
-    double q0 = 0, q1 = 0, q2 = 0;
-    for (int p = outer[k]; p < outer[k + 1]; ++p) {
-      const double* row = P.data() + 3 * static_cast<Eigen::Index>(inner[p]);
-      q0 += value[p] * row[0];
-      q1 += value[p] * row[1];
-      q2 += value[p] * row[2];
-    }
     double* out = Q->data() + 3 * k;
-    out[0] = q0;
-    out[1] = q1;
-    out[2] = q2;
+    out[0] = out[1] = out[2] = 0;
+    AddRowProduct(A, P, k, out);
+    if (C != nullptr) AddRowProduct(*C, *T, k, out);
   }
 }
 
-// Q = H P on `bounds.size() − 1` threads, rows split at `bounds`.
-void Multiply(const Eigen::SparseMatrix<double>& H, const Columns& P,
-              const std::vector<Eigen::Index>& bounds, Columns* Q) {
+// Q = A P (+ C T) on `bounds.size() − 1` threads, rows split at `bounds`.
+template <typename Sparse>
+void Multiply(const Sparse& A, const Columns& P,
+              const std::vector<Eigen::Index>& bounds, Columns* Q,
+              const RowMajorSparse* C = nullptr, const Columns* T = nullptr) {
   std::vector<std::thread> helpers;
   for (size_t t = 1; t + 1 < bounds.size(); ++t)
-    helpers.emplace_back(MultiplyRows, std::cref(H), std::cref(P), bounds[t],
-                         bounds[t + 1], Q);
-  MultiplyRows(H, P, bounds[0], bounds[1], Q);
+    helpers.emplace_back(MultiplyRows<Sparse>, std::cref(A), std::cref(P), C, T,
+                         bounds[t], bounds[t + 1], Q);
+  MultiplyRows(A, P, C, T, bounds[0], bounds[1], Q);
   for (std::thread& helper : helpers) helper.join();
 }
 
-// Row bounds that give each of the threads a similar share of H's entries:
-// one thread below kMinEntriesPerThread entries each (a thread start costs
-// about what 10⁵ multiply-adds do).
-std::vector<Eigen::Index> SplitRows(const Eigen::SparseMatrix<double>& H,
+// Row bounds that give each of the threads a similar share of the entries
+// (`outer`, of `rows` rows, as in a compressed matrix): one thread below
+// kMinEntriesPerThread entries each (a thread start costs about what 10⁵
+// multiply-adds do).
+std::vector<Eigen::Index> SplitRows(const int* outer, Eigen::Index rows,
                                     int most_threads) {
   constexpr Eigen::Index kMinEntriesPerThread = 500000;
-  const Eigen::Index entries = H.nonZeros();
+  const Eigen::Index entries = outer[rows];
   const int available =
       most_threads > 0
           ? most_threads
@@ -60,49 +77,37 @@ std::vector<Eigen::Index> SplitRows(const Eigen::SparseMatrix<double>& H,
   const int threads = static_cast<int>(
       std::clamp<Eigen::Index>(entries / kMinEntriesPerThread, 1, available));
   std::vector<Eigen::Index> bounds = {0};
-  const int* outer = H.outerIndexPtr();
   for (int t = 1; t < threads; ++t) {
     const Eigen::Index share = entries * t / threads;
-    bounds.push_back(std::lower_bound(outer, outer + H.outerSize(), share) -
-                     outer);
+    bounds.push_back(std::lower_bound(outer, outer + rows, share) - outer);
   }
-  bounds.push_back(H.outerSize());
+  bounds.push_back(rows);
   return bounds;
 }
 
-}  // namespace
-
-CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
-                          const Eigen::Matrix<double, Eigen::Dynamic, 3>& B,
-                          double tolerance, int max_iterations, int threads,
-                          Eigen::Matrix<double, Eigen::Dynamic, 3>* X) {
-  eigen_assert(H.isCompressed());
+// The iteration of SolveByJacobiCg on A X = B, A given by `multiply` (Q = A
+// P) and the inverse of its diagonal; column c stops at target(c) (0 when
+// b_c = 0: that column is x_c = 0).
+template <typename MultiplyFn>
+CgOutcome RunJacobiCg(const MultiplyFn& multiply,
+                      const Eigen::VectorXd& inverse_diagonal, const Columns& B,
+                      const Eigen::Array3d& b_norm, double tolerance,
+                      int max_iterations, Columns* X) {
   CgOutcome outcome;
-  const Eigen::Index n = H.rows();
-  // The inverse diagonal; a zero diagonal entry is left alone (as Eigen's
-  // DiagonalPreconditioner does).
-  Eigen::VectorXd inverse_diagonal = Eigen::VectorXd::Ones(n);
-  for (Eigen::Index k = 0; k < H.outerSize(); ++k) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
-      if (it.row() == k && it.value() != 0)
-        inverse_diagonal(k) = 1 / it.value();
-    }
-  }
-  Columns x = *X;
-  const std::vector<Eigen::Index> bounds = SplitRows(H, threads);
+  const Eigen::Index n = B.rows();
+  Columns& x = *X;
   Columns product(n, 3);
-  Multiply(H, x, bounds, &product);
-  Columns r = Columns(B) - product;
+  multiply(x, &product);
+  Columns r = B - product;
   Eigen::Array3d target, rz;
   Eigen::Array<bool, 3, 1> active;
   for (int c = 0; c < 3; ++c) {
-    const double b_norm = B.col(c).norm();
-    if (b_norm == 0) {
+    if (b_norm(c) == 0) {
       x.col(c).setZero();
       r.col(c).setZero();
     }
-    target(c) = tolerance * std::max(b_norm, r.col(c).norm());
-    active(c) = b_norm > 0 && r.col(c).norm() > target(c);
+    target(c) = tolerance * std::max(b_norm(c), r.col(c).norm());
+    active(c) = b_norm(c) > 0 && r.col(c).norm() > target(c);
   }
   // Every pass below runs over the rows, all three columns together.
   Columns z = (r.array().colwise() * inverse_diagonal.array()).matrix();
@@ -113,7 +118,7 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
   bool breakdown = false;
   while (active.any() && iteration < max_iterations) {
     ++iteration;
-    Multiply(H, p, bounds, &product);
+    multiply(p, &product);
     Eigen::Array3d curvature = Eigen::Array3d::Zero();
     for (Eigen::Index k = 0; k < n; ++k)
       curvature +=
@@ -154,7 +159,174 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
       outcome.relative_residual = std::max(
           outcome.relative_residual, r.col(c).norm() * tolerance / target(c));
   }
+  return outcome;
+}
+
+Eigen::Array3d ColumnNorms(const Eigen::Matrix<double, Eigen::Dynamic, 3>& B) {
+  return B.colwise().norm().transpose().array();
+}
+
+}  // namespace
+
+CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
+                          const Eigen::Matrix<double, Eigen::Dynamic, 3>& B,
+                          double tolerance, int max_iterations, int threads,
+                          Eigen::Matrix<double, Eigen::Dynamic, 3>* X) {
+  eigen_assert(H.isCompressed());
+  // The inverse diagonal; a zero diagonal entry is left alone (as Eigen's
+  // DiagonalPreconditioner does).
+  Eigen::VectorXd inverse_diagonal = Eigen::VectorXd::Ones(H.rows());
+  for (Eigen::Index k = 0; k < H.outerSize(); ++k) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+      if (it.row() == k && it.value() != 0)
+        inverse_diagonal(k) = 1 / it.value();
+    }
+  }
+  const std::vector<Eigen::Index> bounds =
+      SplitRows(H.outerIndexPtr(), H.outerSize(), threads);
+  Columns x = *X;
+  const CgOutcome outcome = RunJacobiCg(
+      [&](const Columns& P, Columns* Q) { Multiply(H, P, bounds, Q); },
+      inverse_diagonal, Columns(B), ColumnNorms(B), tolerance, max_iterations,
+      &x);
   *X = x;
+  return outcome;
+}
+
+std::vector<char> EliminableUnknowns(const Eigen::SparseMatrix<double>& H) {
+  const Eigen::Index n = H.outerSize();
+  const int* outer = H.outerIndexPtr();
+  const int* inner = H.innerIndexPtr();
+  // 0 unseen, 1 queued or visited; decision in `eliminate`.
+  std::vector<char> seen(n, 0), eliminate(n, 0);
+  std::vector<Eigen::Index> queue;
+  queue.reserve(n);
+  for (Eigen::Index root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    queue.assign(1, root);
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const Eigen::Index k = queue[head];
+      bool free = true;  // no coupled unknown eliminated already
+      for (int p = outer[k]; p < outer[k + 1]; ++p) {
+        const int i = inner[p];
+        if (i == k) continue;
+        if (eliminate[i]) free = false;
+        if (!seen[i]) {
+          seen[i] = 1;
+          queue.push_back(i);
+        }
+      }
+      eliminate[k] = free;
+    }
+  }
+  return eliminate;
+}
+
+CgOutcome SolveByReducedJacobiCg(
+    const Eigen::SparseMatrix<double>& H,
+    const Eigen::Matrix<double, Eigen::Dynamic, 3>& B, double tolerance,
+    int max_iterations, int threads,
+    Eigen::Matrix<double, Eigen::Dynamic, 3>* X, int* eliminated) {
+  eigen_assert(H.isCompressed());
+  const Eigen::Index n = H.outerSize();
+  const std::vector<char> eliminate = EliminableUnknowns(H);
+  // Positions in the kept (b) and eliminated (r) parts.
+  std::vector<int> position(n);
+  Eigen::Index kept = 0, dropped = 0;
+  for (Eigen::Index k = 0; k < n; ++k)
+    position[k] = static_cast<int>(eliminate[k] ? dropped++ : kept++);
+  if (eliminated != nullptr) *eliminated = static_cast<int>(dropped);
+  // H_bb, H_br (rows b) and H_rb (rows r), row-major; d_r = diag(H_rr).
+  RowMajorSparse H_bb(kept, kept), H_br(kept, dropped), H_rb(dropped, kept);
+  Eigen::VectorXd inverse_d_r = Eigen::VectorXd::Ones(dropped);
+  {
+    Eigen::VectorXi bb = Eigen::VectorXi::Zero(kept),
+                    br = Eigen::VectorXi::Zero(kept),
+                    rb = Eigen::VectorXi::Zero(dropped);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+        const Eigen::Index i = it.row();  // row k of H is its column k
+        if (eliminate[k]) {
+          if (!eliminate[i]) ++rb(position[k]);
+        } else {
+          ++(eliminate[i] ? br : bb)(position[k]);
+        }
+      }
+    }
+    H_bb.reserve(bb);
+    H_br.reserve(br);
+    H_rb.reserve(rb);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const int pk = position[k];
+      for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+        const Eigen::Index i = it.row();
+        const int pi = position[i];
+        if (eliminate[k]) {
+          if (!eliminate[i]) {
+            H_rb.insert(pk, pi) = it.value();
+          } else if (i == k && it.value() != 0) {
+            inverse_d_r(pk) = 1 / it.value();
+          }
+        } else {
+          (eliminate[i] ? H_br : H_bb).insert(pk, pi) = it.value();
+        }
+      }
+    }
+    H_bb.makeCompressed();
+    H_br.makeCompressed();
+    H_rb.makeCompressed();
+  }
+  // S = H_bb − H_br d_r⁻¹ H_rb; its diagonal for the preconditioner.
+  Eigen::VectorXd inverse_diagonal = Eigen::VectorXd::Ones(kept);
+  for (Eigen::Index k = 0; k < kept; ++k) {
+    double diagonal = 0;
+    for (RowMajorSparse::InnerIterator it(H_bb, k); it; ++it)
+      if (it.col() == k) diagonal += it.value();
+    for (RowMajorSparse::InnerIterator it(H_br, k); it; ++it)
+      diagonal -= it.value() * it.value() * inverse_d_r(it.col());
+    if (diagonal != 0) inverse_diagonal(k) = 1 / diagonal;
+  }
+  Columns B_b(kept, 3), B_r(dropped, 3), x_b(kept, 3);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (eliminate[k]) {
+      B_r.row(position[k]) = B.row(k);
+    } else {
+      B_b.row(position[k]) = B.row(k);
+      x_b.row(position[k]) = X->row(k);
+    }
+  }
+  const std::vector<Eigen::Index> r_bounds =
+      SplitRows(H_rb.outerIndexPtr(), dropped, threads);
+  // One share of the b rows' entries: both matrices' per row.
+  std::vector<int> b_outer(kept + 1);
+  for (Eigen::Index k = 0; k <= kept; ++k)
+    b_outer[k] = H_bb.outerIndexPtr()[k] + H_br.outerIndexPtr()[k];
+  const std::vector<Eigen::Index> b_bounds =
+      SplitRows(b_outer.data(), kept, threads);
+  // c = B_b − H_br d_r⁻¹ B_r.
+  Columns scaled_r = (B_r.array().colwise() * -inverse_d_r.array()).matrix();
+  Columns rhs(kept, 3);
+  Multiply(H_br, scaled_r, b_bounds, &rhs);
+  rhs += B_b;
+  Columns t(dropped, 3);
+  const CgOutcome outcome = RunJacobiCg(
+      [&](const Columns& P, Columns* Q) {
+        Multiply(H_rb, P, r_bounds, &t);  // t = −d_r⁻¹ H_rb p
+        t.array().colwise() *= -inverse_d_r.array();
+        Multiply(H_bb, P, b_bounds, Q, &H_br, &t);
+      },
+      inverse_diagonal, rhs, ColumnNorms(B), tolerance, max_iterations, &x_b);
+  // x_r = d_r⁻¹ (B_r − H_rb x_b); a zero column of B stays zero.
+  Multiply(H_rb, x_b, r_bounds, &t);
+  const Columns x_r =
+      ((B_r - t).array().colwise() * inverse_d_r.array()).matrix();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (eliminate[k])
+      X->row(k) = x_r.row(position[k]);
+    else
+      X->row(k) = x_b.row(position[k]);
+  }
   return outcome;
 }
 

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 namespace liegraph {
 namespace internal {
@@ -34,6 +35,28 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
                           const Eigen::Matrix<double, Eigen::Dynamic, 3>& B,
                           double tolerance, int max_iterations, int threads,
                           Eigen::Matrix<double, Eigen::Dynamic, 3>* X);
+
+// The unknowns SolveByReducedJacobiCg eliminates: an independent set of H's
+// graph (no two of them coupled by an entry of H), chosen greedily in
+// breadth-first order, which on a bipartite graph (a lattice) is one of its
+// two colour classes.
+std::vector<char> EliminableUnknowns(const Eigen::SparseMatrix<double>& H);
+
+// SolveByJacobiCg on the Schur complement: the unknowns r of
+// EliminableUnknowns(H) are eliminated exactly (their block H_rr is
+// diagonal), CG with S's diagonal as preconditioner solves
+// S x_b = B_b − H_br H_rr⁻¹ B_r for the rest, S = H_bb − H_br H_rr⁻¹ H_rb, and
+// x_r = H_rr⁻¹ (B_r − H_rb x_b). The residual of H X = B is then S's
+// residual in the b rows and 0 in the r rows, so the stopping rule and
+// relative_residual are SolveByJacobiCg's with the warm start's residual
+// taken after the elimination. An iteration costs about one product with H,
+// and on a bipartite graph CG on S needs half the iterations (the classical
+// red-black reduction). *eliminated, when given, receives the number of r.
+CgOutcome SolveByReducedJacobiCg(
+    const Eigen::SparseMatrix<double>& H,
+    const Eigen::Matrix<double, Eigen::Dynamic, 3>& B, double tolerance,
+    int max_iterations, int threads,
+    Eigen::Matrix<double, Eigen::Dynamic, 3>* X, int* eliminated = nullptr);
 
 }  // namespace internal
 }  // namespace liegraph

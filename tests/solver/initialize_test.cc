@@ -431,7 +431,8 @@ TEST(InitializeChordalTest, ConjugateGradientsAgreeWithCholeskyOnAGrid) {
   EXPECT_EQ(direct_report.rotation_cg_iterations, 0);
   EXPECT_TRUE(iterative_report.rotation_used_cg);
   EXPECT_TRUE(iterative_report.translation_used_cg);
-  // Jacobi-preconditioned CG on a 12³ lattice (seen: 246 and 167).
+  // Jacobi-preconditioned CG on the Schur complement of half of a 12³
+  // lattice (seen: 130 and 90; 246 and 167 on the whole system).
   EXPECT_GT(iterative_report.rotation_cg_iterations, 1);
   EXPECT_LT(iterative_report.rotation_cg_iterations, 600);
   EXPECT_LT(iterative_report.translation_cg_iterations, 600);

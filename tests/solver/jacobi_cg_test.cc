@@ -22,39 +22,83 @@ using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 // The connection Laplacian of a random graph on `vertices` 3×3 blocks
 // (random rotations on the edges, random weights) plus a small shift:
 // symmetric positive definite, the shape of the chordal rotation system.
+// Adds edge i–j (weight w, rotation R) of a connection Laplacian.
+class ConnectionLaplacian {
+ public:
+  explicit ConnectionLaplacian(int vertices) : diagonal_(vertices, 1e-3) {}
+
+  // R random, or the identity when `consistent` (the rotations of a
+  // noise-free graph whose poses are all equal: H is then the weighted
+  // Laplacian ⊗ I₃ plus the shift, as ill-conditioned as a real graph's).
+  void AddEdge(int i, int j, std::mt19937* rng, bool consistent = false) {
+    std::uniform_real_distribution<double> weight(0.5, 20.0);
+    std::normal_distribution<double> normal;
+    const double w = weight(*rng);
+    Eigen::Matrix3d R = Eigen::Quaterniond(normal(*rng), normal(*rng),
+                                           normal(*rng), normal(*rng))
+                            .normalized()
+                            .toRotationMatrix();
+    if (consistent) R.setIdentity();
+    diagonal_[i] += w;
+    diagonal_[j] += w;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        entries_.emplace_back(3 * i + r, 3 * j + c, -w * R(r, c));
+        entries_.emplace_back(3 * j + c, 3 * i + r, -w * R(r, c));
+      }
+    }
+  }
+
+  Sparse Matrix() const {
+    std::vector<Eigen::Triplet<double>> entries = entries_;
+    const int vertices = static_cast<int>(diagonal_.size());
+    for (int v = 0; v < vertices; ++v)
+      for (int r = 0; r < 3; ++r)
+        entries.emplace_back(3 * v + r, 3 * v + r, diagonal_[v]);
+    Sparse H(3 * vertices, 3 * vertices);
+    H.setFromTriplets(entries.begin(), entries.end());
+    return H;
+  }
+
+ private:
+  std::vector<double> diagonal_;
+  std::vector<Eigen::Triplet<double>> entries_;
+};
+
+// The connection Laplacian of a side³ lattice (edges to the lattice
+// neighbours): a bipartite graph, like the generated grids.
+Sparse LatticeConnectionLaplacian(int side, std::mt19937* rng,
+                                  bool consistent = false) {
+  ConnectionLaplacian laplacian(side * side * side);
+  auto index = [side](int x, int y, int z) {
+    return (z * side + y) * side + x;
+  };
+  for (int z = 0; z < side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        if (x + 1 < side)
+          laplacian.AddEdge(index(x, y, z), index(x + 1, y, z), rng,
+                            consistent);
+        if (y + 1 < side)
+          laplacian.AddEdge(index(x, y, z), index(x, y + 1, z), rng,
+                            consistent);
+        if (z + 1 < side)
+          laplacian.AddEdge(index(x, y, z), index(x, y, z + 1), rng,
+                            consistent);
+      }
+  return laplacian.Matrix();
+}
+
 Sparse RandomConnectionLaplacian(int vertices, int edges_per_vertex,
                                  std::mt19937* rng) {
   std::uniform_int_distribution<int> vertex(0, vertices - 1);
-  std::uniform_real_distribution<double> weight(0.5, 20.0);
-  std::normal_distribution<double> normal;
-  std::vector<Eigen::Triplet<double>> entries;
-  std::vector<double> diagonal(vertices, 1e-3);
-  auto add_edge = [&](int i, int j) {
-    const double w = weight(*rng);
-    const Eigen::Matrix3d R = Eigen::Quaterniond(normal(*rng), normal(*rng),
-                                                 normal(*rng), normal(*rng))
-                                  .normalized()
-                                  .toRotationMatrix();
-    diagonal[i] += w;
-    diagonal[j] += w;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        entries.emplace_back(3 * i + r, 3 * j + c, -w * R(r, c));
-        entries.emplace_back(3 * j + c, 3 * i + r, -w * R(r, c));
-      }
-    }
-  };
-  for (int v = 1; v < vertices; ++v) add_edge(v - 1, v);  // connected
+  ConnectionLaplacian laplacian(vertices);
+  for (int v = 1; v < vertices; ++v) laplacian.AddEdge(v - 1, v, rng);
   for (int k = 0; k < (edges_per_vertex - 1) * vertices; ++k) {
     const int i = vertex(*rng), j = vertex(*rng);
-    if (i != j) add_edge(i, j);
+    if (i != j) laplacian.AddEdge(i, j, rng);
   }
-  for (int v = 0; v < vertices; ++v)
-    for (int r = 0; r < 3; ++r)
-      entries.emplace_back(3 * v + r, 3 * v + r, diagonal[v]);
-  Sparse H(3 * vertices, 3 * vertices);
-  H.setFromTriplets(entries.begin(), entries.end());
-  return H;
+  return laplacian.Matrix();
 }
 
 Columns RandomColumns(Eigen::Index rows, std::mt19937* rng) {
@@ -184,6 +228,128 @@ TEST(JacobiCgTest, LargeSystemAgreesWithEigensConjugateGradient) {
     EXPECT_LE((X.col(c) - x).norm(), 1e-7 * x.norm());
   }
   EXPECT_NEAR(outcome.iterations, eigen_iterations, 2);
+}
+
+// No two eliminated unknowns are coupled, and every kept one is coupled to
+// an eliminated one (the set is maximal).
+void ExpectMaximalIndependentSet(const Sparse& H,
+                                 const std::vector<char>& eliminate) {
+  for (int k = 0; k < H.outerSize(); ++k) {
+    bool coupled_to_eliminated = false;
+    for (Sparse::InnerIterator it(H, k); it; ++it) {
+      if (it.row() == k) continue;
+      if (eliminate[it.row()]) coupled_to_eliminated = true;
+    }
+    if (eliminate[k])
+      EXPECT_FALSE(coupled_to_eliminated) << "unknown " << k;
+    else
+      EXPECT_TRUE(coupled_to_eliminated) << "unknown " << k;
+  }
+}
+
+TEST(ReducedJacobiCgTest, EliminatesAMaximalIndependentSet) {
+  std::mt19937 rng(7);
+  const Sparse H = RandomConnectionLaplacian(300, 3, &rng);
+  const std::vector<char> eliminate = internal::EliminableUnknowns(H);
+  ExpectMaximalIndependentSet(H, eliminate);
+}
+
+// On a lattice the breadth-first greedy set is a colour class: half of the
+// vertices (side even), all three unknowns of each.
+TEST(ReducedJacobiCgTest, EliminatesAColourClassOfALattice) {
+  std::mt19937 rng(8);
+  const Sparse H = LatticeConnectionLaplacian(8, &rng);
+  const std::vector<char> eliminate = internal::EliminableUnknowns(H);
+  ExpectMaximalIndependentSet(H, eliminate);
+  EXPECT_EQ(std::count(eliminate.begin(), eliminate.end(), 1), H.rows() / 2);
+}
+
+TEST(ReducedJacobiCgTest, SolvesAsTheSparseCholeskyDoes) {
+  std::mt19937 rng(9);
+  for (const bool lattice : {false, true}) {
+    const Sparse H = lattice ? LatticeConnectionLaplacian(7, &rng)
+                             : RandomConnectionLaplacian(300, 3, &rng);
+    const Columns B = RandomColumns(H.rows(), &rng);
+    const Columns exact = Eigen::SimplicialLDLT<Sparse>(H).solve(B);
+    Columns X = RandomColumns(H.rows(), &rng);  // a warm start far off
+    int eliminated = 0;
+    const internal::CgOutcome outcome = internal::SolveByReducedJacobiCg(
+        H, B, 1e-12, 10000, 0, &X, &eliminated);
+    ASSERT_TRUE(outcome.converged) << lattice;
+    EXPECT_GT(eliminated, H.rows() / 5) << lattice;
+    EXPECT_LE(outcome.relative_residual, 1e-12);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LE((B.col(c) - H * X.col(c)).norm(), 1e-10 * B.col(c).norm())
+          << lattice;
+      EXPECT_LE((X.col(c) - exact.col(c)).norm(), 1e-6 * exact.col(c).norm())
+          << lattice;
+    }
+  }
+}
+
+// The red-black reduction: on a bipartite graph CG on the Schur complement
+// takes about half the iterations of CG on H, to the same true residual.
+TEST(ReducedJacobiCgTest, HalvesTheIterationsOnALattice) {
+  std::mt19937 rng(10);
+  const Sparse H = LatticeConnectionLaplacian(12, &rng, true);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  Columns full = Columns::Zero(H.rows(), 3), reduced = full;
+  const internal::CgOutcome plain =
+      internal::SolveByJacobiCg(H, B, 1e-8, 10000, 0, &full);
+  const internal::CgOutcome schur =
+      internal::SolveByReducedJacobiCg(H, B, 1e-8, 10000, 0, &reduced);
+  ASSERT_TRUE(plain.converged);
+  ASSERT_TRUE(schur.converged);
+  EXPECT_GT(plain.iterations, 40);
+  EXPECT_LE(schur.iterations, 0.6 * plain.iterations);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_LE((B.col(c) - H * reduced.col(c)).norm(), 1.1e-8 * B.col(c).norm());
+}
+
+TEST(ReducedJacobiCgTest, ZeroColumnsAndTheIterationLimit) {
+  std::mt19937 rng(11);
+  const Sparse H = RandomConnectionLaplacian(400, 3, &rng);
+  Columns B = RandomColumns(H.rows(), &rng);
+  B.col(1).setZero();
+  Columns X = RandomColumns(H.rows(), &rng);
+  internal::CgOutcome outcome =
+      internal::SolveByReducedJacobiCg(H, B, 1e-10, 2, 0, &X);
+  EXPECT_FALSE(outcome.converged);
+  EXPECT_EQ(outcome.iterations, 2);
+  EXPECT_TRUE(X.allFinite());
+  EXPECT_EQ(X.col(1).norm(), 0.0);
+  outcome = internal::SolveByReducedJacobiCg(H, B, 1e-10, 10000, 0, &X);
+  EXPECT_TRUE(outcome.converged);
+  EXPECT_EQ(X.col(1).norm(), 0.0);
+  EXPECT_LE((B.col(0) - H * X.col(0)).norm(), 1e-9 * B.col(0).norm());
+}
+
+TEST(ReducedJacobiCgTest, NoPositiveCurvatureIsNotConvergence) {
+  std::mt19937 rng(12);
+  const Sparse H = -RandomConnectionLaplacian(50, 3, &rng);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  Columns X = Columns::Zero(H.rows(), 3);
+  EXPECT_FALSE(
+      internal::SolveByReducedJacobiCg(H, B, 1e-10, 1000, 0, &X).converged);
+  EXPECT_TRUE(X.allFinite());
+}
+
+// Each row of a product is summed in the same order whatever the split, so
+// the run on 4 threads is the run on one, bit for bit.
+TEST(ReducedJacobiCgTest, ThreadsDoNotChangeTheIterates) {
+  std::mt19937 rng(13);
+  // Large enough for both products of S (rows b, rows r) to be split.
+  const Sparse H = RandomConnectionLaplacian(30000, 5, &rng);
+  ASSERT_GT(H.nonZeros(), 2500000);
+  const Columns B = RandomColumns(H.rows(), &rng);
+  Columns one = Columns::Zero(H.rows(), 3), four = one;
+  const internal::CgOutcome a =
+      internal::SolveByReducedJacobiCg(H, B, 1e-8, 5000, 1, &one);
+  const internal::CgOutcome b =
+      internal::SolveByReducedJacobiCg(H, B, 1e-8, 5000, 4, &four);
+  ASSERT_TRUE(a.converged);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(one, four);
 }
 
 }  // namespace
