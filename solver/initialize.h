@@ -61,9 +61,11 @@ struct ChordalOptions {
     // Conjugate gradients with the diagonal (Jacobi) preconditioner,
     // warm-started from the rotations and translations composed along a
     // breadth-first tree, on the Schur complement of an independent set of
-    // vertices (eliminated exactly; on a lattice half of them, and half the
-    // iterations); the three right-hand sides iterate together, each
-    // product shared by them and split over the hardware threads.
+    // unknowns (eliminated exactly: in the rotation and translation systems
+    // of a lattice half of them, and half the iterations; in the joint
+    // system, whose four unknowns per vertex are coupled, at most one per
+    // vertex); the three right-hand sides iterate together, each product
+    // shared by them and split over the hardware threads.
     kConjugateGradient,
   };
   LinearSolver linear_solver = LinearSolver::kAutomatic;

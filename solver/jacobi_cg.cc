@@ -201,16 +201,24 @@ std::vector<char> EliminableUnknowns(const Eigen::SparseMatrix<double>& H) {
   std::vector<char> seen(n, 0), eliminate(n, 0);
   std::vector<Eigen::Index> queue;
   queue.reserve(n);
+  // Only an unknown with a finite positive diagonal can be eliminated
+  // (H_rr⁻¹ must exist); an explicitly stored zero couples nothing.
+  std::vector<char> eligible(n, 0);
+  const double* value = H.valuePtr();
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (int p = outer[k]; p < outer[k + 1]; ++p)
+      if (inner[p] == k) eligible[k] = std::isfinite(value[p]) && value[p] > 0;
   for (Eigen::Index root = 0; root < n; ++root) {
     if (seen[root]) continue;
     seen[root] = 1;
     queue.assign(1, root);
     for (size_t head = 0; head < queue.size(); ++head) {
       const Eigen::Index k = queue[head];
-      bool free = true;  // no coupled unknown eliminated already
+      bool free = eligible[k];  // and no coupled unknown eliminated already
       for (int p = outer[k]; p < outer[k + 1]; ++p) {
         const int i = inner[p];
         if (i == k) continue;
+        if (value[p] == 0) continue;
         if (eliminate[i]) free = false;
         if (!seen[i]) {
           seen[i] = 1;
@@ -254,19 +262,23 @@ CgOutcome SolveByReducedJacobiCg(
         }
       }
     }
-    H_bb.reserve(bb);
-    H_br.reserve(br);
-    H_rb.reserve(rb);
+    // (Eigen's reserve on an empty matrix would allocate 0 bytes.)
+    if (kept > 0) {
+      H_bb.reserve(bb);
+      H_br.reserve(br);
+    }
+    if (dropped > 0) H_rb.reserve(rb);
     for (Eigen::Index k = 0; k < n; ++k) {
       const int pk = position[k];
       for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
         const Eigen::Index i = it.row();
         const int pi = position[i];
         if (eliminate[k]) {
+          // Another eliminated unknown i ≠ k holds an explicit zero here.
           if (!eliminate[i]) {
             H_rb.insert(pk, pi) = it.value();
-          } else if (i == k && it.value() != 0) {
-            inverse_d_r(pk) = 1 / it.value();
+          } else if (i == k) {
+            inverse_d_r(pk) = 1 / it.value();  // > 0: EliminableUnknowns
           }
         } else {
           (eliminate[i] ? H_br : H_bb).insert(pk, pi) = it.value();

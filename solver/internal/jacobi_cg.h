@@ -37,9 +37,9 @@ CgOutcome SolveByJacobiCg(const Eigen::SparseMatrix<double>& H,
                           Eigen::Matrix<double, Eigen::Dynamic, 3>* X);
 
 // The unknowns SolveByReducedJacobiCg eliminates: an independent set of H's
-// graph (no two of them coupled by an entry of H), chosen greedily in
-// breadth-first order, which on a bipartite graph (a lattice) is one of its
-// two colour classes.
+// graph (no two of them coupled by a nonzero entry of H) among the unknowns
+// with a finite positive diagonal, chosen greedily in breadth-first order,
+// which on a bipartite graph (a lattice) is one of its two colour classes.
 std::vector<char> EliminableUnknowns(const Eigen::SparseMatrix<double>& H);
 
 // SolveByJacobiCg on the Schur complement: the unknowns r of

@@ -432,10 +432,10 @@ TEST(InitializeChordalTest, ConjugateGradientsAgreeWithCholeskyOnAGrid) {
   EXPECT_TRUE(iterative_report.rotation_used_cg);
   EXPECT_TRUE(iterative_report.translation_used_cg);
   // Jacobi-preconditioned CG on the Schur complement of half of a 12³
-  // lattice (seen: 130 and 90; 246 and 167 on the whole system).
+  // lattice (seen: 132 and 85; 246 and 167 on the whole system).
   EXPECT_GT(iterative_report.rotation_cg_iterations, 1);
-  EXPECT_LT(iterative_report.rotation_cg_iterations, 600);
-  EXPECT_LT(iterative_report.translation_cg_iterations, 600);
+  EXPECT_LT(iterative_report.rotation_cg_iterations, 180);
+  EXPECT_LT(iterative_report.translation_cg_iterations, 130);
   ExpectPosesNear(iterative_poses, direct_poses, 1e-7, 1e-6);
   const double objective = ChordalObjective(test.graph, direct_poses);
   EXPECT_NEAR(ChordalObjective(test.graph, iterative_poses), objective,

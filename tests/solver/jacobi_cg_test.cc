@@ -19,10 +19,9 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
-// The connection Laplacian of a random graph on `vertices` 3×3 blocks
-// (random rotations on the edges, random weights) plus a small shift:
-// symmetric positive definite, the shape of the chordal rotation system.
-// Adds edge i–j (weight w, rotation R) of a connection Laplacian.
+// A connection Laplacian on 3×3 blocks (a rotation and a weight on each
+// edge) plus a small shift: symmetric positive definite, the shape of the
+// chordal rotation system.
 class ConnectionLaplacian {
  public:
   explicit ConnectionLaplacian(int vertices) : diagonal_(vertices, 1e-3) {}
@@ -89,6 +88,7 @@ Sparse LatticeConnectionLaplacian(int side, std::mt19937* rng,
   return laplacian.Matrix();
 }
 
+// Random rotations and weights on a path plus random edges.
 Sparse RandomConnectionLaplacian(int vertices, int edges_per_vertex,
                                  std::mt19937* rng) {
   std::uniform_int_distribution<int> vertex(0, vertices - 1);
@@ -254,14 +254,39 @@ TEST(ReducedJacobiCgTest, EliminatesAMaximalIndependentSet) {
   ExpectMaximalIndependentSet(H, eliminate);
 }
 
-// On a lattice the breadth-first greedy set is a colour class: half of the
-// vertices (side even), all three unknowns of each.
+// On a lattice the breadth-first greedy set is a colour class: the three
+// unknowns of every vertex whose x + y + z has the parity of the first's.
 TEST(ReducedJacobiCgTest, EliminatesAColourClassOfALattice) {
   std::mt19937 rng(8);
-  const Sparse H = LatticeConnectionLaplacian(8, &rng);
+  const int side = 8;
+  const Sparse H = LatticeConnectionLaplacian(side, &rng);
   const std::vector<char> eliminate = internal::EliminableUnknowns(H);
-  ExpectMaximalIndependentSet(H, eliminate);
-  EXPECT_EQ(std::count(eliminate.begin(), eliminate.end(), 1), H.rows() / 2);
+  for (int k = 0; k < H.rows(); ++k) {
+    const int v = k / 3;
+    const int parity = (v % side + v / side % side + v / (side * side)) % 2;
+    EXPECT_EQ(eliminate[k], parity == 0) << "unknown " << k;
+  }
+}
+
+// An unknown whose diagonal is not positive is kept (H_rr⁻¹ would not
+// exist): on this indefinite H CG then meets negative curvature instead of
+// reporting a wrong solution as converged.
+TEST(ReducedJacobiCgTest, KeepsUnknownsWithoutAPositiveDiagonal) {
+  Sparse H(2, 2);
+  H.insert(0, 0) = 0;  // stored, zero
+  H.insert(0, 1) = 1;
+  H.insert(1, 0) = 1;
+  H.insert(1, 1) = 3;
+  H.makeCompressed();
+  const std::vector<char> eliminate = internal::EliminableUnknowns(H);
+  EXPECT_EQ(eliminate, (std::vector<char>{0, 1}));
+  Columns B(2, 3);
+  B << 1, 2, 3, 4, 5, 6;
+  Columns X = Columns::Zero(2, 3);
+  const internal::CgOutcome outcome =
+      internal::SolveByReducedJacobiCg(H, B, 1e-12, 100, 0, &X);
+  EXPECT_FALSE(outcome.converged);
+  EXPECT_TRUE(X.allFinite());
 }
 
 TEST(ReducedJacobiCgTest, SolvesAsTheSparseCholeskyDoes) {
@@ -338,9 +363,11 @@ TEST(ReducedJacobiCgTest, NoPositiveCurvatureIsNotConvergence) {
 // the run on 4 threads is the run on one, bit for bit.
 TEST(ReducedJacobiCgTest, ThreadsDoNotChangeTheIterates) {
   std::mt19937 rng(13);
-  // Large enough for both products of S (rows b, rows r) to be split.
-  const Sparse H = RandomConnectionLaplacian(30000, 5, &rng);
-  ASSERT_GT(H.nonZeros(), 2500000);
+  // Large enough for both products of S to be split in two: H_rb and
+  // [H_bb H_br] have over 10⁶ entries each (half of the 34³ vertices are
+  // eliminated).
+  const Sparse H = LatticeConnectionLaplacian(34, &rng);
+  ASSERT_GT(H.nonZeros(), 2000000);
   const Columns B = RandomColumns(H.rows(), &rng);
   Columns one = Columns::Zero(H.rows(), 3), four = one;
   const internal::CgOutcome a =
