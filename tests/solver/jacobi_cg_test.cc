@@ -195,15 +195,19 @@ TEST(JacobiCgTest, ColumnsFinishingEarlyDoNotChangeTheOthers) {
             *std::max_element(iterations.begin(), iterations.end()));
 }
 
+// Both solvers, on H and on its Schur complement (negative definite too).
 TEST(JacobiCgTest, NoPositiveCurvatureIsNotConvergence) {
   std::mt19937 rng(6);
   const Sparse H = -RandomConnectionLaplacian(50, 3, &rng);  // negative
   const Columns B = RandomColumns(H.rows(), &rng);
-  Columns X = Columns::Zero(H.rows(), 3);
-  const internal::CgOutcome outcome =
-      internal::SolveByJacobiCg(H, B, 1e-10, 1000, 0, &X);
-  EXPECT_FALSE(outcome.converged);
-  EXPECT_TRUE(X.allFinite());
+  for (const bool reduced : {false, true}) {
+    Columns X = Columns::Zero(H.rows(), 3);
+    const internal::CgOutcome outcome =
+        reduced ? internal::SolveByReducedJacobiCg(H, B, 1e-10, 1000, 0, &X)
+                : internal::SolveByJacobiCg(H, B, 1e-10, 1000, 0, &X);
+    EXPECT_FALSE(outcome.converged) << reduced;
+    EXPECT_TRUE(X.allFinite()) << reduced;
+  }
 }
 
 // Over 10⁶ entries the product is split over the hardware threads; each row
@@ -347,16 +351,6 @@ TEST(ReducedJacobiCgTest, ZeroColumnsAndTheIterationLimit) {
   EXPECT_TRUE(outcome.converged);
   EXPECT_EQ(X.col(1).norm(), 0.0);
   EXPECT_LE((B.col(0) - H * X.col(0)).norm(), 1e-9 * B.col(0).norm());
-}
-
-TEST(ReducedJacobiCgTest, NoPositiveCurvatureIsNotConvergence) {
-  std::mt19937 rng(12);
-  const Sparse H = -RandomConnectionLaplacian(50, 3, &rng);
-  const Columns B = RandomColumns(H.rows(), &rng);
-  Columns X = Columns::Zero(H.rows(), 3);
-  EXPECT_FALSE(
-      internal::SolveByReducedJacobiCg(H, B, 1e-10, 1000, 0, &X).converged);
-  EXPECT_TRUE(X.allFinite());
 }
 
 // Each row of a product is summed in the same order whatever the split, so
