@@ -231,6 +231,71 @@ std::vector<char> EliminableUnknowns(const Eigen::SparseMatrix<double>& H) {
   return eliminate;
 }
 
+namespace {
+
+// H split at the eliminated unknowns, each part in its own numbering
+// (`position`): rows b as H_bb and H_br, rows r as H_rb, all row-major, and
+// d_r⁻¹ = diag(H_rr)⁻¹.
+struct SplitSystem {
+  RowMajorSparse H_bb, H_br, H_rb;
+  Eigen::VectorXd inverse_d_r;
+};
+
+SplitSystem SplitAtEliminated(const Eigen::SparseMatrix<double>& H,
+                              const std::vector<char>& eliminate,
+                              const std::vector<int>& position,
+                              Eigen::Index kept, Eigen::Index dropped) {
+  const Eigen::Index n = H.outerSize();
+  SplitSystem split{RowMajorSparse(kept, kept), RowMajorSparse(kept, dropped),
+                    RowMajorSparse(dropped, kept),
+                    Eigen::VectorXd::Ones(dropped)};
+  RowMajorSparse& H_bb = split.H_bb;
+  RowMajorSparse& H_br = split.H_br;
+  RowMajorSparse& H_rb = split.H_rb;
+  Eigen::VectorXi bb = Eigen::VectorXi::Zero(kept),
+                  br = Eigen::VectorXi::Zero(kept),
+                  rb = Eigen::VectorXi::Zero(dropped);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+      const Eigen::Index i = it.row();  // row k of H is its column k
+      if (eliminate[k]) {
+        if (!eliminate[i]) ++rb(position[k]);
+      } else {
+        ++(eliminate[i] ? br : bb)(position[k]);
+      }
+    }
+  }
+  // (Eigen's reserve on an empty matrix would allocate 0 bytes.)
+  if (kept > 0) {
+    H_bb.reserve(bb);
+    H_br.reserve(br);
+  }
+  if (dropped > 0) H_rb.reserve(rb);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const int pk = position[k];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+      const Eigen::Index i = it.row();
+      const int pi = position[i];
+      if (eliminate[k]) {
+        // Another eliminated unknown i ≠ k holds an explicit zero here.
+        if (!eliminate[i]) {
+          H_rb.insert(pk, pi) = it.value();
+        } else if (i == k) {
+          split.inverse_d_r(pk) = 1 / it.value();  // > 0: EliminableUnknowns
+        }
+      } else {
+        (eliminate[i] ? H_br : H_bb).insert(pk, pi) = it.value();
+      }
+    }
+  }
+  H_bb.makeCompressed();
+  H_br.makeCompressed();
+  H_rb.makeCompressed();
+  return split;
+}
+
+}  // namespace
+
 CgOutcome SolveByReducedJacobiCg(
     const Eigen::SparseMatrix<double>& H,
     const Eigen::Matrix<double, Eigen::Dynamic, 3>& B, double tolerance,
@@ -245,50 +310,12 @@ CgOutcome SolveByReducedJacobiCg(
   for (Eigen::Index k = 0; k < n; ++k)
     position[k] = static_cast<int>(eliminate[k] ? dropped++ : kept++);
   if (eliminated != nullptr) *eliminated = static_cast<int>(dropped);
-  // H_bb, H_br (rows b) and H_rb (rows r), row-major; d_r = diag(H_rr).
-  RowMajorSparse H_bb(kept, kept), H_br(kept, dropped), H_rb(dropped, kept);
-  Eigen::VectorXd inverse_d_r = Eigen::VectorXd::Ones(dropped);
-  {
-    Eigen::VectorXi bb = Eigen::VectorXi::Zero(kept),
-                    br = Eigen::VectorXi::Zero(kept),
-                    rb = Eigen::VectorXi::Zero(dropped);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
-        const Eigen::Index i = it.row();  // row k of H is its column k
-        if (eliminate[k]) {
-          if (!eliminate[i]) ++rb(position[k]);
-        } else {
-          ++(eliminate[i] ? br : bb)(position[k]);
-        }
-      }
-    }
-    // (Eigen's reserve on an empty matrix would allocate 0 bytes.)
-    if (kept > 0) {
-      H_bb.reserve(bb);
-      H_br.reserve(br);
-    }
-    if (dropped > 0) H_rb.reserve(rb);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const int pk = position[k];
-      for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
-        const Eigen::Index i = it.row();
-        const int pi = position[i];
-        if (eliminate[k]) {
-          // Another eliminated unknown i ≠ k holds an explicit zero here.
-          if (!eliminate[i]) {
-            H_rb.insert(pk, pi) = it.value();
-          } else if (i == k) {
-            inverse_d_r(pk) = 1 / it.value();  // > 0: EliminableUnknowns
-          }
-        } else {
-          (eliminate[i] ? H_br : H_bb).insert(pk, pi) = it.value();
-        }
-      }
-    }
-    H_bb.makeCompressed();
-    H_br.makeCompressed();
-    H_rb.makeCompressed();
-  }
+  const SplitSystem split =
+      SplitAtEliminated(H, eliminate, position, kept, dropped);
+  const RowMajorSparse& H_bb = split.H_bb;
+  const RowMajorSparse& H_br = split.H_br;
+  const RowMajorSparse& H_rb = split.H_rb;
+  const Eigen::VectorXd& inverse_d_r = split.inverse_d_r;
   // S = H_bb − H_br d_r⁻¹ H_rb; its diagonal for the preconditioner.
   Eigen::VectorXd inverse_diagonal = Eigen::VectorXd::Ones(kept);
   for (Eigen::Index k = 0; k < kept; ++k) {
@@ -324,8 +351,8 @@ CgOutcome SolveByReducedJacobiCg(
   Columns t(dropped, 3);
   const CgOutcome outcome = RunJacobiCg(
       [&](const Columns& P, Columns* Q) {
-        Multiply(H_rb, P, r_bounds, &t);  // t = −d_r⁻¹ H_rb p
-        t.array().colwise() *= -inverse_d_r.array();
+        Multiply(H_rb, P, r_bounds, &t);
+        t.array().colwise() *= -inverse_d_r.array();  // t = −d_r⁻¹ H_rb p
         Multiply(H_bb, P, b_bounds, Q, &H_br, &t);
       },
       inverse_diagonal, rhs, ColumnNorms(B), tolerance, max_iterations, &x_b);
