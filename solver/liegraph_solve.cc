@@ -10,8 +10,6 @@
 #include <ceres/types.h>
 #include <gflags/gflags.h>
 #include <glog/logging.h>
-#include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -21,6 +19,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
@@ -32,26 +31,8 @@
 #include "liegraph/solver/planar.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tools/command_line.h"
+#include "liegraph/tools/heap.h"
 #include "liegraph/tools/interrupts.h"
-
-namespace liegraph {
-namespace {
-
-// How the process's heap is set up before solving (--heap).
-enum class HeapMode { kHugePages, kKeep, kGlibc };
-
-}  // namespace
-
-template <>
-struct EnumNames<HeapMode> {
-  static constexpr std::array<EnumName<HeapMode>, 3> kTable{{
-      {HeapMode::kHugePages, "huge_pages"},
-      {HeapMode::kKeep, "keep"},
-      {HeapMode::kGlibc, "glibc"},
-  }};
-};
-
-}  // namespace liegraph
 
 namespace lg = liegraph;
 
@@ -431,6 +412,7 @@ int SolveAndReport(const BasicPoseGraph<Group>& graph,
   run.dataset = inputs.dataset;
   run.graph = &graph;
   run.heap = FLAGS_heap;
+  run.glibc_tunables = GlibcTunables();
   Status status = SolveGraph(graph, run.options, &run.report);
   printer->Finish();
   if (!status.ok()) return ReportFailure(status);
@@ -482,33 +464,11 @@ int Run() {
                               inputs, run, &printer);
 }
 
-// A solve touches tens of megabytes of fresh heap (the graph, the chordal
-// system, Ceres' Jacobian and normal equations), and on virtual machines
-// each 4 KiB page fault costs several microseconds. So: keep freed memory in
-// the heap instead of returning it to the kernel (LM allocates and frees the
-// same large buffers every iteration), grow the heap once by 80 MiB and ask
-// for transparent huge pages on it (bench/report.md, "heap" levers). Memory
-// is still only committed when touched.
-void TuneTheHeap(HeapMode mode) {
-  if (mode == HeapMode::kGlibc) return;
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_TOP_PAD, 64 << 20);
-  if (mode != HeapMode::kHugePages) return;
-  const uintptr_t start = reinterpret_cast<uintptr_t>(sbrk(0));
-  void* volatile grow = std::malloc(16 << 20);  // volatile: not elided
-  const uintptr_t end = reinterpret_cast<uintptr_t>(sbrk(0));
-  const uintptr_t huge_page = 2 << 20;
-  const uintptr_t begin = (start + huge_page - 1) & ~(huge_page - 1);
-  if (end > begin)
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  std::free(grow);
-}
-
 }  // namespace
 }  // namespace liegraph
 
 int main(int argc, char** argv) {
+  const std::vector<std::string> arguments(argv, argv + argc);
   liegraph::ParseCommandLine(
       "optimises a pose graph (3-D or planar)\n"
       "  liegraph_solve                       solve the embedded default (a "
@@ -518,6 +478,8 @@ int main(int argc, char** argv) {
       __FILE__, &argc, &argv);
   liegraph::HeapMode heap = liegraph::HeapMode::kHugePages;
   liegraph::ParseName(FLAGS_heap, &heap);
+  if (liegraph::WantsHugePageTunable(heap, FLAGS_input))
+    liegraph::RunAgainWithHugePageTunable(arguments);
   liegraph::TuneTheHeap(heap);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = google::GLOG_WARNING;

@@ -239,6 +239,7 @@ void AddSummaryFields(const BasicSolveToolRun<Group>& run,
   json.Add("max_cg_iterations", options.max_cg_iterations);
   json.Add("preconditioner", NameOf(report.preconditioner));
   json.Add("heap", run.heap);
+  json.Add("glibc_tunables", run.glibc_tunables);
   json.Add("iterations", report.iterations);
   AddPhaseSeconds(run, &json);
   json.Add("termination", report.termination);

@@ -26,8 +26,9 @@ struct BasicSolveToolRun {
   std::string dataset;  // the input's name
   const BasicPoseGraph<Group>* graph = nullptr;
   SolveOptions options;
-  std::string heap;         // --heap
-  double read_seconds = 0;  // the input and the ground truth
+  std::string heap;            // --heap
+  std::string glibc_tunables;  // GLIBC_TUNABLES as the process started
+  double read_seconds = 0;     // the input and the ground truth
   BasicSolveReport<Group> report;
   std::optional<TrajectoryErrors> errors;  // with a ground truth
   // With a ground truth and a robust solve.

@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "liegraph/datasets/g2o.h"
 #include "liegraph/tests/support/tool_test_support.h"
+#include "liegraph/tools/heap.h"
 
 namespace liegraph {
 namespace {
@@ -117,6 +119,51 @@ TEST_F(SolveFlags, Heap) {
               mode);
   }
   ExpectBadValue("--heap=tcmalloc", "unknown value 'tcmalloc' for --heap");
+}
+
+// --heap=huge_pages runs the tool again with glibc's huge-page tunable added
+// to the user's GLIBC_TUNABLES when the input is large (here: the grid and
+// 64 MiB of comments); a hugetlb the user set (=0 opts out) is kept; smaller
+// inputs and the other modes leave the environment as it is.
+TEST_F(SolveFlags, HeapHugePageTunable) {
+#if !defined(__GLIBC__) || (__GLIBC__ == 2 && __GLIBC_MINOR__ < 35) || \
+    __GLIBC__ < 2
+  GTEST_SKIP() << "glibc.malloc.hugetlb needs glibc 2.35 or later";
+#endif
+  {
+    std::ofstream big(Path("big.g2o"));
+    big << Slurp(Path("grid.g2o"));
+    const std::string comment = "# " + std::string(1021, 'x') + "\n";
+    for (long long written = 0; written < kHugePageTunableInputBytes;
+         written += static_cast<long long>(comment.size()))
+      big << comment;
+  }
+  const auto tunables_seen = [this](const std::string& environment,
+                                    const std::string& flags) {
+    const RunResult run =
+        Exec("env " + environment + " " + LIEGRAPH_SOLVE_BINARY,
+             "--quiet --summary_json=" + Path("s.json") + " " + flags);
+    EXPECT_EQ(run.exit_code, 0) << environment << " " << flags << run.err;
+    return JsonString(Slurp(Path("s.json")), "glibc_tunables");
+  };
+  const std::string big = "--input=" + Path("big.g2o");
+  const std::string small = "--input=" + Path("grid.g2o");
+  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big), kHugePageTunable);
+  EXPECT_EQ(tunables_seen("GLIBC_TUNABLES=glibc.malloc.arena_max=2", big),
+            std::string("glibc.malloc.arena_max=2:") + kHugePageTunable);
+  EXPECT_EQ(tunables_seen("GLIBC_TUNABLES=glibc.malloc.hugetlb=0", big),
+            "glibc.malloc.hugetlb=0");
+  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", small), "");
+  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big + " --heap=keep"), "");
+  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big + " --heap=glibc"), "");
+  // The second run got every argument: its flags and outputs are the same.
+  const RunResult run =
+      Exec("env -u GLIBC_TUNABLES " + std::string(LIEGRAPH_SOLVE_BINARY),
+           "--quiet " + big + " --output=" + Path("solved.g2o") +
+               " --max_iterations 1");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(fs::exists(Path("solved.g2o")));
+  EXPECT_THAT(run.out, HasSubstr("after 1 iterations"));
 }
 
 TEST_F(SolveFlags, CeresReport) {
