@@ -2,16 +2,17 @@
 """liegraph scale benchmark: generated graphs of growing size, default
 configuration; writes bench/scale.md and bench/plots/scale-shapes.png.
 
-For every --shapes × --poses (`liegraph_generate --shape=S --poses=N
---seed=1`): the whole process's wall time, its split (read, init, build,
+For every --shapes × --poses up to the shape's --max_poses
+(`liegraph_generate --shape=S --poses=N --seed=1`): the whole process's wall time, its split (read, init, build,
 solve = evaluation + linear solver + Ceres' own work), LM iterations, the
 linear solver chosen, peak resident memory and the final g2o χ². Sizes up
 to --direct_up_to poses are also solved with the sparse Cholesky forced
 (the exact linear solver), and the default's χ² is given relative to it.
 The fitted exponent is that of wall time against poses (least squares,
 log-log) per shape. 1 000 000 poses are opt-in (--poses=...,1000000):
-about 6 minutes and 8 GB for the grid. Sphere and random shapes are
-opt-in too (--shapes=grid,sphere,random).
+about 4 minutes and 7.5 GB for the grid. Spheres and random graphs stop
+at --max_poses (100 000 by default: CGNR needs far more iterations on
+them than on grids).
 Reuses bench/benchmark.py's runner (Tools, cell).
 """
 import argparse
@@ -28,9 +29,16 @@ def run(tools, args):
     rows = []
     shapes = args.shapes.split(",")
     sizes = [int(n) for n in args.poses.split(",")]
-    progress = B.Progress("scale", [n for _ in shapes for n in sizes])
+    sizes_of = {shape: [n for n in sizes if n <= args.max_poses.get(shape, n)]
+                for shape in shapes}
     for shape in shapes:
-        for n in sizes:
+        skipped = [n for n in sizes if n not in sizes_of[shape]]
+        if skipped:
+            B.log(f"scale: {shape} stops at {args.max_poses[shape]} poses (--max_poses): "
+                  f"not {', '.join(map(str, skipped))}")
+    progress = B.Progress("scale", [n for shape in shapes for n in sizes_of[shape]])
+    for shape in shapes:
+        for n in sizes_of[shape]:
             graph, truth = tools.generate(f"scale-{shape}-{n}",
                                           [f"--shape={shape}", f"--poses={n}", "--seed=1"])
             row = {"shape": shape, "poses": n,
@@ -46,6 +54,17 @@ def run(tools, args):
             for path in (graph, truth):
                 os.remove(path)
     return rows
+
+
+def size_caps(text):
+    """--max_poses: "shape:poses,..." as a dict."""
+    caps = {}
+    for item in filter(None, text.split(",")):
+        shape, _, poses = item.partition(":")
+        if not poses.isdigit():
+            raise argparse.ArgumentTypeError(f"'{item}' is not shape:poses")
+        caps[shape] = int(poses)
+    return caps
 
 
 def fits(rows):
@@ -86,7 +105,9 @@ def write_report(results, path):
              "2e10 flops per step, else CGNR with the block-Jacobi preconditioner); wall time of the "
              "whole process, median of the runs of each cell. \"vs direct\" is the default's final g2o "
              "χ² relative to that of the same graph solved with the sparse Cholesky forced (run where "
-             "the graph has at most the --direct_up_to poses).", "",
+             "the graph has at most the --direct_up_to poses). Largest size per shape (--max_poses): "
+             + (", ".join(f"{k} {v}" for k, v in sorted(results.get("max_poses", {}).items()))
+                or "none") + ".", "",
              "![scale](plots/scale-shapes.png)", "",
              "| shape | poses | edges | linear solver | wall s | read / init / build / solve s | "
              "eval / linear / other s | LM iterations | peak RSS MB | g2o χ² | vs direct | direct wall s |",
@@ -120,9 +141,11 @@ def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--shapes", default="grid",
-                        help="generator shapes, comma-separated (sphere and random are opt-in: CGNR "
-                             "took 98 s on a 100k-pose sphere and over 8 minutes at 300k)")
+    parser.add_argument("--shapes", default="grid,sphere,random",
+                        help="generator shapes, comma-separated")
+    parser.add_argument("--max_poses", type=size_caps, default="sphere:100000,random:100000",
+                        help="the largest size per shape, shape:poses comma-separated (CGNR took "
+                             "98 s on a 100k-pose sphere and over 8 minutes at 300k)")
     parser.add_argument("--poses", default="10000,30000,100000,300000")
     parser.add_argument("--direct_up_to", type=int, default=10000,
                         help="also solve with the sparse Cholesky up to this many poses")
@@ -138,6 +161,9 @@ def main():
     parser.add_argument("--command", default="")
     args = parser.parse_args()
     args.extra = args.extra.split()
+    unknown = set(args.max_poses) - set(args.shapes.split(","))
+    if unknown and args.max_poses != size_caps(parser.get_default("max_poses")):
+        parser.error(f"--max_poses names shapes not in --shapes: {', '.join(sorted(unknown))}")
     os.makedirs(args.work, exist_ok=True)
     results_path = os.path.join(args.work, "scale_results.json")
     if args.report_only:
@@ -147,6 +173,7 @@ def main():
         started = time.monotonic()
         tools = B.Tools(args.build, args.work, args.timeout)
         results = {"machine": B.machine_info(), "command": args.command or "scripts/benchmark-scale.sh"}
+        results["max_poses"] = args.max_poses
         results["rows"] = run(tools, args)
         results["elapsed"] = time.monotonic() - started
         results["polluted_runs"] = tools.polluted_runs

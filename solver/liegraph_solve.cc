@@ -413,6 +413,7 @@ int SolveAndReport(const BasicPoseGraph<Group>& graph,
   run.graph = &graph;
   run.heap = FLAGS_heap;
   run.glibc_tunables = GlibcTunables();
+  run.started_again = StartedAgainWithHugePageTunable();
   Status status = SolveGraph(graph, run.options, &run.report);
   printer->Finish();
   if (!status.ok()) return ReportFailure(status);
@@ -478,7 +479,7 @@ int main(int argc, char** argv) {
       __FILE__, &argc, &argv);
   liegraph::HeapMode heap = liegraph::HeapMode::kHugePages;
   liegraph::ParseName(FLAGS_heap, &heap);
-  if (liegraph::WantsHugePageTunable(heap, FLAGS_input))
+  if (liegraph::WantsHugePageTunable(heap, FLAGS_input, arguments))
     liegraph::RunAgainWithHugePageTunable(arguments);
   liegraph::TuneTheHeap(heap);
   FLAGS_logtostderr = true;

@@ -240,6 +240,7 @@ void AddSummaryFields(const BasicSolveToolRun<Group>& run,
   json.Add("preconditioner", NameOf(report.preconditioner));
   json.Add("heap", run.heap);
   json.Add("glibc_tunables", run.glibc_tunables);
+  json.Add("started_again_for_huge_pages", run.started_again);
   json.Add("iterations", report.iterations);
   AddPhaseSeconds(run, &json);
   json.Add("termination", report.termination);

@@ -2,28 +2,67 @@
 #include "liegraph/tools/heap.h"
 
 #include <malloc.h>
+#include <sys/auxv.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 
 namespace liegraph {
 
-bool WantsHugePageTunable(HeapMode mode, const std::string& input) {
-#if defined(__GLIBC__) && \
-    (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+namespace {
+
+// The path the tool starts itself again by: AT_EXECFN, the path a process
+// was started by, then tells a second start from the first.
+constexpr char kSelf[] = "/proc/self/exe";
+
+// Whether every --flagfile in `arguments` (gflags: -flagfile or --flagfile,
+// `=value` or the next argument, comma-separated files) is a regular file.
+bool FlagFilesReadableAgain(const std::vector<std::string>& arguments) {
+  for (size_t i = 1; i < arguments.size(); ++i) {
+    std::string name = arguments[i];
+    if (name == "--") break;
+    name.erase(0, name.find_first_not_of('-'));
+    std::string value;
+    if (name.rfind("flagfile=", 0) == 0) {
+      value = name.substr(9);
+    } else if (name == "flagfile" && i + 1 < arguments.size()) {
+      value = arguments[i + 1];
+    } else {
+      continue;
+    }
+    for (size_t begin = 0; begin <= value.size();) {
+      const size_t end = std::min(value.find(',', begin), value.size());
+      struct stat file;
+      const std::string path = value.substr(begin, end - begin);
+      if (!path.empty() &&
+          (stat(path.c_str(), &file) != 0 || !S_ISREG(file.st_mode)))
+        return false;
+      begin = end + 1;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool WantsHugePageTunable(HeapMode mode, const std::string& input,
+                          const std::vector<std::string>& arguments) {
+  if (!kHaveHugePageTunable || mode != HeapMode::kHugePages || input.empty())
+    return false;
+  const char* started_as = reinterpret_cast<const char*>(getauxval(AT_EXECFN));
+  if (started_as != nullptr && std::strcmp(started_as, kSelf) == 0)
+    return false;  // started again already: never a second time
   struct stat file;
-  return mode == HeapMode::kHugePages && !input.empty() &&
-         stat(input.c_str(), &file) == 0 && S_ISREG(file.st_mode) &&
+  return stat(input.c_str(), &file) == 0 && S_ISREG(file.st_mode) &&
          file.st_size >= kHugePageTunableInputBytes &&
-         GlibcTunables().find("glibc.malloc.hugetlb=") == std::string::npos;
-#else
-  (void)mode;
-  (void)input;
-  return false;
-#endif
+         getauxval(AT_SECURE) == 0 &&
+         GlibcTunables().find("glibc.malloc.hugetlb=") == std::string::npos &&
+         FlagFilesReadableAgain(arguments);
 }
 
 void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments) {
@@ -36,7 +75,7 @@ void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments) {
   for (const std::string& argument : arguments)
     argv.push_back(const_cast<char*>(argument.c_str()));
   argv.push_back(nullptr);
-  execv("/proc/self/exe", argv.data());
+  execv(kSelf, argv.data());
   // Still here: the exec failed. Carry on as started.
   if (before.empty()) {
     unsetenv("GLIBC_TUNABLES");
@@ -72,6 +111,12 @@ void TuneTheHeap(HeapMode mode) {
 std::string GlibcTunables() {
   const char* value = std::getenv("GLIBC_TUNABLES");
   return value == nullptr ? "" : value;
+}
+
+bool StartedAgainWithHugePageTunable() {
+  const char* started_as = reinterpret_cast<const char*>(getauxval(AT_EXECFN));
+  return started_as != nullptr && std::strcmp(started_as, kSelf) == 0 &&
+         GlibcTunables().find(kHugePageTunable) != std::string::npos;
 }
 
 }  // namespace liegraph

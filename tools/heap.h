@@ -4,6 +4,7 @@
 #define LIEGRAPH_TOOLS_HEAP_H_
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,26 +26,39 @@ struct EnumNames<HeapMode> {
 };
 
 // The glibc tunable that makes malloc ask for transparent huge pages on
-// every chunk it maps and every growth of its heap (glibc ≥ 2.35).
+// every chunk it maps and every growth of its heap, and whether this build's
+// C library has it (glibc ≥ 2.35).
 inline constexpr char kHugePageTunable[] = "glibc.malloc.hugetlb=1";
+#if defined(__GLIBC__) && \
+    (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+inline constexpr bool kHaveHugePageTunable = true;
+#else
+inline constexpr bool kHaveHugePageTunable = false;
+#endif
 
-// Inputs from this size on are solved with kHugePageTunable. Below it (a
-// grid of 30 000 poses is 25 MB) the tunable saved nothing measurable, and
-// starting the tool a second time costs about 7 ms (README, Benchmarks).
-inline constexpr long long kHugePageTunableInputBytes = 64ll << 20;
+// Inputs from this size on (a grid of about 80 000 poses) are solved with
+// kHugePageTunable. Below it (a grid of 30 000 poses is 25 MB) the tunable
+// saved nothing measurable, and starting the tool a second time costs about
+// 7 ms (README, Benchmarks).
+inline constexpr int64_t kHugePageTunableInputBytes = int64_t{64} << 20;
 
-// Whether a run with `mode` on the graph file `input` should be started again
-// with kHugePageTunable: kHugePages, `input` a file of at least
-// kHugePageTunableInputBytes, glibc ≥ 2.35, and GLIBC_TUNABLES not setting
-// glibc.malloc.hugetlb yet (to any value: `=0` is how a user opts out).
-bool WantsHugePageTunable(HeapMode mode, const std::string& input);
+// Whether a run with `mode` on the graph file `input`, started with
+// `arguments`, should be started again with kHugePageTunable: kHugePages,
+// `input` a file of at least kHugePageTunableInputBytes, kHaveHugePageTunable,
+// GLIBC_TUNABLES not setting glibc.malloc.hugetlb yet (to any value: `=0` is
+// how a user opts out), not a secure-execution process (setuid: glibc may
+// drop the tunable, and the tool would start again and again), not a second
+// start already (glibc may rewrite GLIBC_TUNABLES: there is no third), and
+// every --flagfile a regular file (a pipe cannot be read a second time).
+bool WantsHugePageTunable(HeapMode mode, const std::string& input,
+                          const std::vector<std::string>& arguments);
 
 // glibc reads GLIBC_TUNABLES only when a process starts. This runs the
 // program again (/proc/self/exe, `arguments` as argv) with kHugePageTunable
 // appended to GLIBC_TUNABLES, and so does not return, unless the exec fails:
 // then it restores GLIBC_TUNABLES and returns (the tool runs on 4 KiB
-// pages). Call it first thing in main, before any input is read or output
-// written.
+// pages). Call it right after the command line is parsed, before any input
+// is read or output written.
 void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments);
 
 // The malloc settings of `mode` for this process (mallopt; for kHugePages,
@@ -52,8 +66,12 @@ void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments);
 // when the tunable is unavailable).
 void TuneTheHeap(HeapMode mode);
 
-// GLIBC_TUNABLES as this process was started with it ("" if unset).
+// GLIBC_TUNABLES in this process's environment ("" if unset).
 std::string GlibcTunables();
+
+// Whether this process is RunAgainWithHugePageTunable's second start (it was
+// started as /proc/self/exe, with kHugePageTunable in GLIBC_TUNABLES).
+bool StartedAgainWithHugePageTunable();
 
 }  // namespace liegraph
 

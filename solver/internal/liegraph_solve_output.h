@@ -27,7 +27,8 @@ struct BasicSolveToolRun {
   const BasicPoseGraph<Group>* graph = nullptr;
   SolveOptions options;
   std::string heap;            // --heap
-  std::string glibc_tunables;  // GLIBC_TUNABLES as the process started
+  std::string glibc_tunables;  // GLIBC_TUNABLES in the environment
+  bool started_again = false;  // for huge pages (tools/heap.h)
   double read_seconds = 0;     // the input and the ground truth
   BasicSolveReport<Group> report;
   std::optional<TrajectoryErrors> errors;  // with a ground truth

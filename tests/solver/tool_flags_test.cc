@@ -123,47 +123,62 @@ TEST_F(SolveFlags, Heap) {
 
 // --heap=huge_pages runs the tool again with glibc's huge-page tunable added
 // to the user's GLIBC_TUNABLES when the input is large (here: the grid and
-// 64 MiB of comments); a hugetlb the user set (=0 opts out) is kept; smaller
-// inputs and the other modes leave the environment as it is.
+// 64 MiB of comments), once; a hugetlb the user set (=0 opts out) is kept;
+// smaller inputs, the other modes and flag files that cannot be read twice
+// leave the environment as it is. The summary says whether the run is a
+// second start (the kernel's AT_EXECFN, which setenv cannot fake).
 TEST_F(SolveFlags, HeapHugePageTunable) {
-#if !defined(__GLIBC__) || (__GLIBC__ == 2 && __GLIBC_MINOR__ < 35) || \
-    __GLIBC__ < 2
-  GTEST_SKIP() << "glibc.malloc.hugetlb needs glibc 2.35 or later";
-#endif
+  if (!kHaveHugePageTunable)
+    GTEST_SKIP() << "glibc.malloc.hugetlb needs glibc 2.35 or later";
   {
     std::ofstream big(Path("big.g2o"));
     big << Slurp(Path("grid.g2o"));
     const std::string comment = "# " + std::string(1021, 'x') + "\n";
-    for (long long written = 0; written < kHugePageTunableInputBytes;
-         written += static_cast<long long>(comment.size()))
+    for (int64_t written = 0; written < kHugePageTunableInputBytes;
+         written += static_cast<int64_t>(comment.size()))
       big << comment;
   }
+  // The summary's glibc_tunables, with " (again)" if the run says it was
+  // started again; `run` gets the run.
   const auto tunables_seen = [this](const std::string& environment,
-                                    const std::string& flags) {
-    const RunResult run =
-        Exec("env " + environment + " " + LIEGRAPH_SOLVE_BINARY,
+                                    const std::string& flags,
+                                    RunResult* run = nullptr) {
+    fs::remove(Path("s.json"));
+    const RunResult result =
+        Exec("timeout 60 env " + environment + " " + LIEGRAPH_SOLVE_BINARY,
              "--quiet --summary_json=" + Path("s.json") + " " + flags);
-    EXPECT_EQ(run.exit_code, 0) << environment << " " << flags << run.err;
-    return JsonString(Slurp(Path("s.json")), "glibc_tunables");
+    EXPECT_EQ(result.exit_code, 0) << environment << " " << flags << result.err;
+    if (run != nullptr) *run = result;
+    const std::string json = Slurp(Path("s.json"));
+    const bool again = json.find("\"started_again_for_huge_pages\": true") !=
+                       std::string::npos;
+    return JsonString(json, "glibc_tunables") + (again ? " (again)" : "");
   };
   const std::string big = "--input=" + Path("big.g2o");
   const std::string small = "--input=" + Path("grid.g2o");
-  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big), kHugePageTunable);
+  const std::string unset = "-u GLIBC_TUNABLES";
+  const std::string again = std::string(kHugePageTunable) + " (again)";
+  EXPECT_EQ(tunables_seen(unset, big), again);
   EXPECT_EQ(tunables_seen("GLIBC_TUNABLES=glibc.malloc.arena_max=2", big),
-            std::string("glibc.malloc.arena_max=2:") + kHugePageTunable);
+            "glibc.malloc.arena_max=2:" + again);
   EXPECT_EQ(tunables_seen("GLIBC_TUNABLES=glibc.malloc.hugetlb=0", big),
             "glibc.malloc.hugetlb=0");
-  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", small), "");
-  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big + " --heap=keep"), "");
-  EXPECT_EQ(tunables_seen("-u GLIBC_TUNABLES", big + " --heap=glibc"), "");
-  // The second run got every argument: its flags and outputs are the same.
-  const RunResult run =
-      Exec("env -u GLIBC_TUNABLES " + std::string(LIEGRAPH_SOLVE_BINARY),
-           "--quiet " + big + " --output=" + Path("solved.g2o") +
-               " --max_iterations 1");
-  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(tunables_seen(unset, small), "");
+  EXPECT_EQ(tunables_seen(unset, big + " --heap=keep"), "");
+  EXPECT_EQ(tunables_seen(unset, big + " --heap=glibc"), "");
+  // The second start gets every argument, a flag file's flags included.
+  Write("flags.txt", "--max_iterations=1\n");
+  RunResult run;
+  EXPECT_EQ(tunables_seen(unset,
+                          big + " --output " + Path("solved.g2o") +
+                              " --flagfile=" + Path("flags.txt"),
+                          &run),
+            again);
   EXPECT_TRUE(fs::exists(Path("solved.g2o")));
   EXPECT_THAT(run.out, HasSubstr("after 1 iterations"));
+  // A flag file that is not a regular file (here /dev/stdin, the empty
+  // input of these runs) is read once: no second start.
+  EXPECT_EQ(tunables_seen(unset, big + " --flagfile=/dev/stdin"), "");
 }
 
 TEST_F(SolveFlags, CeresReport) {
