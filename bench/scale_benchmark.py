@@ -105,17 +105,20 @@ def write_report(results, path):
              "2e10 flops per step, else CGNR with the block-Jacobi preconditioner); wall time of the "
              "whole process, median of the runs of each cell. \"vs direct\" is the default's final g2o "
              "χ² relative to that of the same graph solved with the sparse Cholesky forced (run where "
-             "the graph has at most the --direct_up_to poses). Largest size per shape (--max_poses): "
+             "the graph has at most the --direct_up_to poses). \"Huge-page tunable\": the run started "
+             "itself again with glibc.malloc.hugetlb=1 (liegraph_solve --heap, inputs of 64 MiB or more). "
+             "Largest size per shape (--max_poses): "
              + (", ".join(f"{k} {v}" for k, v in sorted(results.get("max_poses", {}).items()))
                 or "none") + ".", "",
              "![scale](plots/scale-shapes.png)", "",
              "| shape | poses | edges | linear solver | wall s | read / init / build / solve s | "
-             "eval / linear / other s | LM iterations | peak RSS MB | g2o χ² | vs direct | direct wall s |",
-             "|---|---:|---:|---|---:|---|---|---:|---:|---:|---:|---:|"]
+             "eval / linear / other s | LM iterations | peak RSS MB | huge-page tunable | g2o χ² | vs direct | "
+             "direct wall s |",
+             "|---|---:|---:|---|---:|---|---|---:|---:|---|---:|---:|---:|"]
     for r in rows:
         d = r["default"]
         if "error" in d:
-            lines.append(f"| {r['shape']} | {r['poses']} | | {d['error']} |" + " |" * 8)
+            lines.append(f"| {r['shape']} | {r['poses']} | | {d['error']} |" + " |" * 9)
             continue
         direct = r.get("direct")
         versus, direct_wall = "—", "—"
@@ -128,6 +131,7 @@ def write_report(results, path):
             f"| {r['shape']} | {r['poses']} | {d['edges']} | {d['linear_solver']} | {d['wall']:.2f} | "
             f"{d['read_seconds']:.2f} / {d['init_seconds']:.2f} / {d['build_seconds']:.2f} / "
             f"{d['solve_seconds']:.2f} | {B.split_text(d)} | {d['iterations']} | {d['peak_rss_mb']:.0f} | "
+            f"{'second start' if d.get('started_again_for_huge_pages') else '—'} | "
             f"{B.g(d['g2o_chi2_final'], 10)} | {versus} | {direct_wall} |")
     lines.append("")
     for shape, exponent in fits(rows).items():

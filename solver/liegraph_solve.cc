@@ -19,7 +19,6 @@
 #include <iostream>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "liegraph/datasets/atomic_file.h"
 #include "liegraph/datasets/g2o.h"
@@ -469,7 +468,6 @@ int Run() {
 }  // namespace liegraph
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> arguments(argv, argv + argc);
   liegraph::ParseCommandLine(
       "optimises a pose graph (3-D or planar)\n"
       "  liegraph_solve                       solve the embedded default (a "
@@ -479,8 +477,8 @@ int main(int argc, char** argv) {
       __FILE__, &argc, &argv);
   liegraph::HeapMode heap = liegraph::HeapMode::kHugePages;
   liegraph::ParseName(FLAGS_heap, &heap);
-  if (liegraph::WantsHugePageTunable(heap, FLAGS_input, arguments))
-    liegraph::RunAgainWithHugePageTunable(arguments);
+  if (liegraph::WantsHugePageTunable(heap, FLAGS_input))
+    liegraph::RunAgainWithHugePageTunable(argv[0]);
   liegraph::TuneTheHeap(heap);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = google::GLOG_WARNING;

@@ -1,82 +1,55 @@
 // The heap set-up of tools/heap.h.
 #include "liegraph/tools/heap.h"
 
+#include <gflags/gflags.h>
 #include <malloc.h>
 #include <sys/auxv.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 
 namespace liegraph {
 
-namespace {
-
-// The path the tool starts itself again by: AT_EXECFN, the path a process
-// was started by, then tells a second start from the first.
-constexpr char kSelf[] = "/proc/self/exe";
-
-// Whether every --flagfile in `arguments` (gflags: -flagfile or --flagfile,
-// `=value` or the next argument, comma-separated files) is a regular file.
-bool FlagFilesReadableAgain(const std::vector<std::string>& arguments) {
-  for (size_t i = 1; i < arguments.size(); ++i) {
-    std::string name = arguments[i];
-    if (name == "--") break;
-    name.erase(0, name.find_first_not_of('-'));
-    std::string value;
-    if (name.rfind("flagfile=", 0) == 0) {
-      value = name.substr(9);
-    } else if (name == "flagfile" && i + 1 < arguments.size()) {
-      value = arguments[i + 1];
-    } else {
-      continue;
-    }
-    for (size_t begin = 0; begin <= value.size();) {
-      const size_t end = std::min(value.find(',', begin), value.size());
-      struct stat file;
-      const std::string path = value.substr(begin, end - begin);
-      if (!path.empty() &&
-          (stat(path.c_str(), &file) != 0 || !S_ISREG(file.st_mode)))
-        return false;
-      begin = end + 1;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
-bool WantsHugePageTunable(HeapMode mode, const std::string& input,
-                          const std::vector<std::string>& arguments) {
-  if (!kHaveHugePageTunable || mode != HeapMode::kHugePages || input.empty())
+bool WantsHugePageTunable(HeapMode mode, const std::string& input) {
+  if (!kHaveHugePageTunable || mode != HeapMode::kHugePages || input.empty() ||
+      std::getenv(kStartedAgainVariable) != nullptr ||
+      getauxval(AT_SECURE) != 0 || getauxval(AT_BASE) == 0)
     return false;
-  const char* started_as = reinterpret_cast<const char*>(getauxval(AT_EXECFN));
-  if (started_as != nullptr && std::strcmp(started_as, kSelf) == 0)
-    return false;  // started again already: never a second time
   struct stat file;
   return stat(input.c_str(), &file) == 0 && S_ISREG(file.st_mode) &&
          file.st_size >= kHugePageTunableInputBytes &&
-         getauxval(AT_SECURE) == 0 &&
-         GlibcTunables().find("glibc.malloc.hugetlb=") == std::string::npos &&
-         FlagFilesReadableAgain(arguments);
+         GlibcTunables().find("glibc.malloc.hugetlb=") == std::string::npos;
 }
 
-void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments) {
-  if (arguments.empty()) return;
+void RunAgainWithHugePageTunable(const std::string& argv0) {
+  std::vector<char> program(4096);
+  const ssize_t length =
+      readlink("/proc/self/exe", program.data(), program.size() - 1);
+  if (length <= 0 || static_cast<size_t>(length) >= program.size() - 1) return;
+  program[length] = '\0';
+  std::vector<std::string> arguments = {argv0};
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    if (flag.is_default || flag.name == "flagfile" || flag.name == "fromenv" ||
+        flag.name == "tryfromenv" || flag.name == "undefok")
+      continue;
+    arguments.push_back("--" + flag.name + "=" + flag.current_value);
+  }
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  argv.push_back(nullptr);
   const std::string before = GlibcTunables();
   const std::string after =
       before.empty() ? kHugePageTunable : before + ":" + kHugePageTunable;
   if (setenv("GLIBC_TUNABLES", after.c_str(), 1) != 0) return;
-  std::vector<char*> argv;
-  for (const std::string& argument : arguments)
-    argv.push_back(const_cast<char*>(argument.c_str()));
-  argv.push_back(nullptr);
-  execv(kSelf, argv.data());
+  setenv(kStartedAgainVariable, "1", 1);
+  execv(program.data(), argv.data());
   // Still here: the exec failed. Carry on as started.
+  unsetenv(kStartedAgainVariable);
   if (before.empty()) {
     unsetenv("GLIBC_TUNABLES");
   } else {
@@ -114,8 +87,7 @@ std::string GlibcTunables() {
 }
 
 bool StartedAgainWithHugePageTunable() {
-  const char* started_as = reinterpret_cast<const char*>(getauxval(AT_EXECFN));
-  return started_as != nullptr && std::strcmp(started_as, kSelf) == 0 &&
+  return std::getenv(kStartedAgainVariable) != nullptr &&
          GlibcTunables().find(kHugePageTunable) != std::string::npos;
 }
 

@@ -42,24 +42,30 @@ inline constexpr bool kHaveHugePageTunable = false;
 // 7 ms (README, Benchmarks).
 inline constexpr int64_t kHugePageTunableInputBytes = int64_t{64} << 20;
 
-// Whether a run with `mode` on the graph file `input`, started with
-// `arguments`, should be started again with kHugePageTunable: kHugePages,
-// `input` a file of at least kHugePageTunableInputBytes, kHaveHugePageTunable,
-// GLIBC_TUNABLES not setting glibc.malloc.hugetlb yet (to any value: `=0` is
-// how a user opts out), not a secure-execution process (setuid: glibc may
-// drop the tunable, and the tool would start again and again), not a second
-// start already (glibc may rewrite GLIBC_TUNABLES: there is no third), and
-// every --flagfile a regular file (a pipe cannot be read a second time).
-bool WantsHugePageTunable(HeapMode mode, const std::string& input,
-                          const std::vector<std::string>& arguments);
+// Set (to 1) in a second start: it never starts a third time, and says
+// what it is.
+inline constexpr char kStartedAgainVariable[] =
+    "LIEGRAPH_STARTED_AGAIN_FOR_HUGE_PAGES";
+
+// Whether a run with `mode` on the graph file `input` should be started again
+// with kHugePageTunable: kHugePages, `input` a file of at least
+// kHugePageTunableInputBytes, kHaveHugePageTunable, GLIBC_TUNABLES not
+// setting glibc.malloc.hugetlb yet (to any value: `=0` is how a user opts
+// out), not a second start already, not a secure-execution process (setuid:
+// glibc may drop the tunable), and started through the dynamic loader (not
+// as `ld.so ./liegraph_solve`, whose program file is the loader).
+bool WantsHugePageTunable(HeapMode mode, const std::string& input);
 
 // glibc reads GLIBC_TUNABLES only when a process starts. This runs the
-// program again (/proc/self/exe, `arguments` as argv) with kHugePageTunable
-// appended to GLIBC_TUNABLES, and so does not return, unless the exec fails:
-// then it restores GLIBC_TUNABLES and returns (the tool runs on 4 KiB
-// pages). Call it right after the command line is parsed, before any input
-// is read or output written.
-void RunAgainWithHugePageTunable(const std::vector<std::string>& arguments);
+// program file (/proc/self/exe's target, so that the process keeps its name)
+// again with argv[0] `argv0` and the flags as gflags parsed them (each flag
+// not at its default as --name=value: what --flagfile and --fromenv gave is
+// in them, and no file or pipe is read twice), kHugePageTunable appended to
+// GLIBC_TUNABLES and kStartedAgainVariable set. It does not return, unless
+// the exec fails: then it restores the environment and returns (the tool
+// runs on 4 KiB pages). Call it right after the command line is parsed,
+// before any input is read or output written.
+void RunAgainWithHugePageTunable(const std::string& argv0);
 
 // The malloc settings of `mode` for this process (mallopt; for kHugePages,
 // also a first heap growth advised for huge pages, which is what remains
@@ -69,8 +75,8 @@ void TuneTheHeap(HeapMode mode);
 // GLIBC_TUNABLES in this process's environment ("" if unset).
 std::string GlibcTunables();
 
-// Whether this process is RunAgainWithHugePageTunable's second start (it was
-// started as /proc/self/exe, with kHugePageTunable in GLIBC_TUNABLES).
+// Whether this process is RunAgainWithHugePageTunable's second start
+// (kStartedAgainVariable set, kHugePageTunable in GLIBC_TUNABLES).
 bool StartedAgainWithHugePageTunable();
 
 }  // namespace liegraph

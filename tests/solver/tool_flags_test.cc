@@ -124,9 +124,8 @@ TEST_F(SolveFlags, Heap) {
 // --heap=huge_pages runs the tool again with glibc's huge-page tunable added
 // to the user's GLIBC_TUNABLES when the input is large (here: the grid and
 // 64 MiB of comments), once; a hugetlb the user set (=0 opts out) is kept;
-// smaller inputs, the other modes and flag files that cannot be read twice
-// leave the environment as it is. The summary says whether the run is a
-// second start (the kernel's AT_EXECFN, which setenv cannot fake).
+// smaller inputs and the other modes leave the environment as it is. The
+// second start gets the flags as parsed, so a flag file is read once.
 TEST_F(SolveFlags, HeapHugePageTunable) {
   if (!kHaveHugePageTunable)
     GTEST_SKIP() << "glibc.malloc.hugetlb needs glibc 2.35 or later";
@@ -166,19 +165,20 @@ TEST_F(SolveFlags, HeapHugePageTunable) {
   EXPECT_EQ(tunables_seen(unset, small), "");
   EXPECT_EQ(tunables_seen(unset, big + " --heap=keep"), "");
   EXPECT_EQ(tunables_seen(unset, big + " --heap=glibc"), "");
-  // The second start gets every argument, a flag file's flags included.
-  Write("flags.txt", "--max_iterations=1\n");
+  // The second start gets every flag: the command line's and those of a flag
+  // file named in a flag file.
+  Write("inner.txt", "--max_iterations=1\n");
+  Write("outer.txt", "--flagfile=" + Path("inner.txt") + "\n");
   RunResult run;
   EXPECT_EQ(tunables_seen(unset,
                           big + " --output " + Path("solved.g2o") +
-                              " --flagfile=" + Path("flags.txt"),
+                              " -flagfile " + Path("outer.txt"),
                           &run),
             again);
   EXPECT_TRUE(fs::exists(Path("solved.g2o")));
   EXPECT_THAT(run.out, HasSubstr("after 1 iterations"));
-  // A flag file that is not a regular file (here /dev/stdin, the empty
-  // input of these runs) is read once: no second start.
-  EXPECT_EQ(tunables_seen(unset, big + " --flagfile=/dev/stdin"), "");
+  // A second start never starts a third.
+  EXPECT_EQ(tunables_seen(unset + " " + kStartedAgainVariable + "=1", big), "");
 }
 
 TEST_F(SolveFlags, CeresReport) {
