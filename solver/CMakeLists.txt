@@ -16,6 +16,8 @@
 #                                  and the staircase's ranks (staircase.cc)
 #   internal/certified_solve.h     SolveOptions::certify: certificate,
 #                                  polish, staircase
+#   internal/consistent_groups.h   held-out edges that agree, for GNC's
+#                                  group readmission
 #   liegraph_solve.cc              the solve tool (gflags, glog, datasets)
 #   liegraph_solve_output.cc       its progress lines, summaries and outputs
 #                                  (internal/liegraph_solve_output.h)
@@ -26,7 +28,7 @@
 # CMakeLists.txt).
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
-          parametrization.cc robust.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
+          parametrization.cc robust.cc consistent_groups.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
           linear_solver_choice.cc planar_costs.cc planar_solve.cc
           certificate.cc certificate_matrices.cc chordal_newton.cc staircase.cc jacobi_cg.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "liegraph/core/graph_algorithms.h"
+#include "liegraph/solver/internal/consistent_groups.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/solve_stages.h"
 
@@ -98,9 +99,17 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
               ceres::Solver::Summary* summary, SolveTotals* totals,
               SolveReport* report) {
   const Robust kind = pass.kind;
-  const GncSchedule schedule =
-      GncScheduleOf(pass, options, 6, report->inlier_scale_factor);
   const std::vector<char> trusted = TrustedEdgeMask(graph, options);
+  GncSchedule schedule =
+      GncScheduleOf(pass, options, 6, report->inlier_scale_factor);
+  if (schedule.readmit)
+    schedule.consistent_groups = [&graph, &trusted, problem,
+                                  bound =
+                                      kReadmissionBound * schedule.threshold](
+                                     const std::vector<double>& weights) {
+      return ConsistentHeldOutGroups(graph, problem->Poses(), weights, trusted,
+                                     bound);
+    };
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.

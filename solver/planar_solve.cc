@@ -20,6 +20,7 @@
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/anchors.h"
 #include "liegraph/solver/internal/certified_solve.h"
+#include "liegraph/solver/internal/consistent_groups.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
@@ -592,9 +593,17 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   const internal::LinearSolverSetup setup =
       internal::WithFunctionToleranceAtLeast(given_setup,
                                              pass.min_function_tolerance);
-  const internal::GncSchedule schedule = internal::GncScheduleOf(
-      pass, options, SE2d::kDof, report->inlier_scale_factor);
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
+  internal::GncSchedule schedule = internal::GncScheduleOf(
+      pass, options, SE2d::kDof, report->inlier_scale_factor);
+  if (schedule.readmit)
+    schedule.consistent_groups =
+        [&graph, &trusted, problem,
+         bound = internal::kReadmissionBound *
+                 schedule.threshold](const std::vector<double>& weights) {
+          return internal::ConsistentHeldOutGroups(graph, problem->Poses(),
+                                                   weights, trusted, bound);
+        };
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
     std::copy(weights.begin(), weights.end(), problem->weights().begin());

@@ -123,6 +123,18 @@ std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
   return candidates;
 }
 
+std::vector<int> RemovalCandidates(const std::vector<double>& weights,
+                                   const std::vector<double>& squared,
+                                   const std::vector<char>& trusted,
+                                   double threshold) {
+  std::vector<int> candidates;
+  for (size_t e = 0; e < weights.size(); ++e)
+    if (!trusted[e] && weights[e] >= 0.5 && std::isfinite(squared[e]) &&
+        squared[e] >= kRemovalFloor * threshold)
+      candidates.push_back(static_cast<int>(e));
+  return candidates;
+}
+
 namespace {
 
 // The weights of the next step at μ (1 for trusted edges).
@@ -164,51 +176,100 @@ double TruncatedCost(const std::vector<double>& squared,
   return cost;
 }
 
-// The readmission step (ReadmissionCandidates) from binary *weights with
-// *squared at their solution: on return both describe the solution the
-// problem is left at, and *admitted tells whether an edge came back in.
-// An error leaves *weights as they were.
+// Solves once with the `candidates`' weights set to `to` (0 or 1), keeps
+// the change for those where changed(r²_before, r²_after) holds (solving
+// again with only them unless that is all of them), and keeps the result if
+// Σ min(r², c̄²) fell; else back to the old weights (a warm solve, a few
+// iterations). From binary *weights with *squared at their solution: on
+// return both describe the solution the problem is left at, and *changed
+// tells whether a weight changed. An error leaves *weights as they were.
+template <typename Changed>
+Status TryWeights(
+    const GncSchedule& schedule, const std::vector<char>& trusted,
+    const std::function<Status(const std::vector<double>&)>& solve,
+    const std::function<std::vector<double>()>& residuals,
+    const std::vector<int>& candidates, double to, const Changed& changed,
+    std::vector<double>* weights, std::vector<double>* squared, bool* any) {
+  *any = false;
+  if (candidates.empty()) return Status::Ok();
+  std::vector<double> trial = *weights;
+  for (const int e : candidates) trial[e] = to;
+  Status status = solve(trial);
+  if (!status.ok()) return status;
+  std::vector<double> after = residuals();
+  std::vector<double> next = *weights;
+  bool all = true;
+  for (const int e : candidates) {
+    const bool flip = changed((*squared)[e], after[e]);
+    if (flip) next[e] = to;
+    *any = *any || flip;
+    all = all && flip;
+  }
+  if (*any && !all) {
+    status = solve(next);
+    if (!status.ok()) return status;
+    after = residuals();
+  }
+  if (*any && TruncatedCost(after, trusted, schedule.threshold) <
+                  TruncatedCost(*squared, trusted, schedule.threshold)) {
+    *weights = std::move(next);
+    *squared = std::move(after);
+    return Status::Ok();
+  }
+  // Nothing changed, or the first-order bound misjudged.
+  *any = false;
+  status = solve(*weights);
+  if (!status.ok()) return status;
+  *squared = residuals();
+  return Status::Ok();
+}
+
+// The readmission step (gnc.h): single edges (ReadmissionCandidates), the
+// groups of GncSchedule::consistent_groups, then the kept edges that may
+// cost more than they save (RemovalCandidates).
 Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
                const std::function<Status(const std::vector<double>&)>& solve,
                const std::function<std::vector<double>()>& residuals,
                std::vector<double>* weights, std::vector<double>* squared,
                bool* admitted) {
-  *admitted = false;
-  const std::vector<int> candidates =
-      ReadmissionCandidates(*weights, *squared, trusted, schedule.threshold);
-  if (candidates.empty()) return Status::Ok();
-  std::vector<double> trial = *weights;
-  for (const int e : candidates) trial[e] = 1;
-  Status status = solve(trial);
+  const double c2 = schedule.threshold;
+  // In when r_p r_i ≤ c̄², out when r_i r_p > c̄² (before and after swap
+  // roles: the removal's "before" is r_i).
+  const auto pays_in = [c2](double predicted, double included) {
+    return std::sqrt(predicted * included) <= c2;
+  };
+  const auto pays_out = [c2](double included, double predicted) {
+    return std::sqrt(predicted * included) > c2;
+  };
+  Status status =
+      TryWeights(schedule, trusted, solve, residuals,
+                 ReadmissionCandidates(*weights, *squared, trusted, c2), 1.0,
+                 pays_in, weights, squared, admitted);
   if (!status.ok()) return status;
-  std::vector<double> included = residuals();
-  std::vector<double> next = *weights;
-  bool all = true;
-  for (const int e : candidates) {
-    const bool in =
-        std::sqrt((*squared)[e] * included[e]) <= schedule.threshold;
-    next[e] = in ? 1 : 0;
-    *admitted = *admitted || in;
-    all = all && in;
+  if (schedule.consistent_groups) {
+    const auto fits = [c2](double, double included) { return included <= c2; };
+    const std::vector<std::vector<int>> groups =
+        schedule.consistent_groups(*weights);
+    for (size_t g = 0;
+         g < groups.size() && g < static_cast<size_t>(kMaxReadmittedGroups);
+         ++g) {
+      // A group may have been let in with an earlier one.
+      std::vector<int> held;
+      for (const int e : groups[g])
+        if ((*weights)[e] < 0.5) held.push_back(e);
+      bool group_admitted = false;
+      status = TryWeights(schedule, trusted, solve, residuals, held, 1.0, fits,
+                          weights, squared, &group_admitted);
+      if (!status.ok()) return status;
+      *admitted = *admitted || group_admitted;
+    }
   }
-  if (*admitted && !all) {
-    status = solve(next);
-    if (!status.ok()) return status;
-    included = residuals();
-  }
-  if (*admitted && TruncatedCost(included, trusted, schedule.threshold) <
-                       TruncatedCost(*squared, trusted, schedule.threshold)) {
-    *weights = std::move(next);
-    *squared = std::move(included);
-    return Status::Ok();
-  }
-  // Nothing kept, or the first-order bound misjudged: back to the old
-  // weights (a warm solve, a few iterations).
-  *admitted = false;
-  status = solve(*weights);
-  if (!status.ok()) return status;
-  *squared = residuals();
-  return Status::Ok();
+  bool removed = false;
+  status = TryWeights(schedule, trusted, solve, residuals,
+                      RemovalCandidates(*weights, *squared, trusted, c2), 0.0,
+                      pays_out, weights, squared, &removed);
+  *admitted = *admitted || removed;
+  return status;
 }
 
 }  // namespace

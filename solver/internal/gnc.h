@@ -63,9 +63,14 @@ struct GncSchedule {
   // GM at μ = 1 stops when Σ w r² moves by less than this, relatively.
   double cost_tolerance = 1e-5;
   // TLS: once the weights are binary and unchanged, one readmission step
-  // (ReadmissionCandidates); the schedule goes on from it if it let an edge
-  // back in.
+  // (ReadmissionCandidates, then the groups below); the schedule goes on
+  // from it if it let an edge back in.
   bool readmit = false;
+  // With readmit: groups of held-out edges to try together, from the
+  // weights at the current solution (ConsistentHeldOutGroups,
+  // internal/consistent_groups.h); empty: single edges only.
+  std::function<std::vector<std::vector<int>>(const std::vector<double>&)>
+      consistent_groups;
 };
 
 // TLS's binary weights are a fixed point of the schedule, and so can hold
@@ -90,6 +95,33 @@ struct GncSchedule {
 // only be kept by a residual below c̄²/kReadmissionBound once it is in, an
 // innovation covariance above kReadmissionBound in its direction.
 constexpr double kReadmissionBound = 4;
+//
+// Group readmission: a group of held-out edges that agree with each other
+// (GncSchedule::consistent_groups) may each predict far beyond that bound
+// and still lower the truncated cost together (the right closures of a
+// loop the start's drift left open). Each of the kMaxReadmittedGroups
+// largest groups in turn is solved in; its edges whose r² is then at most
+// c̄² stay in (solved again without the others, if some did not fit), and
+// the result is kept if Σ min(r², c̄²) fell, else the weights before it
+// come back. The groups are found with a consistency bound of
+// kReadmissionBound · c̄².
+constexpr int kMaxReadmittedGroups = 4;
+//
+// Removal, the mirror image: a wrong closure the solution bent itself to
+// fit (r_i² below c̄², r_p² far above) costs the truncated cost
+// r_i r_p − c̄² more than holding it out, to first order (a measurement's
+// removal lowers the others' cost by r_iᵀ r_p). The candidates, kept
+// untrusted edges with r_i² ≥ kRemovalFloor · c̄², are held out together
+// once; those with √(r_i² r_p²) > c̄² stay out (solved again with the
+// others back in, unless none are), and the result is kept if
+// Σ min(r², c̄²) fell. On torus3D with 70 % wrong closures (seed 1) one
+// such closure, 3.5 m and 30° off the outlier-free solution, was fitted at
+// r² = 23.5 for c̄² = 27.86; held out it predicts r² ≈ 1300.
+constexpr double kRemovalFloor = 0.25;
+std::vector<int> RemovalCandidates(const std::vector<double>& weights,
+                                   const std::vector<double>& squared,
+                                   const std::vector<char>& trusted,
+                                   double threshold);
 std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
                                        const std::vector<double>& squared,
                                        const std::vector<char>& trusted,
@@ -114,7 +146,7 @@ inline bool IsGncOutlier(Robust kind, double weight, double squared,
 // `squared` is r² at the start. A cancelled error from `solve` (the caller
 // asked to stop) ends the schedule with that error and *outcome filled in
 // at the weights of that solve, except during readmission, where they are
-// the weights from before it (its candidates stay out).
+// the weights from before the attempt under way (its candidates stay out).
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,

@@ -3,6 +3,8 @@
 // - objective chordal from the chordal initialisation reaches SE-Sync's
 //   certified optimum (Rosen et al., IJRR 2019, Table 2) to 4 significant
 //   digits;
+// - GNC (TLS) on parking-garage with four wrong loop closures added per
+//   right one finds exactly the added ones, and the outlier-free answer;
 // - objective g2o from the chordal initialisation ends at a g2o χ² no higher
 //   than the best that g2o, Ceres' example and GTSAM reach and not more than
 //   0.2 % below it (those values: ../shared/datasets/README.md, "Best g2o χ²
@@ -14,10 +16,14 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "liegraph/datasets/g2o.h"
+#include "liegraph/datasets/generate.h"
+#include "liegraph/solver/metrics.h"
 #include "liegraph/solver/solve.h"
 #include "liegraph/tests/support/independent_metrics.h"
 
@@ -123,6 +129,41 @@ INSTANTIATE_TEST_SUITE_P(
         if (c == '-') c = '_';
       return name;
     });
+
+// The robust benchmark's protocol (bench/robust_benchmark.py) at 80 %,
+// seed 3: the plain solve is the truth, and random closures are added. From
+// the trusted tree's start, whose drift is largest where the trajectory
+// closes on itself, TLS used to reject the 139 right closures between the
+// first 40 poses and the last 40 with the wrong ones (0.67 m from the
+// truth); the group readmission (internal/gnc.h) brings them back.
+TEST(RobustOnPublicGraphs, ParkingGarageWithFourWrongClosuresPerRightOne) {
+  PoseGraph graph;
+  if (!ReadShared("parking-garage.g2o", &graph))
+    GTEST_SKIP() << "parking-garage.g2o not found in " << LIEGRAPH_DATASETS_DIR;
+  SolveReport plain;
+  ASSERT_TRUE(Solve(graph, SolveOptions(), &plain).ok());
+  const PoseGraph truth = graph.WithPoses(plain.poses);
+  int closures = 0;
+  for (const Edge& edge : truth.edges())
+    closures += std::abs(edge.to - edge.from) != 1;
+  PoseGraph corrupted;
+  std::vector<bool> added;
+  ASSERT_TRUE(AddOutliers(truth, 4 * closures, 3, &corrupted, &added).ok());
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  SolveReport report;
+  ASSERT_TRUE(Solve(corrupted, options, &report).ok());
+  EXPECT_TRUE(report.usable) << report.message;
+  std::vector<int> planted;
+  for (size_t e = 0; e < added.size(); ++e)
+    if (added[e]) planted.push_back(static_cast<int>(e));
+  EXPECT_EQ(report.outlier_edges, planted);
+  TrajectoryErrors errors;
+  ASSERT_TRUE(
+      CompareToGroundTruth(corrupted.WithPoses(report.poses), truth, &errors)
+          .ok());
+  EXPECT_LT(errors.ate_rmse_m, 1e-3);
+}
 
 }  // namespace
 }  // namespace liegraph

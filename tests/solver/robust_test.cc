@@ -142,9 +142,12 @@ TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
           std::min(outcome.squared[0], c2) + std::min(outcome.squared[1], c2),
           cost, 1e-12);
       // One solve at the binary weights; the trial with e₁ in, and (when
-      // it stays out) one more back at the weights it started from.
+      // it stays out) one more back at the weights it started from. When
+      // it came in (r₁² = 1.5 ≥ c̄²/4), the removal's trial holds it out
+      // again (r_p² = 6: √(1.5 · 6) = 3 ≤ c̄², it pays its way) and solves
+      // back.
       const bool tried = readmit && a2 <= internal::kReadmissionBound * c2;
-      EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 : 2) : 0));
+      EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 + 2 : 2) : 0));
     }
   }
 }
@@ -176,9 +179,11 @@ TEST(GncScheduleTest, ReadmissionKeepsTheSubsetThatPays) {
   EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 1.0, 0.0}));
   EXPECT_NEAR(mean.x, 1.25, 1e-12);
   EXPECT_NEAR(outcome.squared[2], 2.65 * 2.65, 1e-12);
-  // Solves: the fixed point's, the trial, the kept subset's. Steps: the
-  // solve, the unchanged weights, the readmission, unchanged again.
-  EXPECT_EQ(mean.solves, 3);
+  // Solves: the fixed point's, the trial, the kept subset's; the removal's
+  // trial without e₁ (r₁² = 1.5625 ≥ c̄²/4; r_p² = 6.25, √(1.5625 · 6.25)
+  // = 3.125 ≤ c̄²: kept) and the solve back. Steps: the solve, the
+  // unchanged weights, the readmission, unchanged again.
+  EXPECT_EQ(mean.solves, 5);
   EXPECT_THAT(steps, ElementsAreArray({1, 2, 3, 4}));
   EXPECT_EQ(outcome.iterations, 4);
   // At the last step no readmission: none when the iterations run out.
@@ -193,6 +198,74 @@ TEST(GncScheduleTest, ReadmissionKeepsTheSubsetThatPays) {
   EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 0.0, 0.0}));
   EXPECT_EQ(outcome.iterations, 2);
   EXPECT_EQ(mean.solves, 1);
+}
+
+TEST(GncScheduleTest, RemovalHoldsOutWhatCostsMoreThanItSaves) {
+  // z = 0 (trusted), a; c̄² = 4, from x = a/2, where e₁ fits (r₁² = a²/4)
+  // and the binary weights are a fixed point. Held out, r_p² = a². a = 3:
+  // √(2.25 · 9) = 4.5 > c̄²; the truncated cost goes from 2.25 + 2.25 to
+  // 0 + 4: out. a = 2.5: √(1.5625 · 6.25) = 3.125 ≤ c̄²: stays in.
+  const double c2 = 4;
+  for (const double a : {3.0, 2.5}) {
+    SCOPED_TRACE("a = " + std::to_string(a));
+    ScalarMean mean{{0.0, a}, a / 2};
+    internal::GncSchedule schedule;
+    schedule.threshold = c2;
+    schedule.initial_mu = 1e6;
+    schedule.readmit = true;
+    internal::GncOutcome outcome;
+    ASSERT_TRUE(internal::RunGncSchedule(
+                    schedule, {1, 0}, mean.Squared(),
+                    [&](const std::vector<double>& w) { return mean.Solve(w); },
+                    [&] { return mean.Squared(); }, {}, &outcome)
+                    .ok());
+    const bool out = a == 3.0;
+    EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, out ? 0.0 : 1.0}));
+    EXPECT_NEAR(mean.x, out ? 0.0 : a / 2, 1e-12);
+    // The fixed point's solve and the trial without e₁; when it stays in,
+    // the solve back.
+    EXPECT_EQ(mean.solves, out ? 2 : 3);
+  }
+}
+
+TEST(GncScheduleTest, GroupReadmissionTakesBackWhatPaysTogether) {
+  // z = 0 (trusted) and six untrusted z = 5; c̄² = 4. Held out, each
+  // predicts r² = 25 > kReadmissionBound · c̄²: no single edge is tried.
+  // Together in: x = 30/7, r² = (5/7)² each, and the truncated cost falls
+  // from 6 · 4 = 24 to (30/7)² + 6 (5/7)² = 150/7 ≈ 21.4.
+  const double c2 = 4;
+  for (const bool grouped : {false, true}) {
+    SCOPED_TRACE(grouped ? "with the group" : "single edges only");
+    ScalarMean mean{{0.0, 5, 5, 5, 5, 5, 5}};
+    internal::GncSchedule schedule;
+    schedule.threshold = c2;
+    schedule.initial_mu = 1e6;
+    schedule.readmit = true;
+    std::vector<std::vector<double>> asked;
+    if (grouped)
+      schedule.consistent_groups = [&](const std::vector<double>& weights) {
+        asked.push_back(weights);
+        return std::vector<std::vector<int>>{{1, 2, 3, 4, 5, 6}};
+      };
+    internal::GncOutcome outcome;
+    ASSERT_TRUE(internal::RunGncSchedule(
+                    schedule, {1, 0, 0, 0, 0, 0, 0}, mean.Squared(),
+                    [&](const std::vector<double>& w) { return mean.Solve(w); },
+                    [&] { return mean.Squared(); }, {}, &outcome)
+                    .ok());
+    const double w = grouped ? 1.0 : 0.0;
+    EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, w, w, w, w, w, w}));
+    EXPECT_NEAR(mean.x, grouped ? 30.0 / 7 : 0.0, 1e-12);
+    // The fixed point's solve, and the group's trial, which all of it
+    // passes (r² = 0.51 < c̄²/4: no removal candidate either).
+    EXPECT_EQ(mean.solves, grouped ? 2 : 1);
+    // Asked once, at the fixed point's weights.
+    if (grouped) {
+      ASSERT_EQ(asked.size(), 1u);
+      EXPECT_THAT(asked[0],
+                  ElementsAreArray({1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}));
+    }
+  }
 }
 
 GeneratedGraph Sphere(double outlier_ratio, uint64_t seed) {
