@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
+#include <utility>
 
-#include "liegraph/manifold/ceres_manifolds.h"
+#include "liegraph/manifold/se2.h"
+#include "liegraph/manifold/se3.h"
+#include "liegraph/solver/objectives.h"
 
 namespace liegraph {
 namespace internal {
@@ -38,10 +41,21 @@ struct HeldOut {
   int low, high;
 };
 
+// The logarithm of each group, and the edge's information over it: g2o's
+// 3-D information is over [t; vec(q)], vec(q) ≈ ω/2 (objectives.h); the
+// planar one over [x, y, θ] already.
+Vector6d LogOf(const SE3d& g) { return se3::Log(g); }
+Eigen::Vector3d LogOf(const SE2d& g) { return se2::Log(g); }
+Matrix6d TangentInformation(const Matrix6d& information) {
+  return InformationOverRotationVector(information);
+}
+const Eigen::Matrix3d& TangentInformation(const Eigen::Matrix3d& information) {
+  return information;
+}
+
 template <typename Group>
 bool Agree(const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
            int e, int f, double bound, int window) {
-  using Storage = LieGroupStorage<Group>;
   const EdgeEnds& ends_e = graph.ends(e);
   const EdgeEnds& ends_f = graph.ends(f);
   // f as k → l with k near e's from, l near e's to.
@@ -55,8 +69,9 @@ bool Agree(const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
   const Group cycle = (poses[j].Inverse() * poses[l]) * z_f.Inverse() *
                       (poses[k].Inverse() * poses[i]) *
                       graph.edges()[e].measurement;
-  const typename Storage::Tangent r = Storage::Log(cycle);
-  const double squared = r.dot(graph.edges()[e].information * r);
+  const auto r = LogOf(cycle);
+  const double squared =
+      r.dot(TangentInformation(graph.edges()[e].information) * r);
   return std::isfinite(squared) && 0.5 * squared <= bound;
 }
 

@@ -126,12 +126,23 @@ std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
 std::vector<int> RemovalCandidates(const std::vector<double>& weights,
                                    const std::vector<double>& squared,
                                    const std::vector<char>& trusted,
-                                   double threshold) {
+                                   double threshold,
+                                   const std::vector<char>& exclude) {
   std::vector<int> candidates;
   for (size_t e = 0; e < weights.size(); ++e)
-    if (!trusted[e] && weights[e] >= 0.5 && std::isfinite(squared[e]) &&
-        squared[e] >= kRemovalFloor * threshold)
+    if (!trusted[e] && (exclude.empty() || !exclude[e]) && weights[e] >= 0.5 &&
+        std::isfinite(squared[e]) && squared[e] >= kRemovalFloor * threshold)
       candidates.push_back(static_cast<int>(e));
+  const auto larger = [&squared](int a, int b) {
+    return squared[a] != squared[b] ? squared[a] > squared[b] : a < b;
+  };
+  if (candidates.size() > static_cast<size_t>(kMaxRemovalCandidates)) {
+    std::nth_element(candidates.begin(),
+                     candidates.begin() + kMaxRemovalCandidates,
+                     candidates.end(), larger);
+    candidates.resize(kMaxRemovalCandidates);
+  }
+  std::sort(candidates.begin(), candidates.end());
   return candidates;
 }
 
@@ -177,20 +188,20 @@ double TruncatedCost(const std::vector<double>& squared,
 }
 
 // Solves once with the `candidates`' weights set to `to` (0 or 1), keeps
-// the change for those where changed(r²_before, r²_after) holds (solving
+// that weight for those where flips(r²_before, r²_after) holds (solving
 // again with only them unless that is all of them), and keeps the result if
 // Σ min(r², c̄²) fell; else back to the old weights (a warm solve, a few
 // iterations). From binary *weights with *squared at their solution: on
 // return both describe the solution the problem is left at, and *changed
 // tells whether a weight changed. An error leaves *weights as they were.
-template <typename Changed>
+template <typename Flips>
 Status TryWeights(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     const std::function<Status(const std::vector<double>&)>& solve,
     const std::function<std::vector<double>()>& residuals,
-    const std::vector<int>& candidates, double to, const Changed& changed,
-    std::vector<double>* weights, std::vector<double>* squared, bool* any) {
-  *any = false;
+    const std::vector<int>& candidates, double to, const Flips& flips,
+    std::vector<double>* weights, std::vector<double>* squared, bool* changed) {
+  *changed = false;
   if (candidates.empty()) return Status::Ok();
   std::vector<double> trial = *weights;
   for (const int e : candidates) trial[e] = to;
@@ -200,24 +211,24 @@ Status TryWeights(
   std::vector<double> next = *weights;
   bool all = true;
   for (const int e : candidates) {
-    const bool flip = changed((*squared)[e], after[e]);
+    const bool flip = flips((*squared)[e], after[e]);
     if (flip) next[e] = to;
-    *any = *any || flip;
+    *changed = *changed || flip;
     all = all && flip;
   }
-  if (*any && !all) {
+  if (*changed && !all) {
     status = solve(next);
     if (!status.ok()) return status;
     after = residuals();
   }
-  if (*any && TruncatedCost(after, trusted, schedule.threshold) <
-                  TruncatedCost(*squared, trusted, schedule.threshold)) {
+  if (*changed && TruncatedCost(after, trusted, schedule.threshold) <
+                      TruncatedCost(*squared, trusted, schedule.threshold)) {
     *weights = std::move(next);
     *squared = std::move(after);
     return Status::Ok();
   }
-  // Nothing changed, or the first-order bound misjudged.
-  *any = false;
+  // Nothing changed, or the first-order screen misjudged.
+  *changed = false;
   status = solve(*weights);
   if (!status.ok()) return status;
   *squared = residuals();
@@ -226,49 +237,52 @@ Status TryWeights(
 
 // The readmission step (gnc.h): single edges (ReadmissionCandidates), the
 // groups of GncSchedule::consistent_groups, then the kept edges that may
-// cost more than they save (RemovalCandidates).
+// cost more than they save (RemovalCandidates, not those let in just now);
+// *changed tells whether any weight changed.
 Status Readmit(const GncSchedule& schedule, const std::vector<char>& trusted,
                const std::function<Status(const std::vector<double>&)>& solve,
                const std::function<std::vector<double>()>& residuals,
                std::vector<double>* weights, std::vector<double>* squared,
-               bool* admitted) {
+               bool* changed) {
   const double c2 = schedule.threshold;
-  // In when r_p r_i ≤ c̄², out when r_i r_p > c̄² (before and after swap
-  // roles: the removal's "before" is r_i).
+  const std::vector<double> before = *weights;
+  // In when √(r_p² r_i²) ≤ c̄²; out when √(r_i² r_p²) > c̄² (the removal's
+  // "before" is r_i).
   const auto pays_in = [c2](double predicted, double included) {
     return std::sqrt(predicted * included) <= c2;
   };
-  const auto pays_out = [c2](double included, double predicted) {
+  const auto may_pay_out = [c2](double included, double predicted) {
     return std::sqrt(predicted * included) > c2;
   };
   Status status =
       TryWeights(schedule, trusted, solve, residuals,
                  ReadmissionCandidates(*weights, *squared, trusted, c2), 1.0,
-                 pays_in, weights, squared, admitted);
+                 pays_in, weights, squared, changed);
   if (!status.ok()) return status;
   if (schedule.consistent_groups) {
     const auto fits = [c2](double, double included) { return included <= c2; };
+    // Disjoint, and all held out after the single edges' step.
     const std::vector<std::vector<int>> groups =
         schedule.consistent_groups(*weights);
     for (size_t g = 0;
          g < groups.size() && g < static_cast<size_t>(kMaxReadmittedGroups);
          ++g) {
-      // A group may have been let in with an earlier one.
-      std::vector<int> held;
-      for (const int e : groups[g])
-        if ((*weights)[e] < 0.5) held.push_back(e);
-      bool group_admitted = false;
-      status = TryWeights(schedule, trusted, solve, residuals, held, 1.0, fits,
-                          weights, squared, &group_admitted);
+      bool group_changed = false;
+      status = TryWeights(schedule, trusted, solve, residuals, groups[g], 1.0,
+                          fits, weights, squared, &group_changed);
       if (!status.ok()) return status;
-      *admitted = *admitted || group_admitted;
+      *changed = *changed || group_changed;
     }
   }
+  std::vector<char> let_in(weights->size(), 0);
+  for (size_t e = 0; e < let_in.size(); ++e)
+    let_in[e] = (*weights)[e] != before[e];
   bool removed = false;
-  status = TryWeights(schedule, trusted, solve, residuals,
-                      RemovalCandidates(*weights, *squared, trusted, c2), 0.0,
-                      pays_out, weights, squared, &removed);
-  *admitted = *admitted || removed;
+  status =
+      TryWeights(schedule, trusted, solve, residuals,
+                 RemovalCandidates(*weights, *squared, trusted, c2, let_in),
+                 0.0, may_pay_out, weights, squared, &removed);
+  *changed = *changed || removed;
   return status;
 }
 
@@ -323,17 +337,17 @@ Status RunGncSchedule(
         break;
       readmission_done = true;
       ++iteration;
-      bool admitted = false;
+      bool changed = false;
       const Status status = Readmit(schedule, trusted, solve, residuals,
-                                    &weights, &squared, &admitted);
+                                    &weights, &squared, &changed);
       if (status.code() == StatusCode::kCancelled) {
         SetOutcome(std::move(weights), residuals(), iteration, mu, outcome);
         return status;
       }
       if (!status.ok()) return status;
       if (on_step) on_step(iteration, mu, weights, squared);
-      if (!admitted) break;
-      continue;  // the schedule goes on from the readmitted solution
+      if (!changed) break;
+      continue;  // the schedule goes on from the changed solution
     }
     // GM at its last μ: converged when the weighted cost stops moving
     // (GTSAM's relative cost tolerance).

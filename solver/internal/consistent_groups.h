@@ -23,9 +23,18 @@
 //
 //   C = (T_j⁻¹ T_l) Z_f⁻¹ (T_k⁻¹ T_i) Z_e ≈ I,   ½ Log(C)ᵀ Ω_e Log(C) ≤ bound,
 //
-// Log(C) being, like e's residual, in j's frame, and carrying the noise of
-// both edges (hence ½, for two edges of similar information). The groups are
-// the connected components of "agree" with at least two edges.
+// Log(C) being, like e's residual, in j's frame (Ω_e over [v; ω], as the
+// se3log objective weighs it), and carrying the noise of both edges (hence
+// ½, for two edges of similar information). The bound GNC uses, 4 c̄², is
+// loose enough for what this leaves out: f's noise seen in j's frame (its
+// rotation's lever arm) and the error of the solution's relative poses
+// within a stretch. The groups are the connected components of "agree" with
+// at least two edges.
+//
+// "Near" is by vertex index, the order of the vertices in the file: in the
+// files this is for (a trajectory with its loop closures) that is the order
+// along the trajectory. Where it is not, fewer edges meet and fewer groups
+// form; nothing else changes.
 #ifndef LIEGRAPH_SOLVER_INTERNAL_CONSISTENT_GROUPS_H_
 #define LIEGRAPH_SOLVER_INTERNAL_CONSISTENT_GROUPS_H_
 

@@ -63,8 +63,8 @@ struct GncSchedule {
   // GM at μ = 1 stops when Σ w r² moves by less than this, relatively.
   double cost_tolerance = 1e-5;
   // TLS: once the weights are binary and unchanged, one readmission step
-  // (ReadmissionCandidates, then the groups below); the schedule goes on
-  // from it if it let an edge back in.
+  // (ReadmissionCandidates, the groups below, RemovalCandidates); the
+  // schedule goes on from it if it changed a weight.
   bool readmit = false;
   // With readmit: groups of held-out edges to try together, from the
   // weights at the current solution (ConsistentHeldOutGroups,
@@ -106,26 +106,32 @@ constexpr double kReadmissionBound = 4;
 // come back. The groups are found with a consistency bound of
 // kReadmissionBound · c̄².
 constexpr int kMaxReadmittedGroups = 4;
-//
-// Removal, the mirror image: a wrong closure the solution bent itself to
-// fit (r_i² below c̄², r_p² far above) costs the truncated cost
-// r_i r_p − c̄² more than holding it out, to first order (a measurement's
-// removal lowers the others' cost by r_iᵀ r_p). The candidates, kept
-// untrusted edges with r_i² ≥ kRemovalFloor · c̄², are held out together
-// once; those with √(r_i² r_p²) > c̄² stay out (solved again with the
-// others back in, unless none are), and the result is kept if
-// Σ min(r², c̄²) fell. On torus3D with 70 % wrong closures (seed 1) one
-// such closure, 3.5 m and 30° off the outlier-free solution, was fitted at
-// r² = 23.5 for c̄² = 27.86; held out it predicts r² ≈ 1300.
-constexpr double kRemovalFloor = 0.25;
-std::vector<int> RemovalCandidates(const std::vector<double>& weights,
-                                   const std::vector<double>& squared,
-                                   const std::vector<char>& trusted,
-                                   double threshold);
 std::vector<int> ReadmissionCandidates(const std::vector<double>& weights,
                                        const std::vector<double>& squared,
                                        const std::vector<char>& trusted,
                                        double threshold);
+
+// Removal, the mirror image: a wrong closure the solution bent itself to
+// fit (r_i² below c̄², r_p² far above). Holding a kept edge out changes the
+// truncated cost by c̄² − r_iᵀ r_p to first order (taking a measurement out
+// lowers the least-squares cost by r_iᵀ r_p), which can only be negative
+// when √(r_i² r_p²) > c̄²: that screens, the truncated cost decides. The
+// candidates, the kMaxRemovalCandidates kept untrusted edges of largest
+// r_i², at least kRemovalFloor · c̄² (the mirror of kReadmissionBound) and
+// not changed earlier in the same step, are held out together once; those
+// past the screen stay out (solved again with the others back in, unless
+// none are), and the result is kept if Σ min(r², c̄²) fell. On torus3D with
+// 70 % wrong closures (seed 1) one such closure, 3.5 m and 30° off the
+// outlier-free solution, was fitted at r² = 8.7 for c̄² = 27.86, the third
+// largest r² of the kept closures.
+constexpr double kRemovalFloor = 0.25;
+constexpr int kMaxRemovalCandidates = 32;
+// `exclude` (empty: none) marks edges that are no candidates.
+std::vector<int> RemovalCandidates(const std::vector<double>& weights,
+                                   const std::vector<double>& squared,
+                                   const std::vector<char>& trusted,
+                                   double threshold,
+                                   const std::vector<char>& exclude = {});
 
 struct GncOutcome {
   std::vector<double> weights;
@@ -146,7 +152,8 @@ inline bool IsGncOutlier(Robust kind, double weight, double squared,
 // `squared` is r² at the start. A cancelled error from `solve` (the caller
 // asked to stop) ends the schedule with that error and *outcome filled in
 // at the weights of that solve, except during readmission, where they are
-// the weights from before the attempt under way (its candidates stay out).
+// the weights from before the attempt under way (while the poses and r²
+// are those of its trial).
 Status RunGncSchedule(
     const GncSchedule& schedule, const std::vector<char>& trusted,
     std::vector<double> squared,

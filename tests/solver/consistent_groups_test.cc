@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"
@@ -132,6 +133,40 @@ TEST(ConsistentHeldOutGroupsTest, OnlyHeldOutUntrustedEdgesWithinTheWindow) {
       ConsistentHeldOutGroups(graph, poses, weights,
                               std::vector<char>(graph.num_edges(), 1), kBound),
       IsEmpty());
+}
+
+TEST(ConsistentHeldOutGroupsTest,
+     RotationIsWeighedAsTheSe3LogObjectiveWeighsIt) {
+  // 1 → 38 exact and 2 → 38 turned by δ about x at its end: the cycle is
+  // Exp(−[0; δ]) in 38's frame. The information, 10⁴ I over g2o's
+  // [t; vec(q)], is 2500 I over the rotation vector, so the statistic is
+  // ½ · 2500 δ²: 50 for δ = 0.2 (agree), 153 for δ = 0.35 (not); over
+  // vec(q) read as ω it would have been 200 already at δ = 0.2.
+  for (const double delta : {0.2, 0.35}) {
+    SCOPED_TRACE("delta = " + std::to_string(delta));
+    PoseGraphBuilder builder("two closures");
+    for (int k = 0; k < kPoses; ++k)
+      ASSERT_TRUE(builder.AddVertex(k, HelixPose(k)).ok());
+    const Matrix6d information = 1e4 * Matrix6d::Identity();
+    for (int k = 0; k + 1 < kPoses; ++k)
+      builder.AddEdge(k, k + 1, HelixPose(k).Inverse() * HelixPose(k + 1),
+                      information);
+    builder.AddEdge(1, 38, HelixPose(1).Inverse() * HelixPose(38), information);
+    const Vector6d turn = (Vector6d() << 0, 0, 0, delta, 0, 0).finished();
+    builder.AddEdge(2, 38,
+                    HelixPose(2).Inverse() * HelixPose(38) * se3::Exp(turn),
+                    information);
+    PoseGraph graph;
+    ASSERT_TRUE(builder.Build(&graph).ok());
+    const auto groups = ConsistentHeldOutGroups(
+        graph, Drifted(), std::vector<double>(graph.num_edges(), 0.0),
+        OdometryTrusted(graph), kBound);
+    if (delta < 0.3) {
+      EXPECT_THAT(groups, ElementsAre(ElementsAre(kPoses - 1, kPoses)));
+    } else {
+      EXPECT_THAT(groups, IsEmpty());
+    }
+  }
 }
 
 TEST(ConsistentHeldOutGroupsTest, PlanarClosuresToo) {

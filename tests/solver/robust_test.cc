@@ -142,12 +142,10 @@ TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
           std::min(outcome.squared[0], c2) + std::min(outcome.squared[1], c2),
           cost, 1e-12);
       // One solve at the binary weights; the trial with e₁ in, and (when
-      // it stays out) one more back at the weights it started from. When
-      // it came in (r₁² = 1.5 ≥ c̄²/4), the removal's trial holds it out
-      // again (r_p² = 6: √(1.5 · 6) = 3 ≤ c̄², it pays its way) and solves
-      // back.
+      // it stays out) one more back at the weights it started from. (Let
+      // in, it is no removal candidate in the same step.)
       const bool tried = readmit && a2 <= internal::kReadmissionBound * c2;
-      EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 + 2 : 2) : 0));
+      EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 : 2) : 0));
     }
   }
 }
@@ -179,11 +177,10 @@ TEST(GncScheduleTest, ReadmissionKeepsTheSubsetThatPays) {
   EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 1.0, 0.0}));
   EXPECT_NEAR(mean.x, 1.25, 1e-12);
   EXPECT_NEAR(outcome.squared[2], 2.65 * 2.65, 1e-12);
-  // Solves: the fixed point's, the trial, the kept subset's; the removal's
-  // trial without e₁ (r₁² = 1.5625 ≥ c̄²/4; r_p² = 6.25, √(1.5625 · 6.25)
-  // = 3.125 ≤ c̄²: kept) and the solve back. Steps: the solve, the
-  // unchanged weights, the readmission, unchanged again.
-  EXPECT_EQ(mean.solves, 5);
+  // Solves: the fixed point's, the trial, the kept subset's (e₁, just let
+  // in, is no removal candidate). Steps: the solve, the unchanged weights,
+  // the readmission, unchanged again.
+  EXPECT_EQ(mean.solves, 3);
   EXPECT_THAT(steps, ElementsAreArray({1, 2, 3, 4}));
   EXPECT_EQ(outcome.iterations, 4);
   // At the last step no readmission: none when the iterations run out.
