@@ -29,6 +29,7 @@ namespace {
 using internal::GncInitialMu;
 using internal::GncNextMu;
 using internal::GncWeight;
+using ::testing::ElementsAre;
 using ::testing::ElementsAreArray;
 
 TEST(ChiSquareQuantileTest, MatchesPublishedTables) {
@@ -223,6 +224,37 @@ TEST(GncScheduleTest, RemovalHoldsOutWhatCostsMoreThanItSaves) {
     // the solve back.
     EXPECT_EQ(mean.solves, out ? 2 : 3);
   }
+}
+
+TEST(GncScheduleTest, RemovalCandidatesAreTheLargestKeptUntrustedUpToTheCap) {
+  // c̄² = 4: the floor is c̄²/4 = 1. Edge e has r² = e / 10 + 0.05 (e ≥ 10
+  // is at the floor or above) and weight 1, except the held-out, trusted
+  // and excluded ones below.
+  const int m = 100;
+  std::vector<double> weights(m, 1.0), squared(m);
+  for (int e = 0; e < m; ++e) squared[e] = e / 10.0 + 0.05;
+  std::vector<char> trusted(m, 0), exclude(m, 0);
+  weights[99] = 0;    // held out
+  trusted[98] = 1;    // trusted
+  exclude[97] = 1;    // let in in the same step
+  squared[96] = NAN;  // not finite
+  // Candidates 10 … 95: 86 of them, more than the cap; the largest 32 are
+  // 64 … 95, in index order.
+  std::vector<int> expected;
+  for (int e = 95 - internal::kMaxRemovalCandidates + 1; e <= 95; ++e)
+    expected.push_back(e);
+  EXPECT_THAT(
+      internal::RemovalCandidates(weights, squared, trusted, 4, exclude),
+      ElementsAreArray(expected));
+  // Without the exclusion 97 is one of them (and 64 drops out).
+  expected.erase(expected.begin());
+  expected.push_back(97);
+  EXPECT_THAT(internal::RemovalCandidates(weights, squared, trusted, 4),
+              ElementsAreArray(expected));
+  // Under the cap: every edge at the floor or above.
+  EXPECT_THAT(
+      internal::RemovalCandidates(weights, squared, trusted, 36, exclude),
+      ElementsAre(90, 91, 92, 93, 94, 95));
 }
 
 TEST(GncScheduleTest, GroupReadmissionTakesBackWhatPaysTogether) {
