@@ -5,7 +5,9 @@
 // residual between them while the surrogate of the robust cost is tightened
 // (μ). Truncated least squares (TLS) ends with binary weights: an edge is an
 // inlier or an outlier, and a readmission step lets back in the held-out
-// edges whose inclusion lowers the truncated cost (internal/gnc.h).
+// edges, alone or in groups that agree, whose inclusion lowers the
+// truncated cost, and holds out the kept ones whose removal does
+// (internal/gnc.h).
 // Geman–McClure (GM) ends with the GM cost itself.
 //
 // The inlier threshold c̄² is the χ² quantile of the squared whitened

@@ -43,7 +43,7 @@ bool WeightsAreBinary(const std::vector<double>& weights, double tolerance);
 //           solve the problem weighted by w and take its residuals r²;
 //           μ ← next(μ)
 //   until TLS: w binary and unchanged (with GncSchedule::readmit, after
-//   one readmission step that let an edge back in, until that again); GM:
+//   one readmission step that changed a weight, until that again); GM:
 //   μ = 1 and w unchanged; or max_iterations steps.
 // A weighted solve leaves out an edge weighted below this (unless it is
 // trusted or needed to keep the graph connected): its weight is 0 (TLS), or

@@ -32,27 +32,29 @@ SE3d HelixPose(int k) {
       Eigen::Vector3d(10 * std::cos(angle), 10 * std::sin(angle), 0.2 * k));
 }
 
-// The graph: odometry 0 → 1 → …, then the closures (exact, from the truth,
-// unless `wrong`): edges kPoses − 1 … are the closures in this order.
+// The graph: odometry 0 → 1 → …, then the closures, from the truth and
+// moved by `error` at their end (Z Exp(error)): edges kPoses − 1 … are the
+// closures in this order. Every edge has the information `scale` · I.
 struct Closure {
   int from, to;
-  bool wrong = false;
+  Vector6d error = Vector6d::Zero();
 };
-PoseGraph Helix(const std::vector<Closure>& closures) {
+// A wrong closure's error: metres and a fraction of a radian.
+const Vector6d kWrong =
+    (Vector6d() << 2.5, -1.5, 1.0, 0.4, 0.3, -0.5).finished();
+PoseGraph Helix(const std::vector<Closure>& closures, double scale = 100) {
   PoseGraphBuilder builder("helix");
   for (int k = 0; k < kPoses; ++k)
     EXPECT_TRUE(builder.AddVertex(k, HelixPose(k)).ok());
-  const Matrix6d information = 100 * Matrix6d::Identity();
+  const Matrix6d information = scale * Matrix6d::Identity();
   for (int k = 0; k + 1 < kPoses; ++k)
     builder.AddEdge(k, k + 1, HelixPose(k).Inverse() * HelixPose(k + 1),
                     information);
-  for (const Closure& c : closures) {
-    SE3d z = HelixPose(c.from).Inverse() * HelixPose(c.to);
-    if (c.wrong)
-      z = z * se3::Exp(Vector6d(
-                  (Vector6d() << 2.5, -1.5, 1.0, 0.4, 0.3, -0.5).finished()));
-    builder.AddEdge(c.from, c.to, z, information);
-  }
+  for (const Closure& c : closures)
+    builder.AddEdge(
+        c.from, c.to,
+        HelixPose(c.from).Inverse() * HelixPose(c.to) * se3::Exp(c.error),
+        information);
   PoseGraph graph;
   EXPECT_TRUE(builder.Build(&graph).ok());
   return graph;
@@ -85,7 +87,7 @@ TEST(ConsistentHeldOutGroupsTest, RightClosuresBetweenTwoStretchesAgree) {
   // Right: 1 → 38, 2 → 37, 3 → 36 (start to end) and, reversed, 35 → 4;
   // wrong: 2 → 36; alone: 15 → 22 (right, but nothing near it).
   const PoseGraph graph =
-      Helix({{1, 38}, {2, 37}, {3, 36}, {35, 4}, {2, 36, true}, {15, 22}});
+      Helix({{1, 38}, {2, 37}, {3, 36}, {35, 4}, {2, 36, kWrong}, {15, 22}});
   const int first = kPoses - 1;  // the first closure's edge index
   const std::vector<double> held_out(graph.num_edges(), 0.0);
   const std::vector<SE3d> poses = Drifted();
@@ -144,20 +146,8 @@ TEST(ConsistentHeldOutGroupsTest,
   // vec(q) read as ω it would have been 200 already at δ = 0.2.
   for (const double delta : {0.2, 0.35}) {
     SCOPED_TRACE("delta = " + std::to_string(delta));
-    PoseGraphBuilder builder("two closures");
-    for (int k = 0; k < kPoses; ++k)
-      ASSERT_TRUE(builder.AddVertex(k, HelixPose(k)).ok());
-    const Matrix6d information = 1e4 * Matrix6d::Identity();
-    for (int k = 0; k + 1 < kPoses; ++k)
-      builder.AddEdge(k, k + 1, HelixPose(k).Inverse() * HelixPose(k + 1),
-                      information);
-    builder.AddEdge(1, 38, HelixPose(1).Inverse() * HelixPose(38), information);
     const Vector6d turn = (Vector6d() << 0, 0, 0, delta, 0, 0).finished();
-    builder.AddEdge(2, 38,
-                    HelixPose(2).Inverse() * HelixPose(38) * se3::Exp(turn),
-                    information);
-    PoseGraph graph;
-    ASSERT_TRUE(builder.Build(&graph).ok());
+    const PoseGraph graph = Helix({{1, 38}, {2, 38, turn}}, 1e4);
     const auto groups = ConsistentHeldOutGroups(
         graph, Drifted(), std::vector<double>(graph.num_edges(), 0.0),
         OdometryTrusted(graph), kBound);
