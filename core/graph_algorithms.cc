@@ -3,6 +3,7 @@
 #include "liegraph/core/graph_algorithms.h"
 
 #include <numeric>
+#include <utility>
 
 namespace liegraph {
 namespace {
@@ -11,34 +12,28 @@ bool Usable(const EdgeMask& usable, int edge) {
   return usable.empty() || usable[edge] != 0;
 }
 
-// Union–find with path halving and union by size.
-class DisjointSets {
- public:
-  explicit DisjointSets(int count) : parent_(count), size_(count, 1) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int Find(int x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void Unite(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-  }
-
- private:
-  std::vector<int> parent_;
-  std::vector<int> size_;
-};
-
 }  // namespace
+
+DisjointSets::DisjointSets(int count) : parent_(count), size_(count, 1) {
+  std::iota(parent_.begin(), parent_.end(), 0);
+}
+
+int DisjointSets::Find(int x) {
+  while (parent_[x] != x) {
+    parent_[x] = parent_[parent_[x]];
+    x = parent_[x];
+  }
+  return x;
+}
+
+void DisjointSets::Unite(int a, int b) {
+  a = Find(a);
+  b = Find(b);
+  if (a == b) return;
+  if (size_[a] < size_[b]) std::swap(a, b);
+  parent_[b] = a;
+  size_[a] += size_[b];
+}
 
 EdgeMask KeepConnected(const GraphTopology& topology, EdgeMask wanted,
                        const EdgeMask& usable) {

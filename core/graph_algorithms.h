@@ -1,6 +1,7 @@
 // The algorithms on a graph's topology that the solver's stages share:
-// connected components, breadth-first spanning forests, and the numbering of
-// the vertices that are not held fixed. Edges are taken as undirected.
+// union–find, connected components, breadth-first spanning forests, and the
+// numbering of the vertices that are not held fixed. Edges are taken as
+// undirected.
 #ifndef LIEGRAPH_CORE_GRAPH_ALGORITHMS_H_
 #define LIEGRAPH_CORE_GRAPH_ALGORITHMS_H_
 
@@ -14,6 +15,21 @@ namespace liegraph {
 // Which edges an algorithm may use, one entry per edge (non-zero: usable);
 // empty means every edge.
 using EdgeMask = std::vector<char>;
+
+// Union–find over the elements 0 … count−1, with path halving and union by
+// size.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int count);
+  // The representative of x's set.
+  int Find(int x);
+  // Merges the sets of a and b.
+  void Unite(int a, int b);
+
+ private:
+  std::vector<int> parent_;
+  std::vector<int> size_;
+};
 
 // For each vertex the number of its connected component, the components
 // numbered 0, 1, … in the order of their first vertex. Returns how many

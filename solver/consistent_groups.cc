@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <numeric>
 #include <utility>
 
+#include "liegraph/core/graph_algorithms.h"
 #include "liegraph/manifold/se2.h"
 #include "liegraph/manifold/se3.h"
 #include "liegraph/solver/objectives.h"
@@ -14,26 +14,6 @@
 namespace liegraph {
 namespace internal {
 namespace {
-
-// Union–find over 0 … n−1, with path halving.
-class DisjointSets {
- public:
-  explicit DisjointSets(int n) : parent_(n) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int Find(int x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void Join(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 // A held-out edge with its ends as vertex indices, low < high.
 struct HeldOut {
@@ -98,7 +78,7 @@ std::vector<std::vector<int>> ConsistentHeldOutGroups(
     for (int b = a + 1; b < n && held[b].low <= held[a].low + window; ++b)
       if (std::abs(held[b].high - held[a].high) <= window &&
           Agree(graph, poses, held[a].edge, held[b].edge, bound, window))
-        sets.Join(a, b);
+        sets.Unite(a, b);
   std::vector<std::vector<int>> by_root(n);
   for (int a = 0; a < n; ++a) by_root[sets.Find(a)].push_back(held[a].edge);
   std::vector<std::vector<int>> groups;

@@ -549,6 +549,12 @@ class PlanarProblem {
     return internal::ResidualBlocksAmong(residual_blocks_, edges);
   }
   std::vector<double>& weights() { return weights_; }
+  // The blocks' values as they are, and putting such values back.
+  using Blocks = std::vector<std::array<double, 3>>;
+  const Blocks& blocks() const { return blocks_; }
+  void RestoreBlocks(const Blocks& saved) {
+    std::copy(saved.begin(), saved.end(), blocks_.begin());
+  }
   std::vector<SE2d> Poses() const {
     std::vector<SE2d> poses(blocks_.size());
     for (size_t k = 0; k < blocks_.size(); ++k)
@@ -604,6 +610,16 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
           return internal::ConsistentHeldOutGroups(graph, problem->Poses(),
                                                    weights, trusted, bound);
         };
+  // The problem as it is (poses, weights) and the last solve's summary,
+  // which the report shows.
+  schedule.checkpoint = [problem, report] {
+    return [problem, report, blocks = problem->blocks(),
+            weights = problem->weights(), summary = report->summary] {
+      problem->RestoreBlocks(blocks);
+      std::copy(weights.begin(), weights.end(), problem->weights().begin());
+      report->summary = summary;
+    };
+  };
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
     std::copy(weights.begin(), weights.end(), problem->weights().begin());

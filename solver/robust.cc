@@ -190,8 +190,9 @@ double TruncatedCost(const std::vector<double>& squared,
 // Solves once with the `candidates`' weights set to `to` (0 or 1), keeps
 // that weight for those where flips(r²_before, r²_after) holds (solving
 // again with only them unless that is all of them), and keeps the result if
-// Σ min(r², c̄²) fell; else back to the old weights (a warm solve, a few
-// iterations). From binary *weights with *squared at their solution: on
+// Σ min(r², c̄²) fell; else back to the old weights and their solution
+// (GncSchedule::checkpoint, or a warm solve of a few iterations). From
+// binary *weights with *squared at their solution: on
 // return both describe the solution the problem is left at, and *changed
 // tells whether a weight changed. An error leaves *weights as they were.
 template <typename Flips>
@@ -205,6 +206,8 @@ Status TryWeights(
   if (candidates.empty()) return Status::Ok();
   std::vector<double> trial = *weights;
   for (const int e : candidates) trial[e] = to;
+  const std::function<void()> restore =
+      schedule.checkpoint ? schedule.checkpoint() : nullptr;
   Status status = solve(trial);
   if (!status.ok()) return status;
   std::vector<double> after = residuals();
@@ -229,6 +232,10 @@ Status TryWeights(
   }
   // Nothing changed, or the first-order screen misjudged.
   *changed = false;
+  if (restore) {
+    restore();  // *squared is still that solution's
+    return Status::Ok();
+  }
   status = solve(*weights);
   if (!status.ok()) return status;
   *squared = residuals();

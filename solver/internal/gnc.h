@@ -71,6 +71,11 @@ struct GncSchedule {
   // internal/consistent_groups.h); empty: single edges only.
   std::function<std::vector<std::vector<int>>(const std::vector<double>&)>
       consistent_groups;
+  // With readmit: saves the problem's state now (its solution and what
+  // the last solve left) and returns what puts it back, so that a trial
+  // the truncated cost turns down costs no solve back; unset: solved back
+  // from the trial's solution with the old weights.
+  std::function<std::function<void()>()> checkpoint;
 };
 
 // TLS's binary weights are a fixed point of the schedule, and so can hold

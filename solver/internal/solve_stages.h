@@ -163,6 +163,12 @@ class PoseGraphProblem {
   ceres::Problem& problem() { return *problem_; }
   // The poses the blocks hold now (canonical quaternions).
   std::vector<SE3d> Poses() const;
+  // The blocks' values as they are, and putting such values back.
+  using Blocks = std::vector<std::array<double, 7>>;
+  const Blocks& blocks() const { return blocks_; }
+  void RestoreBlocks(const Blocks& saved) {
+    std::copy(saved.begin(), saved.end(), blocks_.begin());
+  }
   // ‖r_e‖² of every edge, active or not, at the blocks' poses, without
   // weights or loss.
   std::vector<double> SquaredResiduals() const;
@@ -307,13 +313,19 @@ void CopyTotals(const SolveTotals& totals, Report* report) {
 // solves to the setup's tolerance. On torus3D with 50 % wrong closures
 // this takes the warm-up from 90 LM iterations to about 35 (the whole
 // robust solve from 106 to 50) and from 19.7 s to 10.1 s, with the same
-// classification and answer; with 90 %, from 98 s to 29 s.
+// classification and answer; with 90 %, from 98 s to 29 s. For the same
+// reason the pass stops once its weighted cost moves by less than
+// kWarmUpCostTolerance, relatively: at 10⁻³ its last two or three solves
+// on that graph changed the count of weights above ½ by 70 or fewer (of
+// 9 048 right edges and 4 049 wrong), and the whole
+// robust solve took 9.7 s (seeds 1–3) against 8.6 s at 10⁻², with the same
+// classification and answer.
 constexpr double kWarmUpFunctionTolerance = 1e-4;
+constexpr double kWarmUpCostTolerance = 1e-2;
 template <typename Report, typename RunSchedule>
 Status RunRobustStages(const SolveOptions& options, bool classified,
                        double start_mu, const Report* report,
                        const RunSchedule& run) {
-  constexpr double kWarmUpCostTolerance = 1e-3;
   constexpr double kFinalCostTolerance = 1e-5;
   GncPass final_pass;
   final_pass.kind = options.robust;

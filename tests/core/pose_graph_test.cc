@@ -203,6 +203,24 @@ TEST(PoseGraphTest, WithPosesMovesVerticesAndSharesTheRest) {
   EXPECT_EQ(other.poses().size(), 3u);
 }
 
+TEST(DisjointSetsTest, UnitesSetsTransitivelyAndKeepsTheOthersApart) {
+  DisjointSets sets(7);
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(sets.Find(x), x);
+  sets.Unite(0, 1);
+  sets.Unite(2, 3);
+  sets.Unite(3, 4);
+  sets.Unite(4, 2);  // already one set
+  sets.Unite(1, 4);  // {0, 1, 2, 3, 4}
+  for (int x = 1; x <= 4; ++x) EXPECT_EQ(sets.Find(x), sets.Find(0));
+  EXPECT_NE(sets.Find(5), sets.Find(0));
+  EXPECT_NE(sets.Find(5), sets.Find(6));
+  EXPECT_EQ(sets.Find(5), 5);
+  // A long chain united from its far end stays one set.
+  DisjointSets chain(10000);
+  for (int x = 9999; x > 0; --x) chain.Unite(x, x - 1);
+  for (int x = 0; x < 10000; x += 999) EXPECT_EQ(chain.Find(x), chain.Find(0));
+}
+
 TEST(ConnectedComponentsTest, NumbersComponentsByTheirFirstVertex) {
   const PoseGraph graph = GraphWithEdges(7, {{5, 6}, {1, 3}, {3, 0}, {4, 5}});
   std::vector<int> component;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -147,6 +148,51 @@ TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
       // in, it is no removal candidate in the same step.)
       const bool tried = readmit && a2 <= internal::kReadmissionBound * c2;
       EXPECT_EQ(mean.solves, 1 + (tried ? (in ? 1 : 2) : 0));
+    }
+  }
+}
+
+TEST(GncScheduleTest, ACheckpointPutsBackWhatATrialTurnedDownWithoutASolve) {
+  // c̄² = 4, z = 0 (trusted), a. a² = 10: the trial with e₁ in costs
+  // 5 > 4, it stays out; a = 2.5 (kept at x = a/2): the trial without e₁
+  // costs more, it stays in (RemovalHoldsOutWhatCostsMoreThanItSaves). The
+  // checkpoint puts x back exactly, in place of the solve back.
+  const double c2 = 4;
+  for (const double a : {std::sqrt(10.0), 2.5}) {
+    for (const bool checkpointed : {false, true}) {
+      SCOPED_TRACE("a = " + std::to_string(a) +
+                   (checkpointed ? ", checkpoint" : ", solved back"));
+      const bool kept = a == 2.5;
+      ScalarMean mean{{0.0, a}, kept ? a / 2 : 0.0};
+      internal::GncSchedule schedule;
+      schedule.threshold = c2;
+      schedule.initial_mu = 1e6;
+      schedule.readmit = true;
+      int saved = 0, restored = 0;
+      if (checkpointed)
+        schedule.checkpoint = [&]() -> std::function<void()> {
+          ++saved;
+          return [&mean, &restored, x = mean.x] {
+            mean.x = x;
+            ++restored;
+          };
+        };
+      internal::GncOutcome outcome;
+      ASSERT_TRUE(
+          internal::RunGncSchedule(
+              schedule, {1, 0}, mean.Squared(),
+              [&](const std::vector<double>& w) { return mean.Solve(w); },
+              [&] { return mean.Squared(); }, {}, &outcome)
+              .ok());
+      EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, kept ? 1.0 : 0.0}));
+      const double x = kept ? a / 2 : 0.0;
+      EXPECT_EQ(mean.x, x);  // put back, or solved back to the same mean
+      EXPECT_NEAR(outcome.squared[1], (a - x) * (a - x), 1e-12);
+      // The fixed point's solve, the trial, and the solve back without a
+      // checkpoint.
+      EXPECT_EQ(mean.solves, checkpointed ? 2 : 3);
+      EXPECT_EQ(saved, checkpointed ? 1 : 0);
+      EXPECT_EQ(restored, saved);
     }
   }
 }
