@@ -110,6 +110,20 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
       return ConsistentHeldOutGroups(graph, problem->Poses(), weights, trusted,
                                      bound);
     };
+  // The problem as it is (poses, weights, the edges it holds), the setup
+  // chosen for those and the last solve's summary, which the report shows.
+  if (schedule.readmit)
+    schedule.checkpoint = [problem, setup, summary] {
+      return [problem, setup, summary, blocks = problem->blocks(),
+              weights = problem->weights(), active = problem->active_edges(),
+              saved_setup = *setup, saved_summary = *summary] {
+        problem->RestoreBlocks(blocks);
+        std::copy(weights.begin(), weights.end(), problem->weights().begin());
+        problem->SetActiveEdges(active);
+        *setup = saved_setup;
+        *summary = saved_summary;
+      };
+    };
   std::vector<double> squared = problem->SquaredResiduals();
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.

@@ -612,14 +612,15 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
         };
   // The problem as it is (poses, weights) and the last solve's summary,
   // which the report shows.
-  schedule.checkpoint = [problem, report] {
-    return [problem, report, blocks = problem->blocks(),
-            weights = problem->weights(), summary = report->summary] {
-      problem->RestoreBlocks(blocks);
-      std::copy(weights.begin(), weights.end(), problem->weights().begin());
-      report->summary = summary;
+  if (schedule.readmit)
+    schedule.checkpoint = [problem, report] {
+      return [problem, report, blocks = problem->blocks(),
+              weights = problem->weights(), summary = report->summary] {
+        problem->RestoreBlocks(blocks);
+        std::copy(weights.begin(), weights.end(), problem->weights().begin());
+        report->summary = summary;
+      };
     };
-  };
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
     std::copy(weights.begin(), weights.end(), problem->weights().begin());

@@ -383,6 +383,14 @@ TEST(RobustSolveTest, PlantedOutliersAreFoundExactly) {
                 ElementsAreArray(PlantedOutliers(generated)));
     EXPECT_GT(report.gnc_solves, 1);
     EXPECT_NEAR(report.inlier_threshold_squared, 27.8563, 1e-4);
+    if (robust == Robust::kGncTls) {
+      // The last solve the report shows held the kept edges alone: the
+      // removal's trial, which holds some of them out too and is turned
+      // down, is put back with the edges and summary from before it.
+      EXPECT_EQ(report.summary.num_residual_blocks,
+                generated.graph.num_edges() -
+                    static_cast<int>(report.outlier_edges.size()));
+    }
     // The weights: odometry (trusted) 1, the outliers (nearly) 0.
     for (int e = 0; e < generated.graph.num_edges(); ++e) {
       if (generated.edge_is_odometry[e]) {
