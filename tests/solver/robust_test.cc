@@ -112,6 +112,14 @@ struct ScalarMean {
     ++solves;
     return Status::Ok();
   }
+  // The schedule on this mean, from its residuals now, without progress.
+  Status Run(const internal::GncSchedule& schedule,
+             const std::vector<char>& trusted, internal::GncOutcome* outcome) {
+    return internal::RunGncSchedule(
+        schedule, trusted, Squared(),
+        [this](const std::vector<double>& w) { return Solve(w); },
+        [this] { return Squared(); }, {}, outcome);
+  }
 };
 
 TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
@@ -129,12 +137,7 @@ TEST(GncScheduleTest, ReadmissionTakesBackWhatLowersTheTruncatedCost) {
       schedule.initial_mu = 1e6;  // binary weights from the first step
       schedule.readmit = readmit;
       internal::GncOutcome outcome;
-      ASSERT_TRUE(
-          internal::RunGncSchedule(
-              schedule, {1, 0}, mean.Squared(),
-              [&](const std::vector<double>& w) { return mean.Solve(w); },
-              [&] { return mean.Squared(); }, {}, &outcome)
-              .ok());
+      ASSERT_TRUE(mean.Run(schedule, {1, 0}, &outcome).ok());
       const bool in = readmit && a2 / 2 <= c2;
       const double cost = in ? a2 / 2 : c2;  // Σ min(r², c̄²) at the end
       EXPECT_EQ(outcome.weights[1], in ? 1.0 : 0.0);
@@ -178,12 +181,7 @@ TEST(GncScheduleTest, ACheckpointPutsBackWhatATrialTurnedDownWithoutASolve) {
           };
         };
       internal::GncOutcome outcome;
-      ASSERT_TRUE(
-          internal::RunGncSchedule(
-              schedule, {1, 0}, mean.Squared(),
-              [&](const std::vector<double>& w) { return mean.Solve(w); },
-              [&] { return mean.Squared(); }, {}, &outcome)
-              .ok());
+      ASSERT_TRUE(mean.Run(schedule, {1, 0}, &outcome).ok());
       EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, kept ? 1.0 : 0.0}));
       const double x = kept ? a / 2 : 0.0;
       EXPECT_EQ(mean.x, x);  // put back, or solved back to the same mean
@@ -234,11 +232,7 @@ TEST(GncScheduleTest, ReadmissionKeepsTheSubsetThatPays) {
   schedule.max_iterations = 2;
   mean.x = 0;
   mean.solves = 0;
-  ASSERT_TRUE(internal::RunGncSchedule(
-                  schedule, {1, 0, 0}, mean.Squared(),
-                  [&](const std::vector<double>& w) { return mean.Solve(w); },
-                  [&] { return mean.Squared(); }, {}, &outcome)
-                  .ok());
+  ASSERT_TRUE(mean.Run(schedule, {1, 0, 0}, &outcome).ok());
   EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, 0.0, 0.0}));
   EXPECT_EQ(outcome.iterations, 2);
   EXPECT_EQ(mean.solves, 1);
@@ -258,11 +252,7 @@ TEST(GncScheduleTest, RemovalHoldsOutWhatCostsMoreThanItSaves) {
     schedule.initial_mu = 1e6;
     schedule.readmit = true;
     internal::GncOutcome outcome;
-    ASSERT_TRUE(internal::RunGncSchedule(
-                    schedule, {1, 0}, mean.Squared(),
-                    [&](const std::vector<double>& w) { return mean.Solve(w); },
-                    [&] { return mean.Squared(); }, {}, &outcome)
-                    .ok());
+    ASSERT_TRUE(mean.Run(schedule, {1, 0}, &outcome).ok());
     const bool out = a == 3.0;
     EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, out ? 0.0 : 1.0}));
     EXPECT_NEAR(mean.x, out ? 0.0 : a / 2, 1e-12);
@@ -323,11 +313,7 @@ TEST(GncScheduleTest, GroupReadmissionTakesBackWhatPaysTogether) {
         return std::vector<std::vector<int>>{{1, 2, 3, 4, 5, 6}};
       };
     internal::GncOutcome outcome;
-    ASSERT_TRUE(internal::RunGncSchedule(
-                    schedule, {1, 0, 0, 0, 0, 0, 0}, mean.Squared(),
-                    [&](const std::vector<double>& w) { return mean.Solve(w); },
-                    [&] { return mean.Squared(); }, {}, &outcome)
-                    .ok());
+    ASSERT_TRUE(mean.Run(schedule, {1, 0, 0, 0, 0, 0, 0}, &outcome).ok());
     const double w = grouped ? 1.0 : 0.0;
     EXPECT_THAT(outcome.weights, ElementsAreArray({1.0, w, w, w, w, w, w}));
     EXPECT_NEAR(mean.x, grouped ? 30.0 / 7 : 0.0, 1e-12);
