@@ -323,6 +323,12 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
   return setup;
 }
 
+int CeresThreads(int requested, int residuals, int hardware) {
+  if (requested > 0) return requested;
+  return std::clamp(residuals / kResidualsPerCeresThread, 1,
+                    std::max(1, hardware));
+}
+
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
                 const std::vector<ceres::ResidualBlockId>& subgraph,
                 ceres::Problem* problem, ceres::Solver::Summary* summary) {
@@ -332,9 +338,8 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
   ceres_options.linear_solver_type = setup.type;
   ceres_options.sparse_linear_algebra_library_type = setup.library;
   ceres_options.num_threads =
-      options.num_threads > 0
-          ? options.num_threads
-          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+      CeresThreads(options.num_threads, problem->NumResiduals(),
+                   static_cast<int>(std::thread::hardware_concurrency()));
   if (!setup.subgraph_edges.empty()) {
     ceres_options.preconditioner_type = ceres::SUBSET;
     ceres_options.residual_blocks_for_subset_preconditioner.insert(

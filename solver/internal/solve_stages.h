@@ -224,6 +224,15 @@ inline LinearSolverSetup ChooseLinearSolverSetup(
   return ChooseLinearSolverSetup(graph.topology(), anchors, options, active);
 }
 
+// The threads Ceres gets: `requested` when it is positive; otherwise one
+// per kResidualsPerCeresThread scalar residuals, at least one, at most
+// `hardware`. On 2 cores a second thread costs more than it saves below
+// that: the public graphs (3·10⁴–6·10⁴ residuals) are 2–5 % (3-D) and
+// 5–25 % (planar) faster on one; a generated 20k-pose grid (3.5·10⁵) is
+// even; a 50k-pose sphere (6·10⁵) is 7 % faster on two.
+constexpr int kResidualsPerCeresThread = 200000;
+int CeresThreads(int requested, int residuals, int hardware);
+
 // Stage 6: runs Ceres with `options` and `setup` on the problem;
 // `subgraph` holds the residual blocks of setup.subgraph_edges.
 Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,

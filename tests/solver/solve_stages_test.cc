@@ -166,6 +166,35 @@ TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
   EXPECT_THAT(status.message(), HasSubstr("solver options: "));
 }
 
+TEST(CeresThreadsTest, OnePerShareOfResidualsWithinTheHardware) {
+  EXPECT_EQ(CeresThreads(3, 10, 2), 3);  // given: kept, even above hardware
+  EXPECT_EQ(CeresThreads(0, 0, 8), 1);
+  EXPECT_EQ(CeresThreads(0, kResidualsPerCeresThread - 1, 8), 1);
+  EXPECT_EQ(CeresThreads(0, 2 * kResidualsPerCeresThread, 8), 2);
+  EXPECT_EQ(CeresThreads(0, 5 * kResidualsPerCeresThread + 7, 8), 5);
+  EXPECT_EQ(CeresThreads(0, 100 * kResidualsPerCeresThread, 8), 8);
+  EXPECT_EQ(CeresThreads(0, 100 * kResidualsPerCeresThread, 0), 1);
+}
+
+TEST(RunCeresTest, ASmallProblemRunsOnOneThreadUnlessTold) {
+  const PoseGraph graph = Generated(GeneratorShape::kSphere, 30);
+  CheckedGraph checked;
+  ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
+  for (const int requested : {0, 2}) {
+    PoseGraphProblem problem;
+    ASSERT_TRUE(
+        problem.Build(graph, checked, graph.poses(), {0}, SolveOptions()).ok());
+    SolveOptions options;
+    options.num_threads = requested;
+    options.max_iterations = 1;
+    const LinearSolverSetup setup =
+        ChooseLinearSolverSetup(graph, {0}, options);
+    ceres::Solver::Summary summary;
+    ASSERT_TRUE(RunCeresOn(options, setup, &problem, &summary).ok());
+    EXPECT_EQ(summary.num_threads_given, requested == 0 ? 1 : requested);
+  }
+}
+
 }  // namespace
 }  // namespace internal
 }  // namespace liegraph
