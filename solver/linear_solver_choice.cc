@@ -6,30 +6,57 @@
 
 namespace liegraph {
 
-CholeskyEstimate EstimateCholesky(int vertices,
-                                  const std::vector<std::pair<int, int>>& edges,
-                                  int block_size, double stop_above_flops) {
-  CholeskyEstimate estimate;
-  estimate.vertices = vertices;
-  if (vertices <= 0) return estimate;
+namespace {
 
-  // The symmetric block pattern, then AMD on it.
+bool IsCoupling(int vertices, int a, int b) {
+  return a != b && a >= 0 && b >= 0 && a < vertices && b < vertices;
+}
+
+}  // namespace
+
+std::vector<int> FillReducingOrder(
+    int vertices, const std::vector<std::pair<int, int>>& edges) {
   std::vector<Eigen::Triplet<double, int>> entries;
   entries.reserve(2 * edges.size() + vertices);
   for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
   for (const auto& [a, b] : edges) {
-    if (a == b || a < 0 || b < 0 || a >= vertices || b >= vertices) continue;
+    if (!IsCoupling(vertices, a, b)) continue;
     entries.emplace_back(a, b, 1.0);
     entries.emplace_back(b, a, 1.0);
   }
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(vertices, vertices);
   pattern.setFromTriplets(entries.begin(), entries.end());
   // AMDOrdering gives the inverse of the permutation P that reorders the
-  // matrix as P·A·Pᵀ (the convention of Eigen's SimplicialCholesky).
+  // matrix as P·A·Pᵀ (the convention of Eigen's SimplicialCholesky): the
+  // vertex at each new position.
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse_order;
   Eigen::AMDOrdering<int>()(pattern, inverse_order);
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> reordered;
-  reordered = pattern.twistedBy(inverse_order.inverse());
+  std::vector<int> order(vertices);
+  for (int k = 0; k < vertices; ++k) order[inverse_order.indices()[k]] = k;
+  return order;
+}
+
+CholeskyEstimate EstimateCholesky(int vertices,
+                                  const std::vector<std::pair<int, int>>& edges,
+                                  int block_size, double stop_above_flops) {
+  CholeskyEstimate estimate;
+  estimate.vertices = vertices;
+  estimate.block_size = block_size;
+  if (vertices <= 0) return estimate;
+
+  // The symmetric block pattern in AMD's order.
+  const std::vector<int> order = FillReducingOrder(vertices, edges);
+  std::vector<Eigen::Triplet<double, int>> entries;
+  entries.reserve(2 * edges.size() + vertices);
+  for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
+  for (const auto& [a, b] : edges) {
+    if (!IsCoupling(vertices, a, b)) continue;
+    entries.emplace_back(order[a], order[b], 1.0);
+    entries.emplace_back(order[b], order[a], 1.0);
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> reordered(vertices,
+                                                              vertices);
+  reordered.setFromTriplets(entries.begin(), entries.end());
 
   // Column counts of L from the elimination tree: row k of L is the set of
   // vertices reachable in the tree from the non-zeros of A(0:k−1, k).
@@ -77,15 +104,20 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
   return direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
 }
 
+double MaxSimplicialFlops(int block_size) {
+  return block_size <= 3 ? kMaxSimplicialFlopsPlanar : kMaxSimplicialFlops;
+}
+
 ceres::SparseLinearAlgebraLibraryType ChooseSparseLibrary(
     const CholeskyEstimate& estimate, std::string* reason) {
-  const bool small = estimate.flops <= kMaxSimplicialFlops;
+  const double most = MaxSimplicialFlops(estimate.block_size);
+  const bool small = estimate.flops <= most;
   if (reason != nullptr) {
     char line[120];
     std::snprintf(
         line, sizeof(line), "%s: %s %.0e flops",
         small ? "Eigen's simplicial Cholesky" : "CHOLMOD (supernodal)",
-        small ? "at most" : "above", kMaxSimplicialFlops);
+        small ? "at most" : "above", most);
     *reason = line;
   }
   return small ? ceres::EIGEN_SPARSE : ceres::SUITE_SPARSE;

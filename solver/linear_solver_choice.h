@@ -22,6 +22,7 @@ namespace liegraph {
 // (as CHOLMOD orders JᵀJ).
 struct CholeskyEstimate {
   int vertices = 0;
+  int block_size = 6;        // b
   double factor_blocks = 0;  // non-zero b×b blocks of L, diagonal included
   double flops = 0;          // of the scalar factorisation, Σ_j (b·c_j)²·b
   // False when the count stopped at stop_above_flops: factor_blocks and
@@ -33,6 +34,12 @@ struct CholeskyEstimate {
 // 10⁶-pose lattice: seconds): no choice needs the count of a factor this
 // expensive, so the estimates stop there.
 inline constexpr double kStopCountingAboveFlops = 1e12;
+
+// AMD's fill-reducing order of the symmetric pattern with one entry per
+// vertex and one per edge (`edges` as for EstimateCholesky): order[v] is
+// vertex v's row and column in the reordered matrix.
+std::vector<int> FillReducingOrder(
+    int vertices, const std::vector<std::pair<int, int>>& edges);
 
 // `edges` index vertices 0 … vertices−1 (edges to held-constant vertices
 // left out: they add no fill). Self-loops and repeated edges are ignored.
@@ -55,11 +62,19 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
 // Below this many flops the factorisation is so small that CHOLMOD's
 // supernodal machinery (an OpenMP region and BLAS calls per supernode)
 // costs more than it saves, and Eigen's simplicial Cholesky is faster
-// (bench/analysis.md, "sparse library").
+// (bench/analysis.md, "sparse library"). That is with 6×6 blocks. With
+// 3×3 blocks (planar graphs) CHOLMOD's supernodes are narrower and gain
+// less: Eigen's factorisation was faster at every size measured (generated
+// planar worlds on 2 cores, linear solver time: 1e8 flops 2.0–2.5×
+// faster, 1.2e9 1.2×, 4.9e9 1.09× with 15 % more memory).
 inline constexpr double kMaxSimplicialFlops = 5e7;
+inline constexpr double kMaxSimplicialFlopsPlanar = 5e9;
+// kMaxSimplicialFlopsPlanar for blocks of size 3 or less, else
+// kMaxSimplicialFlops.
+double MaxSimplicialFlops(int block_size);
 
-// EIGEN_SPARSE up to kMaxSimplicialFlops, SUITE_SPARSE above; `reason` (if
-// not null) says why in a few words.
+// EIGEN_SPARSE up to MaxSimplicialFlops(estimate.block_size), SUITE_SPARSE
+// above; `reason` (if not null) says why in a few words.
 ceres::SparseLinearAlgebraLibraryType ChooseSparseLibrary(
     const CholeskyEstimate& estimate, std::string* reason);
 

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -24,38 +25,12 @@
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
+#include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/parametrization.h"
 #include "liegraph/solver/planar.h"
 
 namespace liegraph {
 namespace {
-
-using Triplets = std::vector<Eigen::Triplet<double>>;
-
-void AddBlock(int row, int col, const Eigen::Matrix2d& block,
-              Triplets* triplets) {
-  for (int r = 0; r < 2; ++r)
-    for (int c = 0; c < 2; ++c)
-      if (block(r, c) != 0)
-        triplets->emplace_back(2 * row + r, 2 * col + c, block(r, c));
-}
-
-// Solves H x = b (H from `triplets`, 2n × 2n, symmetric positive definite)
-// by a sparse Cholesky factorisation.
-Status SolveSystem(int n, const Triplets& triplets, const Eigen::VectorXd& b,
-                   const char* what, Eigen::VectorXd* x) {
-  Eigen::SparseMatrix<double> H(2 * n, 2 * n);
-  H.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(H);
-  if (factor.info() != Eigen::Success)
-    return NumericalFailureError(std::string("chordal ") + what +
-                                 ": the system is singular");
-  *x = factor.solve(b);
-  if (factor.info() != Eigen::Success || !x->allFinite())
-    return NumericalFailureError(std::string("chordal ") + what +
-                                 ": non-finite solution");
-  return Status::Ok();
-}
 
 // The weights of the edges the chordal problem can use (κ > 0, τ > 0).
 std::vector<ChordalWeights> UsableWeights(const PoseGraph2D& graph,
@@ -72,39 +47,92 @@ std::vector<ChordalWeights> UsableWeights(const PoseGraph2D& graph,
   return weights;
 }
 
-// One linear least-squares problem Σ w_e ‖x_j − M_e x_i − c_e‖² over 2-vectors
-// x (per vertex), the anchors' held at `held`.
-struct PairwiseSystem {
-  PairwiseSystem(const FreeVertices& free, int edges) : free(free) {
-    b = Eigen::VectorXd::Zero(2 * free.count());
-    triplets.reserve(12 * edges + 2 * free.count());
+// One linear least-squares problem Σ_e w_e ‖x_j − m_e x_i − c_e‖² over the
+// free vertices' values x_v (rows of Rhs numbers; m_e one number of the
+// same kind), the anchors' held. Rotations are complex numbers and
+// translations rows of two reals: n × n normal equations H X = B either
+// way, H Hermitian, its lower triangle assembled directly in a
+// fill-reducing order of the vertices (a row of H, B and X per vertex).
+template <typename Scalar, int Rhs>
+class VertexSystem {
+ public:
+  using Row = Eigen::Matrix<Scalar, 1, Rhs>;
+  using Rows = Eigen::Matrix<Scalar, Eigen::Dynamic, Rhs>;
+
+  // order[p]: the row of free vertex number p.
+  VertexSystem(const FreeVertices& free, const std::vector<int>& order,
+               int edges)
+      : free_(free),
+        order_(order),
+        diagonal_(Eigen::VectorXd::Zero(free.count())),
+        b_(Rows::Zero(free.count(), Rhs)) {
+    lower_.reserve(edges + free.count());
   }
-  void Add(int i, int j, double w, const Eigen::Matrix2d& M,
-           const Eigen::Vector2d& c, const std::vector<Eigen::Vector2d>& held) {
-    const int a = free.position[i], k = free.position[j];
-    // Residual x_j − M x_i − c: the blocks of H = Aᵀ A and of b = Aᵀ c with
-    // A = [−M  I].
+
+  void Add(int i, int j, double w, Scalar m, const Row& c,
+           const std::vector<Row>& held) {
+    using Eigen::numext::conj;
+    const int a = Of(i), k = Of(j);
+    // Row i of the normal equations: w (|m|² x_i − m̄ x_j + m̄ c) = 0;
+    // row j: w (x_j − m x_i − c) = 0.
     if (a >= 0) {
-      AddBlock(a, a, w * M.transpose() * M, &triplets);
-      b.segment<2>(2 * a) -= w * M.transpose() * c;
+      diagonal_(a) += w * Eigen::numext::abs2(m);
+      b_.row(a) -= w * conj(m) * c;
     }
     if (k >= 0) {
-      AddBlock(k, k, w * Eigen::Matrix2d::Identity(), &triplets);
-      b.segment<2>(2 * k) += w * c;
+      diagonal_(k) += w;
+      b_.row(k) += w * c;
     }
     if (a >= 0 && k >= 0) {
-      AddBlock(a, k, -w * M.transpose(), &triplets);
-      AddBlock(k, a, -w * M, &triplets);
+      if (a > k) {
+        lower_.emplace_back(a, k, -w * conj(m));  // H(i, j)
+      } else if (k > a) {
+        lower_.emplace_back(k, a, -w * m);  // H(j, i)
+      } else {  // a loop: both terms on the diagonal
+        diagonal_(a) -= 2 * w * Eigen::numext::real(m);
+      }
     } else if (a >= 0) {
-      b.segment<2>(2 * a) += w * M.transpose() * held[j];
+      b_.row(a) += w * conj(m) * held[j];
     } else if (k >= 0) {
-      b.segment<2>(2 * k) += w * M * held[i];
+      b_.row(k) += w * m * held[i];
     }
   }
-  const FreeVertices& free;
-  Triplets triplets;
-  Eigen::VectorXd b;
+
+  // X, in the rows of Row(v); or the error, naming `what`.
+  Status Solve(const char* what, Rows* X) {
+    const int n = free_.count();
+    for (int r = 0; r < n; ++r) lower_.emplace_back(r, r, diagonal_(r));
+    Eigen::SparseMatrix<Scalar> H(n, n);
+    H.setFromTriplets(lower_.begin(), lower_.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>, Eigen::Lower,
+                          Eigen::NaturalOrdering<int>>
+        factor(H);
+    if (factor.info() != Eigen::Success)
+      return NumericalFailureError(std::string("chordal ") + what +
+                                   ": the system is singular");
+    *X = factor.solve(b_);
+    if (factor.info() != Eigen::Success || !X->allFinite())
+      return NumericalFailureError(std::string("chordal ") + what +
+                                   ": non-finite solution");
+    return Status::Ok();
+  }
+
+  // The row of vertex v in H, B and X; -1 if v is held.
+  int Of(int v) const {
+    const int p = free_.position[v];
+    return p < 0 ? -1 : order_[p];
+  }
+
+ private:
+  const FreeVertices& free_;
+  const std::vector<int>& order_;
+  std::vector<Eigen::Triplet<Scalar>> lower_;
+  Eigen::VectorXd diagonal_;
+  Rows b_;
 };
+
+using RotationSystem = VertexSystem<std::complex<double>, 1>;
+using TranslationSystem = VertexSystem<double, 2>;
 
 }  // namespace
 
@@ -150,6 +178,8 @@ class PlanarChordalStages {
       : graph_(graph),
         free_(NumberFreeVertices(graph.num_vertices(), anchors)),
         weights_(UsableWeights(graph, &usable_)),
+        order_(FillReducingOrder(
+            free_.count(), FreeCouplings(graph.topology(), free_, usable_))),
         anchors_(anchors),
         on_stage_(std::move(on_stage)),
         cancel_(cancel) {}
@@ -159,31 +189,29 @@ class PlanarChordalStages {
   // projected to the circle.
   Status Rotations(const std::vector<double>& scale) {
     const auto start = std::chrono::steady_clock::now();
-    std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
-                                      Eigen::Vector2d::Zero());
-    for (const int a : anchors_) {
-      const double angle = graph_.vertices()[a].pose.angle();
-      held[a] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
-    }
-    PairwiseSystem system(free_, graph_.num_edges());
+    std::vector<RotationSystem::Row> held(graph_.num_vertices(),
+                                          RotationSystem::Row::Zero());
+    for (const int a : anchors_)
+      held[a](0) = std::polar(1.0, graph_.vertices()[a].pose.angle());
+    RotationSystem system(free_, order_, graph_.num_edges());
+    const RotationSystem::Row zero = RotationSystem::Row::Zero();
     for (int e = 0; e < graph_.num_edges(); ++e) {
       if (!usable_[e]) continue;
       const EdgeEnds& ends = graph_.ends(e);
       system.Add(ends.from, ends.to, weights_[e].kappa * Scale(scale, e),
-                 graph_.edges()[e].measurement.RotationMatrix(),
-                 Eigen::Vector2d::Zero(), held);
+                 std::polar(1.0, graph_.edges()[e].measurement.angle()), zero,
+                 held);
     }
-    Eigen::VectorXd z;
-    const Status status =
-        SolveSystem(free_.count(), system.triplets, system.b, "rotations", &z);
+    RotationSystem::Rows z;
+    const Status status = system.Solve("rotations", &z);
     if (!status.ok()) return status;
     const Status reported = Solved("rotations", start, &rotation_solves_);
     if (!reported.ok()) return reported;
     angle_.resize(graph_.num_vertices());
     for (int v = 0; v < graph_.num_vertices(); ++v) {
-      const int a = free_.position[v];
-      angle_[v] = a < 0 ? graph_.vertices()[v].pose.angle()
-                        : std::atan2(z(2 * a + 1), z(2 * a));
+      const int row = system.Of(v);
+      angle_[v] =
+          row < 0 ? graph_.vertices()[v].pose.angle() : std::arg(z(row, 0));
     }
     return Status::Ok();
   }
@@ -191,31 +219,29 @@ class PlanarChordalStages {
   // t_j = t_i + R_i t̃ at the rotations found.
   Status Translations(const std::vector<double>& scale) {
     const auto start = std::chrono::steady_clock::now();
-    std::vector<Eigen::Vector2d> held(graph_.num_vertices(),
-                                      Eigen::Vector2d::Zero());
+    std::vector<TranslationSystem::Row> held(graph_.num_vertices(),
+                                             TranslationSystem::Row::Zero());
     for (const int a : anchors_)
-      held[a] = graph_.vertices()[a].pose.translation();
-    PairwiseSystem system(free_, graph_.num_edges());
+      held[a] = graph_.vertices()[a].pose.translation().transpose();
+    TranslationSystem system(free_, order_, graph_.num_edges());
     for (int e = 0; e < graph_.num_edges(); ++e) {
       if (!usable_[e]) continue;
       const EdgeEnds& ends = graph_.ends(e);
-      system.Add(ends.from, ends.to, weights_[e].tau * Scale(scale, e),
-                 Eigen::Matrix2d::Identity(),
-                 so2::Exp(angle_[ends.from]) *
-                     graph_.edges()[e].measurement.translation(),
-                 held);
+      const Eigen::Vector2d c = so2::Exp(angle_[ends.from]) *
+                                graph_.edges()[e].measurement.translation();
+      system.Add(ends.from, ends.to, weights_[e].tau * Scale(scale, e), 1.0,
+                 c.transpose(), held);
     }
-    Eigen::VectorXd t;
-    const Status status = SolveSystem(free_.count(), system.triplets, system.b,
-                                      "translations", &t);
+    TranslationSystem::Rows t;
+    const Status status = system.Solve("translations", &t);
     if (!status.ok()) return status;
     const Status reported = Solved("translations", start, &translation_solves_);
     if (!reported.ok()) return reported;
     poses_ = graph_.poses();
     for (int v = 0; v < graph_.num_vertices(); ++v) {
-      const int a = free_.position[v];
-      if (a >= 0)
-        poses_[v] = SE2d(angle_[v], Eigen::Vector2d(t.segment<2>(2 * a)));
+      const int row = system.Of(v);
+      if (row >= 0)
+        poses_[v] = SE2d(angle_[v], Eigen::Vector2d(t.row(row).transpose()));
     }
     return Status::Ok();
   }
@@ -282,6 +308,7 @@ class PlanarChordalStages {
   const FreeVertices free_;
   EdgeMask usable_;
   const std::vector<ChordalWeights> weights_;
+  const std::vector<int> order_;  // the systems' rows (VertexSystem)
   const std::vector<int> anchors_;
   const std::function<void(const ChordalStageProgress&)> on_stage_;
   const CancelFlag* const cancel_;

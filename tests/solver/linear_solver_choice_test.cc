@@ -9,6 +9,7 @@
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -48,6 +49,20 @@ TEST(EstimateCholesky, AStarHasNoFillAndRepeatedEdgesCountOnce) {
     star.emplace_back(k, k);  // a self-loop adds nothing
   }
   EXPECT_EQ(EstimateCholesky(n, star).factor_blocks, 2 * n - 1);
+}
+
+TEST(FillReducingOrder, APermutationThatLeavesAStarsHubToTheEnd) {
+  const int n = 30;
+  Edges star;
+  for (int k = 1; k < n; ++k) star.emplace_back(0, k);
+  const std::vector<int> order = FillReducingOrder(n, star);
+  ASSERT_EQ(order.size(), static_cast<size_t>(n));
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < n; ++k) EXPECT_EQ(sorted[k], k);
+  // Eliminating the hub first would fill the whole triangle; only the last
+  // leaf can tie with it.
+  EXPECT_GE(order[0], n - 2);
 }
 
 TEST(EstimateCholesky, ACliqueFillsTheWholeTriangle) {
@@ -159,6 +174,14 @@ TEST(ChooseSparseLibrary, SimplicialForSmallFactorisationsSupernodalAbove) {
   estimate.flops = 1.01 * kMaxSimplicialFlops;
   EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::SUITE_SPARSE);
   EXPECT_THAT(reason, ::testing::HasSubstr("CHOLMOD"));
+  // Planar blocks (3×3) stay with Eigen's up to their own bound.
+  estimate.block_size = 3;
+  EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::EIGEN_SPARSE);
+  estimate.flops = kMaxSimplicialFlopsPlanar;
+  EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::EIGEN_SPARSE);
+  estimate.flops = 1.01 * kMaxSimplicialFlopsPlanar;
+  EXPECT_EQ(ChooseSparseLibrary(estimate, &reason), ceres::SUITE_SPARSE);
+  EXPECT_THAT(reason, ::testing::HasSubstr("5e+09"));
 }
 
 TEST(SolveChoosesTheSparseLibrary, UnlessOneIsGiven) {
