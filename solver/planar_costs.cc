@@ -68,17 +68,20 @@ class PlanarG2oCost final : public ceres::SizedCostFunction<3, 3, 3> {
         sqrt_information_(sqrt_information) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const SE2d gi = SE2d::FromArray(parameters[0]),
-               gj = SE2d::FromArray(parameters[1]);
-    const SE2d E = measurement_inverse_ * (gi.Inverse() * gj);
-    const Eigen::Vector3d e(E.translation()(0), E.translation()(1), E.angle());
+    // E = Z⁻¹ g_i⁻¹ g_j = (θ_j − θ_i − θ_Z, A (t_j − t_i) − R_Zᵀ t_Z) with
+    // A = R(θ_i + θ_Z)ᵀ: one sine and cosine per evaluation.
+    const double* pi = parameters[0];
+    const double* pj = parameters[1];
+    // measurement_inverse_.angle() is −θ_Z.
+    const Eigen::Matrix2d A =
+        so2::Exp(pi[2] - measurement_inverse_.angle()).transpose();
+    const Eigen::Vector2d dt(pj[0] - pi[0], pj[1] - pi[1]);
+    const Eigen::Vector2d A_dt = A * dt;
+    Eigen::Vector3d e;
+    e.head<2>() = A_dt + measurement_inverse_.translation();
+    e(2) = so2::NormalizeAngle(pj[2] - pi[2] + measurement_inverse_.angle());
     Eigen::Map<Eigen::Vector3d>{residuals} = sqrt_information_ * e;
     if (jacobians == nullptr) return true;
-    const Eigen::Matrix2d A =
-        so2::Exp(gi.angle() - measurement_inverse_.angle()).transpose();
-    // measurement_inverse_.angle() is −θ_Z, so gi.angle() − it is θ_i + θ_Z.
-    const Eigen::Vector2d dt = gj.translation() - gi.translation();
-    const Eigen::Vector2d A_dt = A * dt;
     if (jacobians[0] != nullptr) {
       Matrix3d J = Matrix3d::Zero();
       J.topLeftCorner<2, 2>() = -A;
