@@ -324,15 +324,14 @@ void CopyTotals(const SolveTotals& totals, Report* report) {
 // robust solve from 106 to 50) and from 19.7 s to 10.1 s, with the same
 // classification and answer; with 90 %, from 98 s to 29 s. For the same
 // reason the pass stops once its weighted cost moves by less than
-// kWarmUpCostTolerance, relatively. At 10⁻³ its last two or three solves
-// on that graph changed the count of weights above ½ by 70 or fewer (of
-// 9 048 right edges and 4 049 wrong); 10⁻² saves 3–7 % of the robust
-// solve there (seeds 1–3, back to back: 8.2 s against 8.45 s, medians),
-// with the same classification and answer, but on torus3D with 90 % wrong
-// closures two seeds of ten (8 and 10) then keep one wrong closure each
-// (0.018 m and 0.015 m off) that 10⁻³ rejects (bench/robust-public.md).
+// kWarmUpCostTolerance, relatively. Those last solves matter little but
+// not nothing: 10⁻² instead saves 3–7 % of the robust solve on torus3D
+// with 50 % wrong closures (seeds 1–3, back to back: 8.2 s against
+// 8.45 s, medians) with the same classification and answer, but with 90 %
+// two seeds of ten (8 and 10) then keep one wrong closure each (0.018 m
+// and 0.015 m off) that 10⁻³ rejects.
 constexpr double kWarmUpFunctionTolerance = 1e-4;
-constexpr double kWarmUpCostTolerance = 1e-2;
+constexpr double kWarmUpCostTolerance = 1e-3;
 template <typename Report, typename RunSchedule>
 Status RunRobustStages(const SolveOptions& options, bool classified,
                        double start_mu, const Report* report,
