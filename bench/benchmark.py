@@ -182,6 +182,7 @@ def cell(tools, graph, flags, runs, budget, env=None):
     out["wall_max"] = walls[-1]
     for key in ("solve_seconds", "init_seconds", "evaluation_seconds", "linear_solver_seconds"):
         out[key] = statistics.median(r[key] for r in results)
+    out["init_plus_solve"] = statistics.median(r["init_seconds"] + r["solve_seconds"] for r in results)
     out["runs"] = len(results)
     out["flags"] = flags
     return out

@@ -267,12 +267,15 @@ def matrix_section(rows):
 def targets_section(matrix):
     lines = ["## Targets (issue \"Planar pose graphs\")", "",
              "Default = `liegraph_solve` with no flags (g2o objective, chordal start, se2, analytic). "
-             "Ceres = the pose_graph_2d configuration. Same run, medians. Wall is the whole process "
-             "(start, read, metrics, JSON: about 20 ms of fixed cost here); init + solve is the "
-             "initialisation and Ceres' time alone.", "",
-             "| graph | default wall | Ceres wall | ratio (target ≤ 0.5) | init + solve: default / Ceres | ratio | "
+             "Ceres = the pose_graph_2d configuration. Same run, medians. The solve time is the "
+             "initialisation plus Ceres' `Solve()` (what the example times: its summary's total "
+             "time), both sides on one Ceres thread (the example's setting, and liegraph's below "
+             "2·10⁵ residuals). Wall is the whole process: it adds the same fixed cost to both "
+             "sides (start-up, reading, building the problem, metrics, output; 15–25 ms on the "
+             "small graphs).", "",
+             "| graph | solve: default / Ceres | ratio (target ≤ 0.5) | wall: default / Ceres | wall ratio | "
              "default χ² | Ceres χ² | best χ² of any cell |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
     by_graph = {}
     for r in matrix:
         by_graph.setdefault(r["dataset"], []).append(r)
@@ -282,12 +285,12 @@ def targets_section(matrix):
         b = next((c for c in cells if c.get("baseline")), None)
         best = min((c["g2o_chi2_final"] for c in cells if "error" not in c), default=float("nan"))
         if not d or not b or "error" in d or "error" in b:
-            lines.append(f"| {name} | | | | | | | | |")
+            lines.append(f"| {name} | | | | | | | |")
             continue
-        d_inner = d["init_seconds"] + d["solve_seconds"]
-        b_inner = b["init_seconds"] + b["solve_seconds"]
-        lines.append(f"| {name} | {d['wall']:.3f} s | {b['wall']:.3f} s | {d['wall'] / b['wall']:.2f} | "
-                     f"{d_inner:.3f} / {b_inner:.3f} s | {d_inner / b_inner:.2f} | "
+        d_inner = d["init_plus_solve"]
+        b_inner = b["init_plus_solve"]
+        lines.append(f"| {name} | {d_inner * 1e3:.1f} / {b_inner * 1e3:.1f} ms | {d_inner / b_inner:.2f} | "
+                     f"{d['wall']:.3f} / {b['wall']:.3f} s | {d['wall'] / b['wall']:.2f} | "
                      f"{d['g2o_chi2_final']:.7g} | {b['g2o_chi2_final']:.7g} ({b['termination']}) | {best:.7g} |")
     lines.append("")
     return lines
