@@ -270,7 +270,7 @@ def targets_section(matrix):
              "Ceres = the pose_graph_2d configuration. Same run, medians. The solve time is the "
              "initialisation plus Ceres' `Solve()` (what the example times: its summary's total "
              "time), both sides on one Ceres thread (the example's setting, and liegraph's below "
-             "2·10⁵ residuals). Wall is the whole process: it adds the same fixed cost to both "
+             "4·10⁵ residuals). Wall is the whole process: it adds the same fixed cost to both "
              "sides (start-up, reading, building the problem, metrics, output; 15–25 ms on the "
              "small graphs).", "",
              "| graph | solve: default / Ceres | ratio (target ≤ 0.5) | wall: default / Ceres | wall ratio | "
@@ -287,8 +287,9 @@ def targets_section(matrix):
         if not d or not b or "error" in d or "error" in b:
             lines.append(f"| {name} | | | | | | | |")
             continue
-        d_inner = d["init_plus_solve"]
-        b_inner = b["init_plus_solve"]
+        # Results written before the per-run sums were kept: the sum of the medians.
+        d_inner = d.get("init_plus_solve", d["init_seconds"] + d["solve_seconds"])
+        b_inner = b.get("init_plus_solve", b["init_seconds"] + b["solve_seconds"])
         lines.append(f"| {name} | {d_inner * 1e3:.1f} / {b_inner * 1e3:.1f} ms | {d_inner / b_inner:.2f} | "
                      f"{d['wall']:.3f} / {b['wall']:.3f} s | {d['wall'] / b['wall']:.2f} | "
                      f"{d['g2o_chi2_final']:.7g} | {b['g2o_chi2_final']:.7g} ({b['termination']}) | {best:.7g} |")

@@ -146,8 +146,10 @@ class NormalEquations {
 // elimination tree) is done once for a pattern and kept, since the robust
 // stages solve the same pattern with new weights many times: Eigen's
 // simplicial LDLᵀ for small factors, CHOLMOD's supernodal LLᵀ (on the BLAS
-// the solver links) for large ones, the same rule as the solver's
-// (kMaxSimplicialFlops, linear_solver_choice.h).
+// the solver links) for large ones, at the solver's 3-D bound
+// (kMaxSimplicialFlops, linear_solver_choice.h). These systems have 3×3
+// blocks too, but the planar solve's higher bound was not measured on
+// them.
 struct FactorCache {
   bool supernodal = false;
   bool analysed = false;

@@ -148,9 +148,10 @@ DEFINE_bool(fix_each_component, false,
             "hold one vertex of every connected component constant");
 DEFINE_int32(max_iterations, lg::SolveOptions().max_iterations,
              "Levenberg-Marquardt iterations (0 evaluates the start only)");
-DEFINE_int32(num_threads, 0,
-             "threads for Ceres (0: one per 2e5 scalar residuals, at most the "
-             "hardware threads)");
+DEFINE_int32(
+    num_threads, 0,
+    "threads for Ceres (0: one per whole 2e5 scalar residuals, at most the "
+    "hardware threads)");
 DEFINE_int32(openmp_threads, lg::SolveOptions().openmp_threads,
              "threads SuiteSparse's OpenMP regions may use (0: leave the "
              "OpenMP runtime alone)");

@@ -65,7 +65,7 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
 // (bench/analysis.md, "sparse library"). That is with 6×6 blocks. With
 // 3×3 blocks (planar graphs) CHOLMOD's supernodes are narrower and gain
 // less: Eigen's factorisation was faster at every size measured (generated
-// planar worlds on 2 cores, linear solver time: 1e8 flops 2.0–2.5×
+// planar worlds on 2 cores, linear solver time: 1e8 flops 1.5–2.5×
 // faster, 1.2e9 1.2×, 4.9e9 1.09× with 15 % more memory).
 inline constexpr double kMaxSimplicialFlops = 5e7;
 inline constexpr double kMaxSimplicialFlopsPlanar = 5e9;

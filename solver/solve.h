@@ -179,7 +179,7 @@ struct SolveOptions {
   // or chosen by the automatic linear solver choice; with a factorisation
   // chosen it is not used, and linear_solver_reason says so).
   Preconditioner preconditioner = Preconditioner::kAuto;
-  // Ceres' threads; 0: one per 2·10⁵ scalar residuals, at least one, at
+  // Ceres' threads; 0: one per whole 2·10⁵ scalar residuals, at least one, at
   // most the hardware threads (internal::CeresThreads).
   int num_threads = 0;
   // Threads that SuiteSparse's OpenMP regions may use during the solve.

@@ -225,11 +225,12 @@ inline LinearSolverSetup ChooseLinearSolverSetup(
 }
 
 // The threads Ceres gets: `requested` when it is positive; otherwise one
-// per kResidualsPerCeresThread scalar residuals, at least one, at most
-// `hardware`. On 2 cores a second thread costs more than it saves below
-// that: the public graphs (3·10⁴–6·10⁴ residuals) are 2–5 % (3-D) and
-// 5–25 % (planar) faster on one; a generated 20k-pose grid (3.5·10⁵) is
-// even; a 50k-pose sphere (6·10⁵) is 7 % faster on two.
+// per whole kResidualsPerCeresThread scalar residuals (a second from
+// 4·10⁵), at least one, at most `hardware`. On 2 cores a second thread
+// costs more than it saves on the public graphs: the 3-D ones (4·10⁴–
+// 6·10⁴ residuals) are 2–5 % faster on one, the planar ones (2·10³–
+// 6·10⁴) 5–25 %; a generated 20k-pose grid (3.5·10⁵) is even; a 50k-pose
+// sphere (6·10⁵) is 7 % faster on two.
 constexpr int kResidualsPerCeresThread = 200000;
 int CeresThreads(int requested, int residuals, int hardware);
 
@@ -327,9 +328,11 @@ void CopyTotals(const SolveTotals& totals, Report* report) {
 // kWarmUpCostTolerance, relatively. Those last solves matter little but
 // not nothing: 10⁻² instead saves 3–7 % of the robust solve on torus3D
 // with 50 % wrong closures (seeds 1–3, back to back: 8.2 s against
-// 8.45 s, medians) with the same classification and answer, but with 90 %
-// two seeds of ten (8 and 10) then keep one wrong closure each (0.018 m
-// and 0.015 m off) that 10⁻³ rejects.
+// 8.45 s, medians) with the same classification and answer, and moves
+// which seeds keep a wrong closure on torus3D at 70–90 % (10⁻²: 80 % and
+// 90 % on seeds 8 and 10; 10⁻³: 70 % on seed 6, 80 % on seeds 8 and 10),
+// while the generated torus at 80 % and 90 % ends at 1.39× and 3.7× the
+// outlier-free ATE on its worst seed, against 1.0× and 3.3× with 10⁻³.
 constexpr double kWarmUpFunctionTolerance = 1e-4;
 constexpr double kWarmUpCostTolerance = 1e-3;
 template <typename Report, typename RunSchedule>
