@@ -98,7 +98,7 @@ class VertexSystem {
     }
   }
 
-  // X, in the rows of Row(v); or the error, naming `what`.
+  // X, vertex v's value in row Of(v); or the error, naming `what`.
   Status Solve(const char* what, Rows* X) {
     const int n = free_.count();
     for (int r = 0; r < n; ++r) lower_.emplace_back(r, r, diagonal_(r));
