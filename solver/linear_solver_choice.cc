@@ -8,29 +8,37 @@ namespace liegraph {
 
 namespace {
 
-bool IsCoupling(int vertices, int a, int b) {
-  return a != b && a >= 0 && b >= 0 && a < vertices && b < vertices;
+using Pattern = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+// The symmetric pattern with one entry per vertex and one per coupling
+// (self-loops, repeats and out-of-range ends ignored), each vertex v at
+// row and column order[v] (v itself when `order` is empty).
+Pattern SymmetricPattern(int vertices,
+                         const std::vector<std::pair<int, int>>& edges,
+                         const std::vector<int>& order = {}) {
+  const auto at = [&](int v) { return order.empty() ? v : order[v]; };
+  std::vector<Eigen::Triplet<double, int>> entries;
+  entries.reserve(2 * edges.size() + vertices);
+  for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
+  for (const auto& [a, b] : edges) {
+    if (a == b || a < 0 || b < 0 || a >= vertices || b >= vertices) continue;
+    entries.emplace_back(at(a), at(b), 1.0);
+    entries.emplace_back(at(b), at(a), 1.0);
+  }
+  Pattern pattern(vertices, vertices);
+  pattern.setFromTriplets(entries.begin(), entries.end());
+  return pattern;
 }
 
 }  // namespace
 
 std::vector<int> FillReducingOrder(
     int vertices, const std::vector<std::pair<int, int>>& edges) {
-  std::vector<Eigen::Triplet<double, int>> entries;
-  entries.reserve(2 * edges.size() + vertices);
-  for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
-  for (const auto& [a, b] : edges) {
-    if (!IsCoupling(vertices, a, b)) continue;
-    entries.emplace_back(a, b, 1.0);
-    entries.emplace_back(b, a, 1.0);
-  }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(vertices, vertices);
-  pattern.setFromTriplets(entries.begin(), entries.end());
   // AMDOrdering gives the inverse of the permutation P that reorders the
   // matrix as P·A·Pᵀ (the convention of Eigen's SimplicialCholesky): the
   // vertex at each new position.
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse_order;
-  Eigen::AMDOrdering<int>()(pattern, inverse_order);
+  Eigen::AMDOrdering<int>()(SymmetricPattern(vertices, edges), inverse_order);
   std::vector<int> order(vertices);
   for (int k = 0; k < vertices; ++k) order[inverse_order.indices()[k]] = k;
   return order;
@@ -45,18 +53,8 @@ CholeskyEstimate EstimateCholesky(int vertices,
   if (vertices <= 0) return estimate;
 
   // The symmetric block pattern in AMD's order.
-  const std::vector<int> order = FillReducingOrder(vertices, edges);
-  std::vector<Eigen::Triplet<double, int>> entries;
-  entries.reserve(2 * edges.size() + vertices);
-  for (int v = 0; v < vertices; ++v) entries.emplace_back(v, v, 1.0);
-  for (const auto& [a, b] : edges) {
-    if (!IsCoupling(vertices, a, b)) continue;
-    entries.emplace_back(order[a], order[b], 1.0);
-    entries.emplace_back(order[b], order[a], 1.0);
-  }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> reordered(vertices,
-                                                              vertices);
-  reordered.setFromTriplets(entries.begin(), entries.end());
+  const Pattern reordered =
+      SymmetricPattern(vertices, edges, FillReducingOrder(vertices, edges));
 
   // Column counts of L from the elimination tree: row k of L is the set of
   // vertices reachable in the tree from the non-zeros of A(0:k−1, k).
@@ -72,9 +70,7 @@ CholeskyEstimate EstimateCholesky(int vertices,
   std::vector<double> below_diagonal(vertices, 0.0);
   for (int k = 0; k < vertices && estimate.complete; ++k) {
     mark[k] = k;
-    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(
-             reordered, k);
-         it; ++it) {
+    for (Pattern::InnerIterator it(reordered, k); it; ++it) {
       for (int i = it.index(); i < k && mark[i] != k; i = parent[i]) {
         if (parent[i] == -1) parent[i] = k;
         estimate.flops += b3 * (2 * below_diagonal[i] + 3);
