@@ -12,6 +12,8 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "liegraph/datasets/g2o.h"
@@ -115,14 +117,13 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.file.substr(0, info.param.file.find('.'));
     });
 
-// kitti_00's published f* is 125.6982, but liegraph's chordal solve ends at
+// kitti_00's recorded f* is 125.6982, but liegraph's chordal solve ends at
 // 125.693515, 3.7e-5 relative BELOW it: an independent numpy evaluation of
 // the formula at liegraph's solution gives the same 125.693515 (and so does
 // IndependentPlanarChordal here), and the certificate proves it the global
-// optimum. So the README's number is not the minimum of this objective as
-// liegraph reads the file (the cause is not known); the test asserts that
-// the solve gets no higher than the published value, and pins what it
-// reaches.
+// optimum. The recorded value is that of the file as SE-Sync's reader sees
+// it (Kitti00RecordedOptimumCountsTwoEdgesTwice); this test pins what the
+// file as written reaches.
 TEST(PlanarPublicGraphs, Kitti00ChordalGetsNoHigherThanThePublishedOptimum) {
   PoseGraph2D graph;
   G2oReadReport read;
@@ -134,6 +135,35 @@ TEST(PlanarPublicGraphs, Kitti00ChordalGetsNoHigherThanThePublishedOptimum) {
   const PlanarSolveReport report = SolveChordal(graph);
   EXPECT_LE(report.chordal_final, 125.6982 * (1 + 1e-6));
   EXPECT_NEAR(report.chordal_final, 125.693515, 1e-6 * 125.693515);
+}
+
+// kitti_00.g2o has two blank lines, each after an EDGE_SE2 line. SE-Sync's
+// reader keeps the previous line's tag and numbers when a line yields none,
+// so it counts each of those two edges twice. With them doubled, liegraph's
+// certified optimum is the recorded f*, to its 7 figures.
+TEST(PlanarPublicGraphs, Kitti00RecordedOptimumCountsTwoEdgesTwice) {
+  const std::string path = std::string(LIEGRAPH_DATASETS_DIR) + "/kitti_00.g2o";
+  std::ifstream file(path);
+  if (!file)
+    GTEST_SKIP() << "kitti_00.g2o not found in " << LIEGRAPH_DATASETS_DIR;
+  std::string text, line, previous;
+  int doubled = 0;
+  while (std::getline(file, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      ASSERT_EQ(previous.rfind("EDGE_SE2 ", 0), 0u) << previous;
+      line = previous;  // what SE-Sync reads in its place
+      ++doubled;
+    }
+    text += line + "\n";
+    previous = line;
+  }
+  EXPECT_EQ(doubled, 2);
+  std::istringstream in(text);
+  PoseGraph2D graph;
+  ASSERT_TRUE(ParseG2o(in, "kitti_00 as SE-Sync reads it", &graph).ok());
+  EXPECT_EQ(graph.num_edges(), 4677 + 2);
+  const PlanarSolveReport report = SolveChordal(graph);
+  EXPECT_NEAR(report.chordal_final, 125.6982, 5e-7 * 125.6982);
 }
 
 TEST(PlanarPublicGraphs, Kitti00DefaultObjectiveLowersTheG2oChi2) {
