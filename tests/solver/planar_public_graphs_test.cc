@@ -6,7 +6,7 @@
 //   objective evaluated at the solution by the report and again here by an
 //   implementation of its formula of the test's own;
 // - on kitti_00 (edge-only) the default objective lowers the g2o χ² of the
-//   start.
+//   start, and its recorded f* is that of the file as SE-Sync reads it.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -160,7 +160,8 @@ TEST(PlanarPublicGraphs, Kitti00RecordedOptimumCountsTwoEdgesTwice) {
   EXPECT_EQ(doubled, 2);
   std::istringstream in(text);
   PoseGraph2D graph;
-  ASSERT_TRUE(ParseG2o(in, "kitti_00 as SE-Sync reads it", &graph).ok());
+  const Status parsed = ParseG2o(in, "kitti_00 as SE-Sync reads it", &graph);
+  ASSERT_TRUE(parsed.ok()) << parsed.message();
   EXPECT_EQ(graph.num_edges(), 4677 + 2);
   const PlanarSolveReport report = SolveChordal(graph);
   EXPECT_NEAR(report.chordal_final, 125.6982, 5e-7 * 125.6982);
