@@ -287,9 +287,13 @@ def targets_section(matrix):
         if not d or not b or "error" in d or "error" in b:
             lines.append(f"| {name} | | | | | | | |")
             continue
-        # Results written before the per-run sums were kept: the sum of the medians.
-        d_inner = d.get("init_plus_solve", d["init_seconds"] + d["solve_seconds"])
-        b_inner = b.get("init_plus_solve", b["init_seconds"] + b["solve_seconds"])
+        if "init_plus_solve" not in d or "init_plus_solve" not in b:
+            # Written before the per-run sums were kept: the sum of the medians
+            # is a different statistic, so refuse rather than print it here.
+            raise SystemExit(f"planar benchmark: {name}: results have no 'init_plus_solve' "
+                             "(written by an older version); measure again without --report_only")
+        d_inner = d["init_plus_solve"]
+        b_inner = b["init_plus_solve"]
         lines.append(f"| {name} | {d_inner * 1e3:.1f} / {b_inner * 1e3:.1f} ms | {d_inner / b_inner:.2f} | "
                      f"{d['wall']:.3f} / {b['wall']:.3f} s | {d['wall'] / b['wall']:.2f} | "
                      f"{d['g2o_chi2_final']:.7g} | {b['g2o_chi2_final']:.7g} ({b['termination']}) | {best:.7g} |")

@@ -251,7 +251,14 @@ def plot(table, graphs, ratios, methods, out_dir):
     made = []
     for graph in graphs:
         public = graph in PUBLIC
-        fig, axes = plot_style.figure(1, 3, height_per_row=3.2)
+        # Only the robust methods classify edges: without one, the recall and
+        # precision panels would be empty, so the figure has the ATE alone.
+        classifies = any((table.get((graph, r, m)) or {}).get("recall") for r in ratios for m in methods)
+        if classifies:
+            fig, axes = plot_style.figure(1, 3, height_per_row=3.2)
+        else:
+            fig, axis = plot_style.figure(1, 1, height_per_row=3.2, width=plot_style.PAGE_WIDTH / 2)
+            axes = [axis]
         for method in methods:
             xs, ates, recalls, precisions = [], [], [], []
             for ratio in ratios:
@@ -267,22 +274,23 @@ def plot(table, graphs, ratios, methods, out_dir):
                 precisions.append(median(e["precision"]) if e.get("precision") and ratio > 0 else None)
             color, marker = plot_style.METHOD_STYLES.get(method, ("black", "x"))
             axes[0].plot(xs, ates, color=color, marker=marker, ms=4, label=method)
-            for axis, values in ((axes[1], recalls), (axes[2], precisions)):
+            for axis, values in zip(axes[1:], (recalls, precisions)):
                 if any(v is not None for v in values):
                     axis.plot([x for x, v in zip(xs, values) if v is not None],
                               [v for v in values if v is not None], color=color, marker=marker, ms=4)
         axes[0].set_yscale("log")
         axes[0].set_xlabel("wrong closures (% of closures)")
         axes[0].set_ylabel("ATE vs outlier-free solve (m)" if public else "ATE / outlier-free ATE")
-        axes[1].set_xlabel("wrong closures (% of closures)")
-        axes[1].set_ylabel("recall of the wrong closures")
-        axes[1].set_ylim(0, 1.05)
-        # At 0 % every rejection is wrong, so precision is 0 or undefined
-        # there: the panel leaves that ratio out.
-        axes[2].set_xlabel("wrong closures (% of closures)")
-        axes[2].set_ylabel("precision of the rejections")
-        axes[2].set_ylim(0, 1.05)
-        axes[2].set_xlim(axes[0].get_xlim())
+        if classifies:
+            axes[1].set_xlabel("wrong closures (% of closures)")
+            axes[1].set_ylabel("recall of the wrong closures")
+            axes[1].set_ylim(0, 1.05)
+            # At 0 % every rejection is wrong, so precision is 0 or undefined
+            # there: the panel leaves that ratio out.
+            axes[2].set_xlabel("wrong closures (% of closures)")
+            axes[2].set_ylabel("precision of the rejections")
+            axes[2].set_ylim(0, 1.05)
+            axes[2].set_xlim(axes[0].get_xlim())
         fig.suptitle(f"{graph}: median over the seeds")
         handles, labels = axes[0].get_legend_handles_labels()
         plot_style.legend_below(fig, handles, labels, columns=len(labels))

@@ -32,9 +32,13 @@ void PrintTo(const PublishedOptimum& v, std::ostream* os) {
   *os << v.file << " " << v.optimum;
 }
 
+std::string SharedPath(const std::string& file) {
+  return std::string(LIEGRAPH_DATASETS_DIR) + "/" + file;
+}
+
 bool ReadShared(const std::string& file, PoseGraph2D* graph,
                 G2oReadReport* report) {
-  const std::string path = std::string(LIEGRAPH_DATASETS_DIR) + "/" + file;
+  const std::string path = SharedPath(file);
   if (!std::filesystem::exists(path)) return false;
   const Status status = ReadG2o(path, graph, report);
   EXPECT_TRUE(status.ok()) << status.message();
@@ -142,8 +146,7 @@ TEST(PlanarPublicGraphs, Kitti00ChordalGetsNoHigherThanThePublishedOptimum) {
 // so it counts each of those two edges twice. With them doubled, liegraph's
 // certified optimum is the recorded f*, to its 7 figures.
 TEST(PlanarPublicGraphs, Kitti00RecordedOptimumCountsTwoEdgesTwice) {
-  const std::string path = std::string(LIEGRAPH_DATASETS_DIR) + "/kitti_00.g2o";
-  std::ifstream file(path);
+  std::ifstream file(SharedPath("kitti_00.g2o"));
   if (!file)
     GTEST_SKIP() << "kitti_00.g2o not found in " << LIEGRAPH_DATASETS_DIR;
   std::string text, line, previous;
