@@ -33,13 +33,14 @@ Usage: /usr/bin/python3 bench/noise_replica.py [--graphs=torus3D,...]
 """
 import argparse
 import datetime
-import json
 import os
 import statistics
-import subprocess
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from benchmark import Tools  # noqa: E402
 
 
 def quaternion_to_matrix(q):
@@ -100,9 +101,9 @@ def information(fields):
     return omega
 
 
-def write_replica(source, truth, scale, rng, path):
+def write_replica(source, covariances, truth, scale, rng, path):
     """source's vertices and edge information, measurements drawn about
-    truth. Returns how many rotation draws passed a half-turn (|vec q| ≥ 1)
+    truth; covariances[k] is edge k's Ω⁻¹. Returns how many rotation draws passed a half-turn (|vec q| ≥ 1)
     and were clipped to one."""
     vertices, edges, other = source
     poses = truth[0]
@@ -111,11 +112,11 @@ def write_replica(source, truth, scale, rng, path):
     for i, (t, R) in sorted(vertices.items()):
         q = matrix_to_quaternion(R)
         lines.append("VERTEX_SE3:QUAT %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g" % (i, *t, *q))
-    for fields in edges:
+    for fields, covariance in zip(edges, covariances):
         i, j = int(fields[1]), int(fields[2])
         (ti, Ri), (tj, Rj) = poses[i], poses[j]
         t_true, R_true = Ri.T @ (tj - ti), Ri.T @ Rj
-        error = rng.multivariate_normal(np.zeros(6), scale * np.linalg.inv(information(fields)))
+        error = rng.multivariate_normal(np.zeros(6), scale * covariance)
         vec = error[3:]
         norm = np.linalg.norm(vec)
         if norm >= 1:  # a draw past a half-turn: keep its axis, at a half-turn
@@ -134,12 +135,11 @@ def write_replica(source, truth, scale, rng, path):
     return clipped
 
 
-def solve(solve_bin, path, extra):
-    summary = path + ".summary.json"
-    subprocess.run([solve_bin, f"--input={path}", f"--summary_json={summary}", "--quiet"] + extra,
-                   check=True, stdout=subprocess.DEVNULL)
-    with open(summary) as f:
-        return json.load(f)
+def solve(tools, path, extra):
+    result = tools.solve(path, extra)
+    if "error" in result:
+        raise SystemExit(f"noise replica: liegraph_solve --input={path}: {result['error']}")
+    return result
 
 
 def main():
@@ -154,10 +154,8 @@ def main():
     parser.add_argument("--deviations", default="torus3D=0.026,0.018",
                         help="graph=d1,d2;...: ATEs off the outlier-free solve to bound")
     args = parser.parse_args()
-    solve_bin = os.path.join(args.build, "solver", "liegraph_solve")
-    if not os.path.exists(solve_bin):
-        raise SystemExit(f"noise replica: {solve_bin} not found (build it: scripts/benchmark-robust.sh builds it)")
     os.makedirs(args.work, exist_ok=True)
+    tools = Tools(args.build, args.work, timeout=None)
     deviations = {}
     for item in filter(None, args.deviations.split(";")):
         graph, _, values = item.partition("=")
@@ -180,7 +178,7 @@ def main():
             print(f"noise replica: {source_path} not found, skipping {graph}", file=sys.stderr)
             continue
         solved = os.path.join(args.work, graph + "_solved.g2o")
-        summary = solve(solve_bin, source_path, [f"--output={solved}"])
+        summary = solve(tools, source_path, [f"--output={solved}"])
         source, truth = read_g2o(source_path), read_g2o(solved)
         n, m = len(source[0]), len(source[1])
         missing = {int(f[k]) for f in source[1] for k in (1, 2)} - set(source[0])
@@ -188,7 +186,9 @@ def main():
             raise SystemExit(f"noise replica: {source_path}: needs a VERTEX_SE3:QUAT line for every "
                              "edge's vertex and no FIX lines (the redundancy counts n − 1 free poses)")
         factor = 2 * summary["final_cost"] / (6 * m - 6 * (n - 1))
-        eigenvalues = np.array([np.linalg.eigvalsh(information(f)) for f in source[1]])
+        informations = [information(f) for f in source[1]]
+        covariances = [np.linalg.inv(omega) for omega in informations]
+        eigenvalues = np.array([np.linalg.eigvalsh(omega) for omega in informations])
         singular = int((eigenvalues[:, 0] < 1e-3 * eigenvalues[:, -1]).sum())
         if singular:
             notes.append(f"{graph}: {singular} of its {m} edges have an information whose smallest eigenvalue "
@@ -205,8 +205,8 @@ def main():
             for replica in range(1, args.replicas + 1):
                 rng = np.random.default_rng([replica, graph_index, scale_index])
                 path = os.path.join(args.work, f"{graph}-scale{scale_index}-r{replica}.g2o")
-                clipped += write_replica(source, truth, scale, rng, path)
-                result = solve(solve_bin, path, [f"--ground_truth={solved}"])
+                clipped += write_replica(source, covariances, truth, scale, rng, path)
+                result = solve(tools, path, [f"--ground_truth={solved}"])
                 ates.append(result["ate_rmse_m"])
                 factors.append(2 * result["final_cost"] / (6 * m - 6 * (n - 1)))
                 print(f"noise replica: {graph} s={scale:.3g} replica {replica}: ATE {ates[-1]:.4g} m",
