@@ -74,6 +74,14 @@ def compilers_running():
     return sorted(found)
 
 
+def write_lines_atomically(path, lines):
+    """Writes the lines to path + ".tmp", then renames it over path: a
+    report is either the old one or the whole new one."""
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(path + ".tmp", path)
+
+
 def fmt_duration(seconds):
     if seconds < 90:
         return f"{seconds:.0f} s"

@@ -29,7 +29,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchmark import Tools  # noqa: E402
+from benchmark import Tools, write_lines_atomically  # noqa: E402
 from noise_replica import information, quaternion_to_matrix, read_g2o  # noqa: E402
 from robust_benchmark import GENERATED  # noqa: E402
 
@@ -177,9 +177,7 @@ def main():
             "| graph | seed | rejected | its r² at the plain solve / at gnc_tls' | least-squares cost with it "
             "in − without (innovation) | truncated cost at the plain solve | at gnc_tls' |",
             "|---|---:|---:|---|---:|---:|---:|"] + tests
-    with open(args.out + ".tmp", "w") as f:
-        f.write("\n".join(out) + "\n")
-    os.replace(args.out + ".tmp", args.out)
+    write_lines_atomically(args.out, out)
     print(f"clean rejects: wrote {args.out}", file=sys.stderr)
 
 

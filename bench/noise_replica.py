@@ -40,7 +40,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchmark import Tools  # noqa: E402
+from benchmark import Tools, write_lines_atomically  # noqa: E402
 
 
 def quaternion_to_matrix(q):
@@ -225,9 +225,7 @@ def main():
                 "graph's ATE₀ is not known):", "",
                 "| graph | d | scale s | distance from the truth | ratio to the outlier-free solve's |",
                 "|---|---:|---:|---:|---:|"] + bounds
-    with open(args.out + ".tmp", "w") as f:
-        f.write("\n".join(out) + "\n")
-    os.replace(args.out + ".tmp", args.out)
+    write_lines_atomically(args.out, out)
     print(f"noise replica: wrote {args.out}", file=sys.stderr)
 
 
