@@ -15,7 +15,10 @@ ground truth, and its whitened square ξ_v²/σ_t² + ξ_ω²/σ_r² is exactly
 known. This script makes the benchmark's outlier-free graphs (bench/robust.md's
 gen-sphere, gen-torus and gen-grid, the same liegraph_generate commands),
 solves each with liegraph_solve --robust=gnc_tls (the defaults), and sets
-the closures it rejects beside those whose noise is past the threshold.
+the closures it rejects beside those whose noise is past the threshold. For
+each graph with a rejection it also solves plainly and reports how much
+letting the rejected closures in raises the least-squares optimum (their
+innovation): the statistic that TLS compares with the threshold.
 
 Usage: /usr/bin/python3 bench/clean_rejects.py [--seeds=10]
 """
