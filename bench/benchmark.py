@@ -74,11 +74,11 @@ def compilers_running():
     return sorted(found)
 
 
-def write_lines_atomically(path, lines):
-    """Writes the lines to path + ".tmp", then renames it over path: a
-    report is either the old one or the whole new one."""
+def write_atomically(path, text):
+    """Writes text to path + ".tmp", then renames it over path: a report or
+    a graph is either the old one or the whole new one."""
     with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write(text)
     os.replace(path + ".tmp", path)
 
 

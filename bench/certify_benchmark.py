@@ -209,9 +209,7 @@ def write_report(results, path):
                                             refused, climbed,
                                             g(c["chordal_final"]), versus] +
                                            certificate_cells(c) + [f"{c['wall']:.3f}"]) + " |")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(path + ".tmp", path)
+    B.write_atomically(path, "\n".join(lines) + "\n")
 
 
 def main():

@@ -32,7 +32,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchmark import Tools, write_lines_atomically  # noqa: E402
+from benchmark import Tools, write_atomically  # noqa: E402
 from noise_replica import information, quaternion_to_matrix, read_g2o  # noqa: E402
 from robust_benchmark import GENERATED  # noqa: E402
 
@@ -59,35 +59,43 @@ def se3_log(t, R):
     return np.concatenate([np.linalg.solve(V, t), omega])
 
 
-def whitened_squares(graph, poses, closures_only):
+def measurements(graph):
+    """[((i, j), t, R, weights)] for each edge of a read_g2o graph: the
+    measurement and the whitening of [v; ω], the information's diagonal
+    mapped by ω ≈ 2 vec(q) (the generator's information is diagonal)."""
+    out = []
+    for fields in graph[1]:
+        values = [float(v) for v in fields[3:10]]
+        omega = information(fields)
+        weights = np.concatenate([np.diag(omega)[:3], np.diag(omega)[3:] / 4])
+        out.append(((int(fields[1]), int(fields[2])), np.array(values[:3]), quaternion_to_matrix(values[3:]),
+                    weights))
+    return out
+
+
+def whitened_squares(edges, poses, closures_only):
     """{(i, j): ξᵀΣ⁻¹ξ} with ξ = Log(Z⁻¹ T_i⁻¹ T_j) for each edge (with poses
     the truth, minus the drawn noise; with a solution, liegraph's se3log
-    residual), the information's diagonal mapped by ω ≈ 2 vec(q) (the
-    generator's is diagonal)."""
+    residual)."""
     out = {}
-    for fields in graph[1]:
-        i, j = int(fields[1]), int(fields[2])
+    for (i, j), t_meas, R_meas, weights in edges:
         if closures_only and abs(i - j) == 1:
             continue
         (ti, Ri), (tj, Rj) = poses[i], poses[j]
         t_pose, R_pose = Ri.T @ (tj - ti), Ri.T @ Rj
-        values = [float(v) for v in fields[3:10]]
-        t_meas, R_meas = np.array(values[:3]), quaternion_to_matrix(values[3:])
         xi = se3_log(R_meas.T @ (t_pose - t_meas), R_meas.T @ R_pose)
-        omega = information(fields)
-        weights = np.concatenate([np.diag(omega)[:3], np.diag(omega)[3:] / 4])
         out[(i, j)] = float(np.sum(weights * xi * xi))
     return out
 
 
-def solved_squares(tools, graph, path, flags, name):
+def solved_squares(tools, edges, path, flags, name):
     """liegraph_solve's solution of path with flags, and its whitened squared
     residuals, checked against the solver's own cost."""
     output = path[:-len(".g2o")] + f"_{name}.g2o"
     result = tools.solve(path, flags + [f"--output={output}"])
     if "error" in result:
         raise SystemExit(f"clean rejects: liegraph_solve --input={path}: {result['error']}")
-    squares = whitened_squares(graph, read_g2o(output)[0], closures_only=False)
+    squares = whitened_squares(edges, read_g2o(output)[0], closures_only=False)
     rejected = {(int(row[0]), int(row[1])) for row in result.get("outlier_edges", [])}
     total = sum(v for edge, v in squares.items() if edge not in rejected)
     if abs(total - 2 * result["final_cost"]) > 1e-6 * total:
@@ -120,10 +128,10 @@ def main():
             truth_path = os.path.join(args.work, f"{name}-s{seed}_truth.g2o")
             subprocess.run([tools.generate_bin, f"--output={path}", f"--ground_truth={truth_path}",
                             f"--seed={seed}", "--outlier_ratio=0"] + flags, check=True, stdout=subprocess.DEVNULL)
-            graph = read_g2o(path)
-            result, rejected, gnc = solved_squares(tools, graph, path, ["--robust=gnc_tls"], "gnc_tls")
+            edges = measurements(read_g2o(path))
+            result, rejected, gnc = solved_squares(tools, edges, path, ["--robust=gnc_tls"], "gnc_tls")
             threshold, quantile = result["inlier_threshold_squared"], result["inlier_threshold"]
-            chi2 = whitened_squares(graph, read_g2o(truth_path)[0], closures_only=True)
+            chi2 = whitened_squares(edges, read_g2o(truth_path)[0], closures_only=True)
             drawn = {edge for edge, value in chi2.items() if value > threshold}
             counts["closures"] += len(chi2)
             counts["expected"] += len(chi2) * (1 - quantile)
@@ -135,7 +143,7 @@ def main():
                 details.append(f"| {name} | {seed} | {edge[0]}–{edge[1]} | {chi2[edge]:.2f} | "
                                f"{'yes' if edge in drawn else 'no'} | {'yes' if edge in rejected else 'no'} |")
             if rejected:
-                _, _, plain = solved_squares(tools, graph, path, [], "plain")
+                _, _, plain = solved_squares(tools, edges, path, [], "plain")
                 # The least-squares cost with the rejected closures in (the
                 # plain solve) less the cost without them (gnc_tls' solve).
                 left_out = sum(plain.values()) - sum(v for e, v in gnc.items() if e not in rejected)
@@ -180,7 +188,7 @@ def main():
             "| graph | seed | rejected | its r² at the plain solve / at gnc_tls' | least-squares cost with it "
             "in − without (innovation) | truncated cost at the plain solve | at gnc_tls' |",
             "|---|---:|---:|---|---:|---:|---:|"] + tests
-    write_lines_atomically(args.out, out)
+    write_atomically(args.out, "\n".join(out) + "\n")
     print(f"clean rejects: wrote {args.out}", file=sys.stderr)
 
 

@@ -40,7 +40,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchmark import Tools, write_lines_atomically  # noqa: E402
+from benchmark import Tools, write_atomically  # noqa: E402
 
 
 def quaternion_to_matrix(q):
@@ -129,9 +129,7 @@ def write_replica(source, covariances, truth, scale, rng, path):
         lines.append("EDGE_SE3:QUAT %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %s"
                      % (i, j, *t, *q, " ".join(fields[10:31])))
     lines += other
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(path + ".tmp", path)
+    write_atomically(path, "\n".join(lines) + "\n")
     return clipped
 
 
@@ -225,7 +223,7 @@ def main():
                 "graph's ATE₀ is not known):", "",
                 "| graph | d | scale s | distance from the truth | ratio to the outlier-free solve's |",
                 "|---|---:|---:|---:|---:|"] + bounds
-    write_lines_atomically(args.out, out)
+    write_atomically(args.out, "\n".join(out) + "\n")
     print(f"noise replica: wrote {args.out}", file=sys.stderr)
 
 

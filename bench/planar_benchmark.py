@@ -330,9 +330,7 @@ def write_report(results, path):
         lines += robust_section(results["robust"])
     if "basin" in results:
         lines += basin_section(results["basin"])
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines))
-    os.replace(path + ".tmp", path)
+    B.write_atomically(path, "\n".join(lines))
 
 
 def main():

@@ -31,7 +31,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchmark import Progress, Tools, fmt_duration, log  # noqa: E402
+from benchmark import Progress, Tools, fmt_duration, log, write_atomically  # noqa: E402
 
 METHODS = {
     "none": ["--loss=none"],
@@ -345,13 +345,11 @@ def main():
     tools = Tools(args.build, args.work, args.timeout)
     start = time.monotonic()
     results = measure(args, tools)
-    with open(results_path, "w") as f:
-        json.dump(results, f, indent=1)
+    write_atomically(results_path, json.dumps(results, indent=1))
     text, table = render(args, results, time.monotonic() - start)
     plots = plot(table, graphs_of(results), args.ratios, args.methods, args.plots)
     text += "\n" + "\n".join(f"![{p}](plots/{p})" for p in plots) + "\n"
-    with open(args.out, "w") as f:
-        f.write(text)
+    write_atomically(args.out, text)
     log(f"robust: wrote {args.out} ({tools.runs} runs, {tools.polluted_runs} while a compiler ran)")
 
 

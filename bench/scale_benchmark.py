@@ -136,9 +136,7 @@ def write_report(results, path):
     lines.append("")
     for shape, exponent in fits(rows).items():
         lines.append(f"- {shape}: wall time grows as poses^**{exponent:.2f}** (least squares, log-log).")
-    with open(path + ".tmp", "w") as f:
-        f.write("\n".join(lines) + "\n")
-    os.replace(path + ".tmp", path)
+    B.write_atomically(path, "\n".join(lines) + "\n")
 
 
 def main():
