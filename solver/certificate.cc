@@ -180,6 +180,7 @@ Status CertifyStack(const ChordalProblem& problem, const Eigen::MatrixXd& X,
   out->objective = internal::ObjectiveOfStack(problem, X);
   const double f = out->objective;
   if (!std::isfinite(f) || !X.allFinite()) {
+    out->verdict = CertificateVerdict::kNotFinite;
     out->seconds = SecondsSince(start);
     return Status::Ok();  // not certified: nothing to bound
   }
@@ -188,18 +189,20 @@ Status CertifyStack(const ChordalProblem& problem, const Eigen::MatrixXd& X,
   out->dual_value = 0;
   for (int i = 0; i < n; ++i)
     out->dual_value += lambda.middleCols(d * i, d).trace();
-  // Below eta_floor the factorisation cannot tell a shift from rounding, nor
-  // can tr(Λ) be told from f: an absolute resolution, for objectives at the
-  // level of rounding (noise-free graphs). (A floor on η for the others
-  // would only trade a failed factorisation for a bound above the
-  // tolerance: kitti_00 factors at η = 7e-9, 5e-15 of M's largest entry.)
+  // The bound asked is tol · f, or the objective's resolution where that is
+  // larger (a noise-free graph, whose f is rounding): the bound is measured
+  // against max(f, resolution / tol). The resolution is each term's own
+  // scale, so that κ ≪ τ keeps the resolution of the κ terms.
+  out->objective_resolution = internal::ObjectiveResolution(problem, X);
+  const double scale =
+      std::max(f, out->objective_resolution / options.relative_tolerance);
   double largest_diagonal = 0;
   for (int k = 0; k < M.outerSize(); ++k)
     largest_diagonal = std::max(largest_diagonal, M.coeff(k, k));
-  const double eta_floor = 1e-12 * largest_diagonal;
-  const bool rounding_level = f <= n * d * eta_floor;
-  out->eta = rounding_level ? eta_floor
-                            : options.relative_tolerance * f / (2.0 * n * d);
+  out->eigenvalue_resolution = kEigenvalueRoundingUnits *
+                               std::numeric_limits<double>::epsilon() *
+                               largest_diagonal;
+  out->eta = options.relative_tolerance * scale / (2.0 * n * d);
   out->min_eigenvalue = -out->eta;
   bool factored = true;
   double bracket = out->eta;  // S + bracket·D has a factor
@@ -225,10 +228,24 @@ Status CertifyStack(const ChordalProblem& problem, const Eigen::MatrixXd& X,
                          ? std::clamp(out->dual_value - n * d * bracket, 0.0, f)
                          : 0.0;
   out->suboptimality_bound = f - out->lower_bound;
-  out->relative_suboptimality_bound = f > 0 ? out->suboptimality_bound / f : 0;
-  out->certified = factored && (out->relative_suboptimality_bound <=
-                                    options.relative_tolerance ||
-                                rounding_level);
+  out->relative_suboptimality_bound =
+      scale > 0 ? out->suboptimality_bound / scale : 0;
+  // Certified means the proved bound meets the tolerance, and nothing else.
+  out->certified =
+      out->relative_suboptimality_bound <= options.relative_tolerance;
+  if (out->certified) {
+    out->verdict = CertificateVerdict::kCertified;
+  } else if (factored) {
+    out->verdict = CertificateVerdict::kNotCritical;
+  } else if (out->min_eigenvalue >= -out->eigenvalue_resolution) {
+    // Curvature at the rounding of the matrices is no direction to leave
+    // by: the staircase would climb on noise.
+    out->verdict = CertificateVerdict::kBelowResolution;
+    out->negative_curvature_direction.clear();
+    out->negative_curvature_translations.clear();
+  } else {
+    out->verdict = CertificateVerdict::kNegativeCurvature;
+  }
   out->seconds = SecondsSince(start);
   return Status::Ok();
 }

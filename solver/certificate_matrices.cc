@@ -1,6 +1,7 @@
 // The certificate's matrices (internal/certificate_matrices.h).
 #include "liegraph/solver/internal/certificate_matrices.h"
 
+#include <limits>
 #include <numeric>
 
 #include "liegraph/solver/metrics.h"
@@ -109,6 +110,21 @@ double ObjectiveOfStack(const ChordalProblem& problem,
          term.tau * (X.col(term.j) - X.col(term.i) - Ri * t).squaredNorm();
   }
   return f;
+}
+
+double ObjectiveResolution(const ChordalProblem& problem,
+                           const Eigen::MatrixXd& X) {
+  const int d = problem.dimension;
+  const double u =
+      kObjectiveRoundingUnits * std::numeric_limits<double>::epsilon();
+  double resolution = 0;
+  for (const ChordalTerm& term : problem.terms) {
+    const double length = X.col(term.i).norm() + X.col(term.j).norm() +
+                          term.translation.head(d).norm();
+    resolution +=
+        term.kappa * d * d * u * u + term.tau * d * (u * length) * (u * length);
+  }
+  return resolution;
 }
 
 // Each term is κ‖X A‖²_F + τ‖X b‖², X A = R_j − R_i R̃ (A: I at R_j, −R̃ at

@@ -87,6 +87,8 @@ void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
     json->Add("staircase_certified_rank", st.certified_rank);
     json->Add("staircase_relaxation_objective", st.relaxation_objective);
     json->Add("staircase_relaxation_lower_bound", st.relaxation_lower_bound);
+    json->Add("staircase_rounded", st.rounded);
+    json->Add("staircase_moved", st.moved);
     json->Add("staircase_rounded_objective", st.rounded_objective);
     json->Add("staircase_final_objective", st.final_objective);
     json->Add("staircase_newton_iterations", st.newton_iterations);
@@ -108,7 +110,10 @@ void AddCertificate(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   json->Add("certified", report.certificate && report.certificate->certified);
   if (!report.certificate) return;  // interrupted before it
   const Certificate& c = *report.certificate;
+  json->Add("certificate_verdict", NameOf(c.verdict));
   json->Add("certificate_objective", c.objective);
+  json->Add("certificate_objective_resolution", c.objective_resolution);
+  json->Add("certificate_eigenvalue_resolution", c.eigenvalue_resolution);
   json->Add("certificate_dual_value", c.dual_value);
   json->Add("certificate_lower_bound", c.lower_bound);
   json->Add("suboptimality_bound", c.suboptimality_bound);
@@ -131,16 +136,20 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                          "started from it)";
   if (report.staircase) {
     const StaircaseSummary& st = *report.staircase;
-    std::fprintf(out,
-                 "staircase        from f = %.9e (lambda_min %.3e): %d rank%s "
-                 "climbed (up to %d), %s; rounded f = %.9e, refined f = %.9e; "
-                 "%d + %d Newton iterations, %.3f s\n",
-                 st.start_objective, st.start_min_eigenvalue,
-                 static_cast<int>(st.steps.size()),
-                 st.steps.size() == 1 ? "" : "s",
-                 st.steps.empty() ? 0 : st.steps.back().rank,
-                 st.message.c_str(), st.rounded_objective, st.final_objective,
-                 st.newton_iterations, st.refinement_iterations, st.seconds);
+    char rounding[96] = "";
+    if (st.rounded)
+      std::snprintf(rounding, sizeof rounding,
+                    "; rounded f = %.9e, refined f = %.9e",
+                    st.rounded_objective, st.final_objective);
+    std::fprintf(
+        out,
+        "staircase        from f = %.9e (lambda_min %.3e): %d rank%s "
+        "climbed (up to %d), %s%s; %d + %d Newton iterations, "
+        "%.3f s\n",
+        st.start_objective, st.start_min_eigenvalue,
+        static_cast<int>(st.steps.size()), st.steps.size() == 1 ? "" : "s",
+        st.steps.empty() ? 0 : st.steps.back().rank, st.message.c_str(),
+        rounding, st.newton_iterations, st.refinement_iterations, st.seconds);
   }
   if (!report.certificate) {
     std::fprintf(out, "certificate      none (%s)\n",
@@ -148,14 +157,46 @@ void PrintCertificate(const BasicSolveToolRun<Group>& run, std::FILE* out) {
     return;
   }
   const Certificate& c = *report.certificate;
-  if (c.certified) {
-    std::fprintf(out,
-                 "certificate      %s is the global optimum of the SE-Sync "
-                 "objective within %.2e (%.2e relative; lambda_min >= "
-                 "%.2e), %.3f s\n",
-                 of, c.suboptimality_bound, c.relative_suboptimality_bound,
-                 c.min_eigenvalue, c.seconds);
-    return;
+  switch (c.verdict) {
+    case CertificateVerdict::kCertified:
+      std::fprintf(
+          out,
+          "certificate      %s is the global optimum of the SE-Sync "
+          "objective within %.2e (%.2e relative%s; lambda_min %s "
+          "%.2e), %.3f s\n",
+          of, c.suboptimality_bound, c.relative_suboptimality_bound,
+          c.objective * run.options.certify_tolerance < c.objective_resolution
+              ? ", within the objective's resolution"
+              : "",
+          c.min_eigenvalue_exact ? "=" : ">=", c.min_eigenvalue, c.seconds);
+      return;
+    case CertificateVerdict::kNotCritical:
+      std::fprintf(
+          out,
+          "certificate      NOT certified: %s is not critical enough "
+          "for the bound asked (lambda_min >= %.3e, but f - tr(Lambda) "
+          "= %.3e; f* >= %.9e, at most %.2e relative below), %.3f s\n",
+          of, c.min_eigenvalue, c.objective - c.dual_value, c.lower_bound,
+          c.relative_suboptimality_bound, c.seconds);
+      return;
+    case CertificateVerdict::kBelowResolution:
+      std::fprintf(out,
+                   "certificate      NOT certified: the tolerance asks for a "
+                   "finer bound than this graph's certificate matrix resolves "
+                   "(lambda_min %s %.3e is within its rounding, %.3e; f* >= "
+                   "%.9e, at most %.2e relative below), %.3f s\n",
+                   c.min_eigenvalue_exact ? "=" : ">=", c.min_eigenvalue,
+                   c.eigenvalue_resolution, c.lower_bound,
+                   c.relative_suboptimality_bound, c.seconds);
+      return;
+    case CertificateVerdict::kNotFinite:
+      std::fprintf(out,
+                   "certificate      NOT certified: the objective at %s is not "
+                   "finite\n",
+                   of);
+      return;
+    case CertificateVerdict::kNegativeCurvature:
+      break;
   }
   std::fprintf(out,
                "certificate      NOT certified: %s may be a local minimum of "

@@ -344,6 +344,10 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
   summary->start_min_eigenvalue = refused.min_eigenvalue;
   Certificate certificate = refused;
   Matrix lifted = *X;
+  ChordalNewtonOptions lifted_newton = newton;
+  lifted_newton.max_iterations =
+      std::min(newton.max_iterations, options.max_lifted_iterations);
+  bool unconverged = false;
   for (int r = d + 1; r <= options.max_rank; ++r) {
     const auto rank_start = std::chrono::steady_clock::now();
     // Along the new row f falls as α² λ_min: the largest α of a halving
@@ -367,7 +371,8 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
     step.rank = r;
     step.line_search_step = 2 * alpha;  // the loop halved it once more
     lifted = std::move(trial);
-    const ChordalNewtonSummary solve = Minimise(&objective, newton, &lifted);
+    const ChordalNewtonSummary solve =
+        Minimise(&objective, lifted_newton, &lifted);
     step.newton_iterations = IterationsOf(solve);
     step.newton_termination = solve.termination;
     if (IsCancelled(options.certify.cancel))
@@ -388,6 +393,19 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
       summary->relaxation_lower_bound = certificate.lower_bound;
       break;
     }
+    // A lifted solve that runs out of iterations is what a relaxation that
+    // is not exact looks like (StaircaseOptions::max_lifted_iterations):
+    // climbing on from a point that is not critical would repeat it at every
+    // rank, and rounding it gives no certified poses.
+    if (solve.termination == "NO_CONVERGENCE") {
+      summary->message = "Newton did not converge at rank " +
+                         std::to_string(r) + " in " +
+                         std::to_string(step.newton_iterations) +
+                         " iterations (the relaxation is likely not exact "
+                         "here): kept the start";
+      unconverged = true;
+      break;
+    }
     if (solve.termination == "FAILURE") {
       summary->message =
           "Newton failed at rank " + std::to_string(r) + ": " + solve.message;
@@ -402,11 +420,12 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
   if (summary->certified_rank == 0 && summary->message.empty())
     summary->message =
         "not certified up to rank " + std::to_string(options.max_rank);
-  if (summary->steps.empty()) {
+  if (summary->steps.empty() || unconverged) {
     summary->final_objective = start_objective;
     summary->seconds = internal::SecondsSince(start);
     return Status::Ok();
   }
+  summary->rounded = true;
   Matrix rounded = Round(problem, lifted);
   summary->rounded_objective = objective.Objective(rounded);
   summary->refinement_iterations =
@@ -416,6 +435,7 @@ Status Climb(const ChordalProblem& problem, const std::vector<int>& held,
   const double refined = objective.Objective(rounded);
   if (refined < start_objective) {
     *X = std::move(rounded);
+    summary->moved = true;
     summary->final_objective = refined;
   } else {
     summary->final_objective = start_objective;
@@ -475,6 +495,9 @@ Status EscapeGraph(const Graph& graph, const std::vector<int>& held,
     return InvalidArgumentError(
         "staircase: certify options out of range (relative_tolerance in "
         "(0, 1), max_lanczos_iterations >= 1)");
+  if (options.max_lifted_iterations < 1)
+    return InvalidArgumentError(
+        "staircase: max_lifted_iterations must be >= 1");
   if (options.max_rank <= d)
     return InvalidArgumentError("staircase: max_rank must exceed " +
                                 std::to_string(d));

@@ -35,6 +35,13 @@ struct StaircaseOptions {
   CertifyOptions certify;
   // Newton at each rank and for the refinement after rounding.
   ChordalNewtonOptions newton;
+  // Newton's iterations at each lifted rank, at most (and at most
+  // newton.max_iterations). A lifted solve that does not converge within
+  // them ends the climb (where the relaxation is not exact, on very noisy
+  // graphs, Newton crawls at every rank); where it is exact the public
+  // graphs' lifted solves converge in at most 38 from any start tried
+  // (bench/certify.md).
+  int max_lifted_iterations = 100;
 };
 
 struct StaircaseStep {
@@ -63,8 +70,12 @@ struct StaircaseSummary {
   // on the relaxation's optimum, hence on f*.
   double relaxation_objective = 0;
   double relaxation_lower_bound = 0;
+  // Whether the last lifted point was rounded and refined at rank d, and
+  // whether that moved the poses (they were lower than the start's).
+  bool rounded = false;
+  bool moved = false;
   double rounded_objective = 0;  // f after rounding, before the refinement
-  double final_objective = 0;    // f after the refinement at rank d
+  double final_objective = 0;    // f where it ended (the start's if not moved)
   // Newton's iterations at the lifted ranks, and in the refinement at rank d.
   int newton_iterations = 0;
   int refinement_iterations = 0;

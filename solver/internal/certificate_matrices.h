@@ -58,6 +58,18 @@ Eigen::MatrixXd StackPoses(const std::vector<SE2d>& poses);
 double ObjectiveOfStack(const ChordalProblem& problem,
                         const Eigen::MatrixXd& X);
 
+// What rounding alone leaves of the objective at X when the poses are
+// exact: each term's residuals computed from entries with relative errors
+// of kObjectiveRoundingUnits · ε (a converged solve of exact measurements
+// ends about that close to them): κ d² u² for the d² entries of R_j − R_i R̃,
+// τ d (u (‖t_i‖ + ‖t_j‖ + ‖t̃‖))² for t_j − t_i − R_i t̃, summed. Objectives
+// below it are indistinguishable from 0 (noise-free graphs). It is each
+// term's own scale, so a graph whose τ and κ differ by orders of magnitude
+// keeps the resolution of its smaller terms.
+inline constexpr double kObjectiveRoundingUnits = 1e4;
+double ObjectiveResolution(const ChordalProblem& problem,
+                           const Eigen::MatrixXd& X);
+
 // One term's share of M on the columns [t_i, R_i (d), t_j, R_j (d)] of X:
 // the term is tr(X_e m X_eᵀ), X_e those columns. (2 + 2d) square.
 Eigen::MatrixXd TermMatrix(const ChordalTerm& term, int dimension);

@@ -136,9 +136,9 @@ Status ClimbStaircase(const Graph& graph, const SolveOptions& options,
     return Status::Ok();  // the refused poses and their certificate
   }
   if (!status.ok()) return status;
-  const bool moved = !summary.steps.empty();
+  const bool moved = summary.moved;
   report->staircase = std::move(summary);
-  // Nothing climbed: the poses and their refused certificate stand.
+  // The poses did not move: they and their refused certificate stand.
   if (!moved) return Status::Ok();
   if (IsCancelled(options.cancel)) {
     // The report's costs are of the refused poses: they and their
@@ -198,6 +198,7 @@ Status CertifyChordalReport(const Graph& graph, const SolveOptions& options,
   }
   const int dimension = std::is_same_v<Graph, PoseGraph> ? 3 : 2;
   if (!options.staircase || options.staircase_max_rank <= dimension ||
+      report->certificate->verdict != CertificateVerdict::kNegativeCurvature ||
       report->certificate->negative_curvature_direction.empty())
     return status;
   if (interrupted()) return status;

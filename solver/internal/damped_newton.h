@@ -80,6 +80,15 @@ void RunDampedNewton(const ChordalNewtonOptions& options, Objective objective,
       summary->message = "gradient tolerance reached";
       break;
     }
+    // The damping grew past its ceiling while H factored: steps damped to a
+    // tiny multiple of the gradient no longer lower f by more than its
+    // rounding (a noise-free graph at f ≈ 1e-24, whose gradient is rounding
+    // too), so there is nothing left to gain.
+    if (mu > kMaxNewtonDamping) {
+      summary->termination = "CONVERGENCE";
+      summary->message = "no damped step lowers f beyond its rounding";
+      break;
+    }
     const double scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
     const auto linear_start = std::chrono::steady_clock::now();
     bool factored = false;

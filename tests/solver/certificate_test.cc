@@ -10,8 +10,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "liegraph/core/pose_graph_builder.h"
@@ -288,6 +291,195 @@ TEST(CertifyChordal, RefusesAWindingLocalMinimumOfAPlanarCycle) {
           .ok());
   ExpectNegativeCurvatureLikeDense(ChordalProblemOf(graph),
                                    StackPoses(graph.poses()), certificate);
+}
+
+// The winding local minimum of a planar 8-cycle whose measured steps go
+// round a regular polygon (so the translations fit exactly), with
+// translation weight τ and rotation weight κ: f = 8 κ ‖I − R(π/4)‖²_F
+// = 64 κ sin²(π/8) is κ's alone, while M's largest diagonal entries are τ's.
+PoseGraph2D WindingPolygon(double tau, double kappa) {
+  const int n = 8;
+  PoseGraph2DBuilder builder("winding polygon");
+  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d step(1, 0);
+  for (int k = 0; k < n; ++k) {
+    const SE2d pose(2 * kPi * k / n, t);
+    builder.AddVertex(k, pose);
+    t += pose.RotationMatrix() * step;
+  }
+  const Eigen::Matrix3d information =
+      Eigen::Vector3d(tau, tau, kappa).asDiagonal();
+  for (int k = 0; k < n; ++k)
+    builder.AddEdge(k, (k + 1) % n, SE2d(0, step), information, 0);
+  PoseGraph2D graph;
+  EXPECT_TRUE(builder.Build(&graph).ok());
+  return graph;
+}
+
+// Issue "A certificate is never vacuous": with κ ≪ τ the objective is far
+// below n d · 1e-12 · M's largest diagonal entry, which once counted as
+// rounding and certified a local minimum with a relative bound of 1. Its
+// λ_min(Q − Λ) is κ's size, far above the rounding of Q.
+TEST(CertifyChordal, RefusesALocalMinimumWhoseRotationsWeighFarLess) {
+  for (const double kappa : {1.0, 1e-6}) {
+    SCOPED_TRACE(kappa);
+    const PoseGraph2D graph = WindingPolygon(1e6, kappa);
+    const ChordalProblem problem = ChordalProblemOf(graph);
+    const Eigen::MatrixXd X = StackPoses(graph.poses());
+    const double dense_min =
+        DenseMinEigenvalue(DenseReducedCertificate(problem, X));
+    ASSERT_LT(dense_min, -0.1 * kappa);
+    Certificate certificate;
+    ASSERT_TRUE(
+        CertifyChordal(graph, graph.poses(), CertifyOptions(), &certificate)
+            .ok());
+    EXPECT_NEAR(certificate.objective,
+                64 * kappa * std::pow(std::sin(kPi / 8), 2), 1e-9 * kappa);
+    EXPECT_FALSE(certificate.certified);
+    EXPECT_EQ(certificate.verdict, CertificateVerdict::kNegativeCurvature);
+    EXPECT_GT(certificate.relative_suboptimality_bound,
+              CertifyOptions().relative_tolerance);
+    EXPECT_LT(certificate.objective_resolution, 1e-9 * certificate.objective);
+    // Both eigenvalues carry the rounding of a Schur complement of entries
+    // of τ's size (about 1e-11 here).
+    ASSERT_TRUE(certificate.min_eigenvalue_exact);
+    EXPECT_NEAR(certificate.min_eigenvalue, dense_min, 1e-4 * -dense_min);
+  }
+}
+
+// The issue's graph: 15 poses on a random planar walk, 14 odometry edges
+// and 7 closures, translations measured exactly and rotations with 0.3 rad
+// of noise, information diag(1e6, 1e6, 1e-6): the objective is κ's, tiny
+// beside M's τ-sized entries. From the file's poses scattered at random,
+// the chordal solve ends at different critical points; no certificate may
+// have a bound above the tolerance, each certified bound must hold against
+// every f found, and each certified point must be second-order critical by
+// a dense eigen-decomposition.
+PoseGraph2D TinyKappaGraph(uint64_t start_seed) {
+  std::mt19937 walk(21);
+  std::normal_distribution<double> turn(0, 0.6), noise(0, 0.3);
+  std::mt19937 scatter(start_seed);
+  std::normal_distribution<double> offset(0, 2);
+  const int n = 15;
+  std::vector<SE2d> truth(1);
+  for (int k = 1; k < n; ++k)
+    truth.push_back(truth.back() * SE2d(turn(walk), Eigen::Vector2d(1, 0)));
+  std::vector<std::pair<int, int>> edges;
+  for (int k = 0; k + 1 < n; ++k) edges.push_back({k, k + 1});
+  std::uniform_int_distribution<int> vertex(0, n - 1);
+  while (edges.size() < 21) {
+    int i = vertex(walk), j = vertex(walk);
+    if (i > j) std::swap(i, j);
+    if (j - i > 1 && std::find(edges.begin(), edges.end(),
+                               std::make_pair(i, j)) == edges.end())
+      edges.push_back({i, j});
+  }
+  PoseGraph2DBuilder builder("tiny kappa");
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d moved =
+        truth[k].translation() +
+        Eigen::Vector2d(offset(scatter), offset(scatter));
+    builder.AddVertex(
+        k, k == 0 ? truth[k] : SE2d(truth[k].angle() + offset(scatter), moved));
+  }
+  const Eigen::Matrix3d information =
+      Eigen::Vector3d(1e6, 1e6, 1e-6).asDiagonal();
+  for (const auto& [i, j] : edges) {
+    const SE2d exact = truth[i].Inverse() * truth[j];
+    builder.AddEdge(i, j,
+                    SE2d(exact.angle() + noise(walk), exact.translation()),
+                    information, 0);
+  }
+  builder.Fix(0);
+  PoseGraph2D graph;
+  EXPECT_TRUE(builder.Build(&graph).ok());
+  return graph;
+}
+
+TEST(SolveCertify, NoCertificateOfATinyKappaGraphIsVacuous) {
+  SolveOptions options;
+  options.objective = Objective::kChordal;
+  options.init = Initialization::kFile;
+  options.certify = true;
+  std::vector<PlanarSolveReport> reports;
+  std::vector<ChordalProblem> problems;
+  double best = std::numeric_limits<double>::infinity();
+  for (const uint64_t start : {101, 102, 103, 104}) {
+    const PoseGraph2D graph = TinyKappaGraph(start);
+    PlanarSolveReport report;
+    ASSERT_TRUE(SolvePlanar(graph, options, &report).ok());
+    ASSERT_TRUE(report.certificate.has_value());
+    best = std::min(best, report.certificate->objective);
+    problems.push_back(ChordalProblemOf(graph));
+    reports.push_back(std::move(report));
+  }
+  for (size_t k = 0; k < reports.size(); ++k) {
+    SCOPED_TRACE(k);
+    const Certificate& c = *reports[k].certificate;
+    EXPECT_EQ(c.certified,
+              c.relative_suboptimality_bound <= options.certify_tolerance);
+    EXPECT_EQ(c.certified, c.verdict == CertificateVerdict::kCertified);
+    EXPECT_LE(c.lower_bound, best + 1e-12 * best);
+    if (!c.certified) continue;
+    EXPECT_LE(c.objective, best * (1 + options.certify_tolerance));
+    const double dense_min = DenseMinEigenvalue(
+        DenseReducedCertificate(problems[k], StackPoses(reports[k].poses)));
+    EXPECT_GE(dense_min, -c.eta - c.eigenvalue_resolution);
+  }
+}
+
+// A certified optimum moved off its critical point (every translation by
+// up to 6 cm), certified with a loose tolerance (0.2): S + η D still
+// factors at that η (λ_min ≥ −η), but f − tr Λ is above the tolerance's
+// share, so the proved bound misses it: not certified, as not critical.
+TEST(CertifyChordal, RefusesAPointThatIsNotCritical) {
+  const PoseGraph graph = SmallSphere(17).graph;
+  SolveOptions options;
+  options.objective = Objective::kChordal;
+  SolveReport report;
+  ASSERT_TRUE(Solve(graph, options, &report).ok());
+  CertifyOptions loose;
+  loose.relative_tolerance = 0.2;
+  Certificate at_optimum;
+  ASSERT_TRUE(CertifyChordal(graph, report.poses, loose, &at_optimum).ok());
+  ASSERT_TRUE(at_optimum.certified);
+  std::vector<SE3d> moved = report.poses;
+  for (size_t v = 1; v < moved.size(); ++v)
+    moved[v] = SE3d(
+        moved[v].rotation(),
+        moved[v].translation() +
+            Eigen::Vector3d(0.06 * std::sin(static_cast<double>(v)), 0, 0));
+  Certificate certificate;
+  ASSERT_TRUE(CertifyChordal(graph, moved, loose, &certificate).ok());
+  EXPECT_FALSE(certificate.certified);
+  EXPECT_EQ(certificate.verdict, CertificateVerdict::kNotCritical);
+  EXPECT_EQ(certificate.factorizations, 1);
+  EXPECT_EQ(certificate.min_eigenvalue, -certificate.eta);
+  EXPECT_GT(certificate.objective - certificate.dual_value,
+            0.5 * loose.relative_tolerance * certificate.objective);
+  EXPECT_GT(certificate.relative_suboptimality_bound, loose.relative_tolerance);
+  // Weak duality holds whatever the point.
+  EXPECT_LE(certificate.lower_bound, at_optimum.objective);
+}
+
+// Solve with the chordal objective on a noise-free graph (exact
+// measurements): Newton stops when no step can lower f's rounding, and the
+// certificate holds within the objective's resolution.
+TEST(SolveCertify, CertifiesTheSolveOfANoiseFreeGraph) {
+  const PoseGraph truth = SmallSphere(18).ground_truth;
+  SolveOptions options;
+  options.objective = Objective::kChordal;
+  options.certify = true;
+  SolveReport report;
+  ASSERT_TRUE(Solve(truth, options, &report).ok());
+  EXPECT_TRUE(report.chordal_newton);
+  EXPECT_EQ(report.termination, "CONVERGENCE") << report.message;
+  ASSERT_TRUE(report.certificate.has_value());
+  EXPECT_TRUE(report.certificate->certified);
+  EXPECT_LE(report.certificate->suboptimality_bound,
+            report.certificate->objective_resolution);
+  EXPECT_LT(report.certificate->objective,
+            report.certificate->objective_resolution);
 }
 
 TEST(CertifyChordal, RefusesASaddle) {

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -232,6 +233,50 @@ TEST_F(PlanarSolveTool, GroundTruthMustHaveTheInputsDimension) {
                  Path("truth.g2o") + " --summary_json=" + Path("s.json"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_GE(JsonNumber(Slurp(Path("s.json")), "ate_rmse_m"), 0);
+}
+
+// Issue "A certificate is never vacuous": the winding local minimum of a
+// planar 8-cycle round a regular polygon, translation information 1e6 and
+// rotation information 1e-6, certified where it stands. Its objective
+// (9.4e-6) was once below the rounding floor and reported certified with a
+// relative bound of 1; now the text line and the JSON refuse it and say
+// why.
+TEST_F(PlanarSolveTool, CertifyRefusesATinyKappaLocalMinimumAndSaysWhy) {
+  std::ostringstream file;
+  file.precision(17);
+  const int n = 8;
+  const double pi = 3.14159265358979323846;
+  double x = 0, y = 0;
+  for (int k = 0; k < n; ++k) {
+    const double angle = 2 * pi * k / n;
+    file << "VERTEX_SE2 " << k << " " << x << " " << y << " "
+         << (angle > pi ? angle - 2 * pi : angle) << "\n";
+    x += std::cos(angle);
+    y += std::sin(angle);
+  }
+  for (int k = 0; k < n; ++k)
+    file << "EDGE_SE2 " << k << " " << (k + 1) % n
+         << " 1 0 0 1e6 0 0 1e6 0 1e-6\n";
+  Write("polygon.g2o", file.str());
+  const RunResult run =
+      RunSolve("--input=" + Path("polygon.g2o") +
+               " --init=file --objective=chordal --certify --max_iterations=0 "
+               "--nostaircase --summary_json=" +
+               Path("s.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out,
+              HasSubstr("certificate      NOT certified: the solution may be "
+                        "a local minimum of the SE-Sync objective"));
+  EXPECT_THAT(run.out, Not(HasSubstr("global optimum")));
+  const std::string json = Slurp(Path("s.json"));
+  EXPECT_THAT(json, HasSubstr("\"certified\": false"));
+  EXPECT_THAT(json,
+              HasSubstr("\"certificate_verdict\": \"negative_curvature\""));
+  EXPECT_NEAR(JsonNumber(json, "certificate_objective"), 9.3725830020e-6,
+              1e-15);
+  EXPECT_LT(JsonNumber(json, "certificate_objective_resolution"), 1e-12);
+  EXPECT_GT(JsonNumber(json, "relative_suboptimality_bound"),
+            JsonNumber(json, "certify_tolerance"));
 }
 
 }  // namespace

@@ -375,6 +375,57 @@ TEST(EscapeByStaircase, RunsFromSolveWhenTheCertificateRefuses) {
             StatusCode::kInvalidArgument);
 }
 
+// A 200-pose torus with 1 rad of rotation noise, whose relaxation is not
+// exact: Newton crawls at the first lifted rank. A lifted solve that does not
+// converge within max_lifted_iterations ends the climb there, and the poses
+// stay those it started from (rounding a point that is not critical
+// certifies nothing).
+TEST(EscapeByStaircase, StopsWhereTheLiftedSolveDoesNotConverge) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kTorus;
+  generate.poses = 200;
+  generate.rotation_sigma = 1;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(generate, &generated).ok());
+  const PoseGraph& graph = generated.graph;
+  SolveOptions options;
+  options.objective = Objective::kChordal;
+  options.certify = true;
+  options.staircase = false;
+  SolveReport report;
+  ASSERT_TRUE(Solve(graph, options, &report).ok());
+  ASSERT_TRUE(report.certificate.has_value());
+  ASSERT_EQ(report.certificate->verdict,
+            CertificateVerdict::kNegativeCurvature);
+  StaircaseOptions staircase;
+  staircase.max_lifted_iterations = 10;
+  std::vector<SE3d> poses = report.poses;
+  StaircaseSummary summary;
+  ASSERT_TRUE(EscapeByStaircase(graph, {0}, *report.certificate, staircase,
+                                &poses, &summary)
+                  .ok());
+  ASSERT_EQ(summary.steps.size(), 1u);
+  EXPECT_EQ(summary.steps[0].rank, 4);
+  EXPECT_EQ(summary.steps[0].newton_iterations, 10);
+  EXPECT_EQ(summary.steps[0].newton_termination, "NO_CONVERGENCE");
+  EXPECT_FALSE(summary.steps[0].certified);
+  EXPECT_LT(summary.steps[0].objective, summary.start_objective);
+  EXPECT_EQ(summary.certified_rank, 0);
+  EXPECT_FALSE(summary.rounded);
+  EXPECT_FALSE(summary.moved);
+  EXPECT_EQ(summary.final_objective, summary.start_objective);
+  EXPECT_NE(summary.message.find("did not converge at rank 4"),
+            std::string::npos)
+      << summary.message;
+  for (size_t v = 0; v < poses.size(); ++v)
+    EXPECT_EQ(poses[v].translation(), report.poses[v].translation()) << v;
+  staircase.max_lifted_iterations = 0;
+  EXPECT_EQ(EscapeByStaircase(graph, {0}, *report.certificate, staircase,
+                              &poses, &summary)
+                .message(),
+            "staircase: max_lifted_iterations must be >= 1");
+}
+
 TEST(EscapeByStaircase, ClimbsNothingWithTwoVerticesHeldInAComponent) {
   const PoseGraph graph = WindingCycle(8);
   std::vector<SE3d> poses = graph.poses();
