@@ -3,7 +3,9 @@
 # (no Ceres). Public headers here; internal/ is not installed.
 #
 #   g2o.h                          the g2o/TUM API (g2o_read.cc, g2o_write.cc)
-#   generate.h/.cc                 synthetic graphs: noise, outliers, truth
+#   generate.h/.cc                 synthetic graphs: noise, truth
+#   outliers.h/.cc                 wrong closures by policy, misstated information
+#   internal/noise.h               tangent noise, random poses, information of sigmas
 #   atomic_file.h/.cc              temporary file + rename
 #   internal/trajectories.h        the shapes' true paths and loop closures
 #   internal/line_reader.h         bounded-memory line reading, text check
@@ -20,6 +22,7 @@ set(LIEGRAPH_DATASETS_SOURCES
     generate.cc
     graph_equality.cc
     line_reader.cc
+    outliers.cc
     random.cc
     text_fields.cc
     trajectories.cc)

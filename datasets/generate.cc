@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "liegraph/core/pose_graph_builder.h"
+#include "liegraph/datasets/internal/noise.h"
 #include "liegraph/datasets/internal/random.h"
 #include "liegraph/datasets/internal/trajectories.h"
 
@@ -18,12 +19,11 @@ namespace {
 constexpr int kMinimumPoses = 2;
 constexpr int64_t kMaximumPoses = 10'000'000;
 
-// Independent random streams (Random::StreamSeed).
-enum Stream : uint64_t {
-  kShapeStream = 1,
-  kNoiseStream = 2,
-  kOutlierStream = 3
-};
+using internal::kNoiseStream;
+using internal::kOutlierStream;
+using internal::kShapeStream;
+using internal::Noise;
+using internal::TrajectoryScale;
 
 struct Layout {
   int poses = 0;
@@ -152,92 +152,6 @@ std::string Description(const GenerateOptions& options, const Layout& layout) {
        << " outlier_ratio=" << Number(options.outlier_ratio);
   return text.str();
 }
-
-// The diagonal of the bounding box of the positions (at least 1 m).
-template <typename Group>
-double TrajectoryScale(const std::vector<Group>& poses) {
-  if (poses.empty()) return 1.0;
-  auto low = poses[0].translation(), high = low;
-  for (const Group& pose : poses) {
-    low = low.cwiseMin(pose.translation());
-    high = high.cwiseMax(pose.translation());
-  }
-  return std::max(1.0, (high - low).norm());
-}
-
-// What the generator needs of each dimension's group.
-template <typename Group>
-struct Noise;
-
-template <>
-struct Noise<SE3d> {
-  using Information = Matrix6d;
-  static SE3d FromTrajectory(const SE3d& pose) { return pose; }
-  // Z_true · Exp([n_v; n_ω]).
-  static SE3d Perturb(const SE3d& exact, double translation_sigma,
-                      double rotation_sigma, Random* random) {
-    Vector6<double> xi;
-    for (int k = 0; k < 3; ++k) xi(k) = translation_sigma * random->Gaussian();
-    for (int k = 3; k < 6; ++k) xi(k) = rotation_sigma * random->Gaussian();
-    return (exact * se3::Exp(xi)).Normalized();
-  }
-  static SE3d RandomRelativePose(double scale, Random* random) {
-    const Eigen::Quaterniond rotation = random->UniformRotation();
-    Eigen::Vector3d translation;
-    for (int k = 0; k < 3; ++k)
-      translation(k) = random->Uniform(-0.5 * scale, 0.5 * scale);
-    return SE3d(rotation, translation);
-  }
-  // diag((1/σ_t)² I, (2/σ_r)² I): see generate.h. Computed as squares of
-  // the inverses, which round better (400, not 399.99999999999994, for
-  // 0.05).
-  static Matrix6d InformationFromSigmas(double translation_sigma,
-                                        double rotation_sigma) {
-    const double inverse_translation_sigma = 1.0 / translation_sigma;
-    const double inverse_half_rotation_sigma = 2.0 / rotation_sigma;
-    Matrix6d information = Matrix6d::Zero();
-    information.topLeftCorner<3, 3>().diagonal().setConstant(
-        inverse_translation_sigma * inverse_translation_sigma);
-    information.bottomRightCorner<3, 3>().diagonal().setConstant(
-        inverse_half_rotation_sigma * inverse_half_rotation_sigma);
-    return information;
-  }
-};
-
-template <>
-struct Noise<SE2d> {
-  using Information = Eigen::Matrix3d;
-  // The yaw and position of a pose of a planar trajectory.
-  static SE2d FromTrajectory(const SE3d& pose) {
-    const Eigen::Matrix3d R = pose.RotationMatrix();
-    return SE2d(std::atan2(R(1, 0), R(0, 0)), pose.translation().head<2>());
-  }
-  static SE2d Perturb(const SE2d& exact, double translation_sigma,
-                      double rotation_sigma, Random* random) {
-    Eigen::Vector3d xi;
-    for (int k = 0; k < 2; ++k) xi(k) = translation_sigma * random->Gaussian();
-    xi(2) = rotation_sigma * random->Gaussian();
-    return exact * se2::Exp(xi);
-  }
-  static SE2d RandomRelativePose(double scale, Random* random) {
-    const double angle = random->Uniform(-so2::kPi, so2::kPi);
-    Eigen::Vector2d translation;
-    for (int k = 0; k < 2; ++k)
-      translation(k) = random->Uniform(-0.5 * scale, 0.5 * scale);
-    return SE2d(angle, translation);
-  }
-  // diag((1/σ_t)², (1/σ_t)², (1/σ_r)²) over [x, y, θ].
-  static Eigen::Matrix3d InformationFromSigmas(double translation_sigma,
-                                               double rotation_sigma) {
-    const double inverse_translation_sigma = 1.0 / translation_sigma;
-    const double inverse_rotation_sigma = 1.0 / rotation_sigma;
-    return Eigen::Vector3d(
-               inverse_translation_sigma * inverse_translation_sigma,
-               inverse_translation_sigma * inverse_translation_sigma,
-               inverse_rotation_sigma * inverse_rotation_sigma)
-        .asDiagonal();
-  }
-};
 
 // The poses in the frame of the first one, so vertex 0 is the identity.
 template <typename Group>
@@ -430,70 +344,6 @@ auto TrueGraphOf(const Generated& generated) {
   return KeepEdges(generated.ground_truth, keep);
 }
 
-template <typename Group>
-Status AddOutliersTo(const BasicPoseGraph<Group>& graph, int count,
-                     uint64_t seed, BasicPoseGraph<Group>* out,
-                     std::vector<bool>* is_outlier) {
-  if (count < 0)
-    return InvalidArgumentError("add_outliers must be >= 0 (got " +
-                                std::to_string(count) + ")");
-  // A loop closure joins ids that are not consecutive: an edge between
-  // consecutive ids is odometry, which GNC trusts by default
-  // (TrustedEdges::kOdometry), so a wrong one there is not the protocol's
-  // wrong loop closure. Three vertices always have such a pair.
-  const auto consecutive = [&graph](uint64_t i, uint64_t j) {
-    const int64_t gap = graph.vertices()[i].id - graph.vertices()[j].id;
-    return gap == 1 || gap == -1;
-  };
-  if (count > 0 && (graph.num_edges() == 0 || graph.num_vertices() < 2 ||
-                    (graph.num_vertices() == 2 && consecutive(0, 1))))
-    return InvalidArgumentError(
-        "add_outliers needs a graph with an edge and two vertices whose ids "
-        "are not consecutive (a loop closure, not odometry)");
-  BasicPoseGraphBuilder<Group> builder(
-      graph.source() + " with " + std::to_string(count) + " outliers (seed " +
-      std::to_string(seed) + ")");
-  builder.Reserve(graph.num_vertices(), graph.num_edges() + count);
-  for (const auto& vertex : graph.vertices())
-    builder.AddVertex(vertex.id, vertex.pose);
-  for (const auto& edge : graph.edges())
-    builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information,
-                    edge.line);
-  for (const int v : graph.fixed()) builder.Fix(graph.vertices()[v].id);
-  builder.KeepImpliedCount(graph.implied_vertices());
-  std::vector<bool> outlier(graph.num_edges(), false);
-  if (count > 0) {
-    // The information of the edge of median trace.
-    std::vector<std::pair<double, int>> traces;
-    for (int e = 0; e < graph.num_edges(); ++e)
-      traces.emplace_back(graph.edges()[e].information.trace(), e);
-    std::nth_element(traces.begin(), traces.begin() + traces.size() / 2,
-                     traces.end());
-    const auto information =
-        graph.edges()[traces[traces.size() / 2].second].information;
-    const double scale = TrajectoryScale(graph.poses());
-    Random random(Random::StreamSeed(seed, kOutlierStream));
-    const uint64_t n = static_cast<uint64_t>(graph.num_vertices());
-    for (int k = 0; k < count; ++k) {
-      uint64_t i = 0, j = 0;
-      do {
-        i = random.UniformIndex(n);
-        j = (i + 1 + random.UniformIndex(n - 1)) % n;  // ≠ i
-      } while (consecutive(i, j));
-      builder.AddEdge(graph.vertices()[i].id, graph.vertices()[j].id,
-                      Noise<Group>::RandomRelativePose(scale, &random),
-                      information);
-      outlier.push_back(true);
-    }
-  }
-  BasicPoseGraph<Group> result;
-  const Status status = builder.Build(&result);
-  if (!status.ok()) return status;
-  *out = std::move(result);
-  if (is_outlier != nullptr) *is_outlier = std::move(outlier);
-  return Status::Ok();
-}
-
 }  // namespace
 
 PoseGraph TrueGraph(const GeneratedGraph& generated) {
@@ -501,15 +351,6 @@ PoseGraph TrueGraph(const GeneratedGraph& generated) {
 }
 PoseGraph2D TrueGraph(const GeneratedGraph2D& generated) {
   return TrueGraphOf(generated);
-}
-
-Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
-                   PoseGraph* out, std::vector<bool>* is_outlier) {
-  return AddOutliersTo(graph, count, seed, out, is_outlier);
-}
-Status AddOutliers(const PoseGraph2D& graph, int count, uint64_t seed,
-                   PoseGraph2D* out, std::vector<bool>* is_outlier) {
-  return AddOutliersTo(graph, count, seed, out, is_outlier);
 }
 
 }  // namespace liegraph

@@ -30,6 +30,7 @@
 #include "liegraph/core/enum_names.h"
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
+#include "liegraph/datasets/outliers.h"
 
 namespace liegraph {
 
@@ -121,21 +122,6 @@ Status GeneratePlanar(const GenerateOptions& options, GeneratedGraph2D* out);
 // when the truth has no edge between the same two vertices.
 PoseGraph TrueGraph(const GeneratedGraph& generated);
 PoseGraph2D TrueGraph(const GeneratedGraph2D& generated);
-
-// The benchmark protocol of the robust-SLAM papers (Sünderhauf & Protzel's
-// Vertigo): `graph` with `count` wrong loop closures appended, each between
-// two random vertices whose ids are not consecutive (consecutive ids are
-// odometry, which GNC trusts; a seed's outliers differ from those of
-// versions before 2026-12-17, which allowed them), with a random relative
-// pose (a uniform
-// rotation, a translation uniform in a cube whose side is the diagonal of
-// the bounding box of the vertices' positions) and the information of a
-// typical edge of the graph (the one of median trace). Reproducible from
-// `seed`. *is_outlier marks the added edges (per edge of *out).
-Status AddOutliers(const PoseGraph& graph, int count, uint64_t seed,
-                   PoseGraph* out, std::vector<bool>* is_outlier);
-Status AddOutliers(const PoseGraph2D& graph, int count, uint64_t seed,
-                   PoseGraph2D* out, std::vector<bool>* is_outlier);
 
 }  // namespace liegraph
 

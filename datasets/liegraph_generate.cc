@@ -1,13 +1,18 @@
 // liegraph_generate: writes a synthetic pose graph (noisy measurements,
 // odometry initial guess) and/or its ground truth as g2o files, or adds
 // wrong loop closures to an existing graph. A thin command-line front end
-// over liegraph::Generate and liegraph::AddOutliers (generate.h).
+// over liegraph::Generate (generate.h), AddOutliers and ScaleInformation
+// (outliers.h).
 //
 //   liegraph_generate --shape=sphere --rings=50 --per_ring=50 --seed=7
 //       --output=sphere.g2o --ground_truth=sphere_truth.g2o
 //   liegraph_generate --input=garage.g2o --add_outliers=100 --seed=3
 //       --output=garage_outliers.g2o --ground_truth=garage_truth.g2o
 //   liegraph_generate --shape=manhattan --output=manhattan.g2o   (planar)
+//   liegraph_generate --input=sphere2500.g2o --reference=solved.g2o
+//       --add_outliers=100 --outlier_policy=random_grouped
+//       --outlier_offset_translation=5 --outlier_offset_rotation=0.52
+//       --information_scale=0.01 --output=aliased.g2o
 //
 // The ground truth holds the true poses and only the true edges, which is
 // how liegraph_solve --ground_truth tells outliers from inliers.
@@ -53,8 +58,30 @@ DEFINE_string(input, "",
               "g2o file to add outliers to (with --add_outliers) instead of "
               "generating a graph; - for standard input");
 DEFINE_int32(add_outliers, 0,
-             "with --input: wrong loop closures to add (random vertex pairs, "
-             "random relative poses, a typical edge's information)");
+             "wrong loop closures to add, to --input or to the generated graph "
+             "(--outlier_policy; a typical edge's information)");
+DEFINE_string(outlier_policy, "random",
+              liegraph::ChoicesHelp<liegraph::OutlierPolicy>(
+                  "--add_outliers' closures (outliers.h): random vertex pairs "
+                  "and poses; local (ids at most --outlier_neighborhood "
+                  "apart); grouped: --outlier_group_size consecutive closures "
+                  "that agree with each other, offset by "
+                  "--outlier_offset_translation/_rotation"));
+DEFINE_validator(outlier_policy, &liegraph::IsNameOf<liegraph::OutlierPolicy>);
+DEFINE_int32(outlier_group_size, 10, "grouped policies: closures per group");
+DEFINE_int32(outlier_neighborhood, 20,
+             "local policies: the largest id distance of a wrong closure");
+DEFINE_double(outlier_offset_translation, 3.0,
+              "local and grouped policies: the wrong offset's translation, m");
+DEFINE_double(outlier_offset_rotation, 0.35,
+              "local and grouped policies: the wrong offset's rotation, rad");
+DEFINE_string(reference, "",
+              "with --input: a g2o file of the same vertices whose poses the "
+              "local and grouped closures are offset from (e.g. the clean "
+              "solve; default: the input's own poses)");
+DEFINE_double(information_scale, 1.0,
+              "multiply every edge's information by this (> 0) in --output "
+              "and --output_inliers: noise misstated by its square root");
 DEFINE_string(output, "",
               "g2o file for the noisy graph (- for standard output)");
 DEFINE_string(output_inliers, "",
@@ -101,10 +128,10 @@ Status OptionsFromFlags(GenerateOptions* options) {
 // --input.
 Status CheckInputMode() {
   if (FLAGS_input.empty()) {
-    if (FLAGS_add_outliers != 0)
+    if (!FLAGS_reference.empty())
       return InvalidArgumentError(
-          "--add_outliers applies with --input (generated graphs take "
-          "--outlier_ratio)");
+          "--reference applies with --input (a generated graph's outliers "
+          "are offset from its ground truth)");
     return Status::Ok();
   }
   for (const char* flag :
@@ -127,6 +154,42 @@ struct Graphs {
   BasicPoseGraph<Group> graph, truth;
   std::vector<bool> is_outlier;
 };
+
+OutlierOptions OutlierOptionsFromFlags() {
+  OutlierOptions options;
+  options.count = FLAGS_add_outliers;
+  ParseName(FLAGS_outlier_policy, &options.policy);  // checked by its validator
+  options.group_size = FLAGS_outlier_group_size;
+  options.neighborhood = FLAGS_outlier_neighborhood;
+  options.offset_translation = FLAGS_outlier_offset_translation;
+  options.offset_rotation = FLAGS_outlier_offset_rotation;
+  options.seed = FLAGS_seed;
+  return options;
+}
+
+// --add_outliers (from `reference`, empty: the graph's poses), then
+// --information_scale, on graphs->graph.
+template <typename Group>
+Status Corrupt(const std::vector<Group>& reference, Graphs<Group>* graphs) {
+  if (FLAGS_add_outliers != 0) {
+    BasicPoseGraph<Group> corrupted;
+    std::vector<bool> added;
+    const Status status = AddOutliers(graphs->graph, OutlierOptionsFromFlags(),
+                                      reference, &corrupted, &added);
+    if (!status.ok()) return status;
+    for (size_t e = graphs->is_outlier.size(); e < added.size(); ++e)
+      graphs->is_outlier.push_back(added[e]);
+    graphs->graph = std::move(corrupted);
+  }
+  if (FLAGS_information_scale != 1.0) {
+    BasicPoseGraph<Group> scaled;
+    const Status status =
+        ScaleInformation(graphs->graph, FLAGS_information_scale, &scaled);
+    if (!status.ok()) return status;
+    graphs->graph = std::move(scaled);
+  }
+  return Status::Ok();
+}
 
 Status Generated(const GenerateOptions& options, Graphs<SE3d>* out) {
   GeneratedGraph generated;
@@ -180,11 +243,33 @@ int GenerateAndWrite() {
   if (GeneratedDimension(options) == 2) {
     Graphs<SE2d> graphs;
     status = Generated(options, &graphs);
+    if (status.ok()) status = Corrupt(graphs.truth.poses(), &graphs);
     return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
   }
   Graphs<SE3d> graphs;
   status = Generated(options, &graphs);
+  if (status.ok()) status = Corrupt(graphs.truth.poses(), &graphs);
   return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
+}
+
+// The poses of --reference, for the vertices of `input` (same ids).
+template <typename Group>
+Status ReferencePoses(const BasicPoseGraph<Group>& input,
+                      std::vector<Group>* poses) {
+  poses->clear();
+  if (FLAGS_reference.empty()) return Status::Ok();
+  BasicPoseGraph<Group> reference;
+  Status status = ReadG2o(FLAGS_reference, &reference);
+  if (!status.ok()) return status;
+  for (const auto& vertex : input.vertices()) {
+    const int v = reference.IndexOf(vertex.id);
+    if (v < 0)
+      return InvalidInputError(FLAGS_reference + ": no vertex " +
+                               std::to_string(vertex.id) +
+                               " (the input has it)");
+    poses->push_back(reference.vertices()[v].pose);
+  }
+  return Status::Ok();
 }
 
 // Reads --input (either dimension) and adds the outliers.
@@ -193,8 +278,11 @@ int CorruptAndWrite(const std::string& what,
                     const BasicPoseGraph<Group>& input) {
   Graphs<Group> graphs;
   graphs.truth = input;
-  const Status status = AddOutliers(input, FLAGS_add_outliers, FLAGS_seed,
-                                    &graphs.graph, &graphs.is_outlier);
+  graphs.graph = input;
+  graphs.is_outlier.assign(input.num_edges(), false);
+  std::vector<Group> reference;
+  Status status = ReferencePoses(input, &reference);
+  if (status.ok()) status = Corrupt(reference, &graphs);
   return status.ok() ? WriteGraphs(what, graphs) : ReportFailure(status);
 }
 

@@ -443,21 +443,58 @@ template <typename Graph>
 void BindAddOutliers(py::module_& m) {
   m.def(
       "add_outliers",
-      [](const Graph& graph, int count, uint64_t seed) {
+      [](const Graph& graph, int count, uint64_t seed,
+         const std::string& policy, int group_size, int neighborhood,
+         double offset_translation, double offset_rotation,
+         const py::object& reference) {
         if (count < 0)
           ThrowIfError(
               InvalidArgumentError("add_outliers: count must be >= 0 (got " +
                                    std::to_string(count) + ")"));
+        OutlierOptions options;
+        options.count = count;
+        options.seed = seed;
+        if (!ParseName(policy, &options.policy))
+          ThrowIfError(InvalidArgumentError(
+              "add_outliers: policy must be one of " +
+              NameList<OutlierPolicy>() + " (got '" + policy + "')"));
+        options.group_size = group_size;
+        options.neighborhood = neighborhood;
+        options.offset_translation = offset_translation;
+        options.offset_rotation = offset_rotation;
+        std::vector<typename Graph::Pose> poses;
+        if (!reference.is_none())
+          poses = PosesForGraph(graph, reference, "add_outliers");
         Graph out;
         std::vector<bool> is_outlier;
-        ThrowIfError(AddOutliers(graph, count, seed, &out, &is_outlier));
+        ThrowIfError(AddOutliers(graph, options, poses, &out, &is_outlier));
         return py::make_tuple(out, Flags(is_outlier));
       },
-      py::arg("graph"), py::arg("count"), py::arg("seed") = 1,
-      "The robust-SLAM protocol (liegraph_generate --add_outliers): the graph "
-      "with `count` wrong loop closures appended (random vertices, random "
-      "relative poses, the information of a typical edge). Returns (graph, "
-      "is_outlier per edge).");
+      py::arg("graph"), py::arg("count"), py::arg("seed") = 1, py::kw_only(),
+      py::arg("policy") = "random", py::arg("group_size") = 10,
+      py::arg("neighborhood") = 20, py::arg("offset_translation") = 3.0,
+      py::arg("offset_rotation") = 0.35, py::arg("reference") = py::none(),
+      "Wrong loop closures appended, as liegraph_generate --add_outliers "
+      "makes them: policy 'random' (random vertices and relative poses), "
+      "'local' (vertices at most `neighborhood` ids apart), "
+      "'random_grouped' / 'local_grouped' (groups of `group_size` "
+      "consecutive closures that agree with each other, closing one stretch "
+      "onto another moved by one offset of `offset_translation` m and "
+      "`offset_rotation` rad). `reference` (N poses, default the graph's "
+      "own) is what the offsets are from, e.g. a clean solve. The "
+      "information is a typical edge's. Returns (graph, is_outlier per "
+      "edge).");
+  m.def(
+      "scale_information",
+      [](const Graph& graph, double factor) {
+        Graph out;
+        ThrowIfError(ScaleInformation(graph, factor, &out));
+        return out;
+      },
+      py::arg("graph"), py::arg("factor"),
+      "The graph with every edge's information multiplied by `factor` (> 0): "
+      "noise misstated by sqrt(factor) in sigma (liegraph_generate "
+      "--information_scale).");
 }
 
 }  // namespace

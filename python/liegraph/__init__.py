@@ -30,6 +30,7 @@ from ._liegraph import (  # noqa: F401  (re-exported)
     get_num_threads,
     parse_g2o,
     read_g2o,
+    scale_information,
     se2,
     se3,
     set_num_threads,
@@ -54,7 +55,7 @@ __all__ = [
     "SE3", "PoseGraph", "PoseGraph2D", "SolveReport",
     "InvalidArgumentError", "InvalidInputError", "IoError",
     "NumericalFailureError", "add_outliers", "chordal_objective",
-    "format_g2o", "g2o_chi2", "generate", "get_num_threads", "parse_g2o", "read_g2o", "se2",
+    "format_g2o", "g2o_chi2", "generate", "get_num_threads", "parse_g2o", "read_g2o", "scale_information", "se2",
     "se3", "set_num_threads", "so2", "so3", "solve", "solve_option_defaults",
     "trajectory_errors", "write_g2o", "write_tum",
 ]

@@ -139,6 +139,46 @@ def test_add_outliers_is_the_generators_protocol():
     assert_same_graph(again, corrupted)
 
 
+def test_add_outliers_policies_match_the_tool(tmp_path):
+    graph, truth = liegraph.generate(shape="grid", poses=200, seed=2)
+    clean, ref = str(tmp_path / "clean.g2o"), str(tmp_path / "ref.g2o")
+    liegraph.write_g2o(graph, clean)
+    liegraph.write_g2o(truth, ref)
+    for policy in ("random", "local", "random_grouped", "local_grouped"):
+        out = str(tmp_path / f"{policy}.g2o")
+        result = run([tool("liegraph_generate"), f"--input={clean}",
+                      f"--reference={ref}", "--add_outliers=12", "--seed=4",
+                      f"--outlier_policy={policy}", "--outlier_group_size=4",
+                      "--outlier_offset_translation=2",
+                      "--outlier_offset_rotation=0.3", f"--output={out}"])
+        assert result.returncode == 0, result.stderr
+        corrupted, is_outlier = liegraph.add_outliers(
+            graph, 12, seed=4, policy=policy, group_size=4,
+            offset_translation=2.0, offset_rotation=0.3,
+            reference=truth.poses)
+        assert is_outlier.sum() == 12 and is_outlier[-12:].all()
+        assert liegraph.format_g2o(corrupted) == open(out).read()
+        added = corrupted.edges[-12:]
+        assert (np.abs(added[:, 1] - added[:, 0]) >= 2).all()
+        if policy.endswith("grouped"):
+            first = added[0::4]
+            for m in range(1, 4):
+                np.testing.assert_array_equal(added[m::4], first + m)
+    with pytest.raises(liegraph.InvalidArgumentError,
+                       match="policy must be one of random, local, "
+                             "random_grouped, local_grouped"):
+        liegraph.add_outliers(graph, 3, policy="clustered")
+
+
+def test_scale_information_multiplies_every_information():
+    graph, _ = liegraph.generate(shape="sphere", poses=100, seed=1)
+    scaled = liegraph.scale_information(graph, 100.0)
+    np.testing.assert_array_equal(scaled.information, 100.0 * graph.information)
+    np.testing.assert_array_equal(scaled.measurements, graph.measurements)
+    with pytest.raises(liegraph.InvalidArgumentError, match="> 0"):
+        liegraph.scale_information(graph, 0.0)
+
+
 def test_tum_output(tmp_path):
     graph, _ = liegraph.generate(shape="sphere", poses=100, seed=1)
     path = str(tmp_path / "t.tum")

@@ -6,7 +6,7 @@ liegraph_test(datasets_g2o_test
     DEPS liegraph::datasets)
 liegraph_test(datasets_building_blocks_test SOURCES building_blocks_test.cc
     DEPS liegraph::datasets)
-liegraph_test(datasets_generate_test SOURCES generate_test.cc
+liegraph_test(datasets_generate_test SOURCES generate_test.cc outliers_test.cc
     DEPS liegraph::datasets)
 liegraph_test(datasets_public_files_test SOURCES public_datasets_test.cc
     DEPS liegraph::datasets)

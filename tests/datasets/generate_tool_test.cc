@@ -152,5 +152,61 @@ TEST(GenerateToolTest, UnwritableOutputExitsWithThree) {
   EXPECT_THAT(dir.Entries(), IsEmpty());
 }
 
+// The Vertigo policies and a misstated information from the command line:
+// grouped closures offset from --reference, --information_scale on every
+// edge, and the same on a generated graph (offsets from its truth).
+TEST(GenerateToolTest, AddsGroupedOutliersAndMisstatesTheInformation) {
+  TempDir dir;
+  ASSERT_EQ(RunGenerate(dir, "--shape=grid --poses=60 --output=" +
+                                 dir.File("clean.g2o") + " --ground_truth=" +
+                                 dir.File("truth.g2o"))
+                .exit_code,
+            0);
+  ToolRun run = RunGenerate(
+      dir, "--input=" + dir.File("clean.g2o") + " --reference=" +
+               dir.File("truth.g2o") +
+               " --add_outliers=8 --outlier_policy=local_grouped "
+               "--outlier_group_size=4 --outlier_neighborhood=10 "
+               "--information_scale=0.01 --output=" +
+               dir.File("out.g2o"));
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  PoseGraph clean, out;
+  ASSERT_TRUE(ReadG2o(dir.File("clean.g2o"), &clean).ok());
+  ASSERT_TRUE(ReadG2o(dir.File("out.g2o"), &out).ok());
+  ASSERT_EQ(out.num_edges(), clean.num_edges() + 8);
+  for (int e = 0; e < clean.num_edges(); ++e)
+    EXPECT_TRUE(out.edges()[e].information.isApprox(
+        0.01 * clean.edges()[e].information, 1e-15));
+  for (int g = 0; g < 2; ++g)
+    for (int m = 1; m < 4; ++m) {
+      const auto& head = out.edges()[clean.num_edges() + 4 * g];
+      const auto& edge = out.edges()[clean.num_edges() + 4 * g + m];
+      EXPECT_EQ(edge.from, head.from + m);
+      EXPECT_EQ(edge.to, head.to + m);
+      EXPECT_LE(std::abs(head.to - head.from), 10);
+    }
+  // A generated graph takes them too.
+  run = RunGenerate(dir, "--shape=grid --poses=60 --add_outliers=5 "
+                         "--outlier_policy=random_grouped --output=" +
+                             dir.File("gen.g2o"));
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  PoseGraph generated;
+  ASSERT_TRUE(ReadG2o(dir.File("gen.g2o"), &generated).ok());
+  EXPECT_EQ(generated.num_edges(), clean.num_edges() + 5);
+}
+
+TEST(GenerateToolTest, OutlierFlagsAreChecked) {
+  ExpectBadFlags("--outlier_policy=clustered",
+                 "unknown value 'clustered' for --outlier_policy (expected "
+                 "random, local, random_grouped, local_grouped)");
+  ExpectBadFlags("--reference=x.g2o",
+                 "--reference applies with --input");
+  ExpectBadFlags("--add_outliers=3 --outlier_policy=local "
+                 "--outlier_neighborhood=1",
+                 "outlier neighborhood must be >= 2 (got 1)");
+  ExpectBadFlags("--information_scale=-1",
+                 "information scale must be finite and > 0");
+}
+
 }  // namespace
 }  // namespace liegraph
