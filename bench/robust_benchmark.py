@@ -49,6 +49,10 @@ METHODS = {
     "gnc_tls_tree": ["--robust=gnc_tls", "--gnc_start=trusted_tree"],
     "gnc_gm_tree": ["--robust=gnc_gm", "--gnc_start=trusted_tree"],
 }
+# Peers: GTSAM's GncOptimizer through a small driver of one's own
+# (gtsam_gnc_g2o FILE tls|gm OUT [chordal]: LM inside, odometry as known
+# inliers, threshold at 0.9999), given by LIEGRAPH_PEER_GTSAM_GNC.
+PEER_METHODS = {"gtsam_gnc_tls": "tls", "gtsam_gnc_gm": "gm"}
 GENERATED = {  # name: liegraph_generate flags
     "gen-sphere": ["--shape=sphere", "--rings=30", "--per_ring=34"],
     "gen-torus": ["--shape=torus", "--rings=50", "--per_ring=20"],
@@ -69,20 +73,46 @@ def count_loop_closures(path):
     return closures
 
 
-class Case:
-    """One (graph, ratio, seed): the corrupted graph, its truth, and the
-    reference solve's ATE and time."""
+def policy_flags(args, policy):
+    """liegraph_generate's flags for the wrong closures of `policy`."""
+    return [f"--outlier_policy={policy}", f"--outlier_group_size={args.group_size}",
+            f"--outlier_neighborhood={args.neighborhood}",
+            f"--outlier_offset_translation={args.offset_translation}",
+            f"--outlier_offset_rotation={args.offset_rotation}"]
 
-    def __init__(self, tools, work, graph, ratio, seed, datasets):
-        self.graph_name, self.ratio, self.seed = graph, ratio, seed
-        tag = f"{graph}-r{int(round(ratio * 100))}-s{seed}"
+
+class Case:
+    """One (graph, policy, information scale, ratio, seed): the corrupted
+    graph, its truth, and the reference solve's ATE and time."""
+
+    def __init__(self, tools, args, graph, policy, scale, ratio, seed):
+        work, datasets = args.work, args.datasets
+        self.graph_name, self.policy, self.scale, self.ratio, self.seed = graph, policy, scale, ratio, seed
+        tag = f"{graph}-{policy}-i{scale:g}-r{int(round(ratio * 100))}-s{seed}"
         self.path = os.path.join(work, tag + ".g2o")
         self.truth = os.path.join(work, tag + "_truth.g2o")
-        if graph in GENERATED:
+        scaling = [f"--information_scale={scale}"] if scale != 1 else []
+        if graph in GENERATED and policy == "random" and scale == 1:
+            # The benchmark's original protocol: wrong closures replace right ones.
             inliers = os.path.join(work, tag + "_inliers.g2o")
             subprocess.run([tools.generate_bin, f"--output={self.path}", f"--ground_truth={self.truth}",
                             f"--output_inliers={inliers}", f"--seed={seed}", f"--outlier_ratio={ratio}"]
                            + GENERATED[graph], check=True, stdout=subprocess.DEVNULL)
+            reference = tools.solve(inliers, [f"--ground_truth={self.truth}"])
+        elif graph in GENERATED:
+            clean = os.path.join(work, f"{graph}-s{seed}_clean.g2o")
+            if not os.path.exists(clean):
+                subprocess.run([tools.generate_bin, f"--output={clean}", f"--ground_truth={self.truth}",
+                                f"--seed={seed}"] + GENERATED[graph], check=True, stdout=subprocess.DEVNULL)
+            else:
+                subprocess.run([tools.generate_bin, f"--ground_truth={self.truth}", f"--seed={seed}"]
+                               + GENERATED[graph], check=True, stdout=subprocess.DEVNULL)
+            added = int(round(ratio / (1 - ratio) * count_loop_closures(clean)))
+            inliers = os.path.join(work, tag + "_inliers.g2o")
+            subprocess.run([tools.generate_bin, f"--input={clean}", f"--reference={self.truth}",
+                            f"--add_outliers={added}", f"--seed={seed}", f"--output={self.path}",
+                            f"--output_inliers={inliers}"] + policy_flags(args, policy) + scaling,
+                           check=True, stdout=subprocess.DEVNULL)
             reference = tools.solve(inliers, [f"--ground_truth={self.truth}"])
         else:
             solved = os.path.join(work, graph + "_solved.g2o")
@@ -92,14 +122,68 @@ class Case:
                                check=True, stdout=subprocess.DEVNULL)
             closures = count_loop_closures(solved)
             added = int(round(ratio / (1 - ratio) * closures))
-            subprocess.run([tools.generate_bin, f"--input={solved}", f"--add_outliers={added}",
-                            f"--seed={seed}", f"--output={self.path}", f"--ground_truth={self.truth}"],
+            subprocess.run([tools.generate_bin, f"--input={solved}", f"--reference={solved}",
+                            f"--add_outliers={added}", f"--seed={seed}", f"--output={self.path}",
+                            f"--ground_truth={self.truth}"] + policy_flags(args, policy) + scaling,
                            check=True, stdout=subprocess.DEVNULL)
             reference = {"ate_rmse_m": 0.0, "wall": float("nan")}
         self.reference_ate = reference.get("ate_rmse_m", float("nan"))
 
 
+def edge_pairs(path):
+    """(from, to) of every edge of a g2o file, in file order."""
+    pairs = []
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if fields and fields[0].startswith("EDGE"):
+                pairs.append((int(fields[1]), int(fields[2])))
+    return pairs
+
+
+def run_gtsam_gnc(tools, case, binary, kind):
+    """GTSAM's GncOptimizer (LM, odometry as known inliers, chordal start in
+    3-D) through the gtsam_gnc_g2o driver; its poses evaluated by liegraph
+    against the truth, its rejected edges against the truth's edges."""
+    out = os.path.join(tools.work, "gnc_peer_out.g2o")
+    planar = False
+    with open(case.path) as f:
+        planar = "SE2" in f.readline()
+    command = [binary, case.path, kind, out] + ([] if planar else ["chordal"])
+    start = time.perf_counter()
+    try:
+        done = subprocess.run(command, capture_output=True, text=True, timeout=tools.timeout,
+                              env=dict(os.environ, OMP_THREAD_LIMIT="1"))
+    except subprocess.TimeoutExpired:
+        return {"error": f"timeout after {tools.timeout:.0f} s"}
+    wall = time.perf_counter() - start
+    if done.returncode != 0 or not os.path.exists(out):
+        return {"error": (done.stderr.strip().splitlines() or [f"exit {done.returncode}"])[-1][:200]}
+    rejected = set()
+    for line in done.stdout.splitlines():
+        if line.startswith("outliers ="):
+            rejected = {int(x) for x in line.split("=", 1)[1].split()}
+    evaluated = tools.solve(out, ["--init=file", "--max_iterations=0", f"--ground_truth={case.truth}"])
+    truth = set(edge_pairs(case.truth)) | {(b, a) for a, b in edge_pairs(case.truth)}
+    wrong = {e for e, pair in enumerate(edge_pairs(case.path)) if pair not in truth}
+    found = len(rejected & wrong)
+    return {
+        "ate": evaluated.get("ate_rmse_m", float("nan")),
+        "wall": wall,
+        "usable": True,
+        "outliers": len(rejected),
+        "precision": found / len(rejected) if rejected else (1.0 if not wrong else None),
+        "recall": found / len(wrong) if wrong else None,
+        "true_outliers": len(wrong),
+    }
+
+
 def run_cell(tools, case, method):
+    if method in PEER_METHODS:
+        binary = os.environ.get("LIEGRAPH_PEER_GTSAM_GNC", "")
+        if not os.access(binary, os.X_OK):
+            return {"error": "no GTSAM GNC driver (LIEGRAPH_PEER_GTSAM_GNC)"}
+        return run_gtsam_gnc(tools, case, binary, PEER_METHODS[method])
     r = tools.solve(case.path, METHODS[method] + [f"--ground_truth={case.truth}"])
     if "error" in r:
         return {"error": r["error"]}
@@ -119,13 +203,15 @@ def run_cell(tools, case, method):
 
 def measure(args, tools):
     graphs = [g for g in args.graphs if g in GENERATED or os.path.exists(os.path.join(args.datasets, g + ".g2o"))]
-    cells = [(g, r, s) for g in graphs for r in args.ratios for s in range(1, args.seeds + 1)]
-    weights = [(3.0 if g in PUBLIC else 1.0) for g, _, _ in cells]
+    cells = [(g, p, k, r, s) for g in graphs for p in args.policies for k in args.information_scales
+             for r in args.ratios for s in range(1, args.seeds + 1)]
+    weights = [(3.0 if g in PUBLIC else 1.0) for g, _, _, _, _ in cells]
     progress = Progress("robust", weights)
     results = []
-    for graph, ratio, seed in cells:
-        case = Case(tools, args.work, graph, ratio, seed, args.datasets)
-        row = {"graph": graph, "ratio": ratio, "seed": seed, "reference_ate": case.reference_ate, "methods": {}}
+    for graph, policy, scale, ratio, seed in cells:
+        case = Case(tools, args, graph, policy, scale, ratio, seed)
+        row = {"graph": graph, "policy": policy, "information_scale": scale, "ratio": ratio, "seed": seed,
+               "reference_ate": case.reference_ate, "methods": {}}
         for method in args.methods:
             # The non-robust baselines are slow on corrupted graphs and their
             # answer is no news: fewer seeds for them (--method_seeds).
@@ -133,7 +219,7 @@ def measure(args, tools):
                 continue
             row["methods"][method] = run_cell(tools, case, method)
         results.append(row)
-        progress.step(f"{graph} r={ratio:.1f} seed {seed}")
+        progress.step(f"{graph} {policy} info x{scale:g} r={ratio:.2f} seed {seed}")
     return results
 
 
@@ -149,12 +235,24 @@ def worst(values, high_is_bad=True):
     return max(values) if high_is_bad else min(values)
 
 
+def variant_of(row):
+    """The table a row belongs to: its graph, and its policy and information
+    scale where they are not the original protocol's."""
+    name = row["graph"]
+    policy, scale = row.get("policy", "random"), row.get("information_scale", 1)
+    if policy != "random":
+        name += f", {policy}"
+    if scale != 1:
+        name += f", information x{scale:g}"
+    return name
+
+
 def summarise(results, methods):
     """Per (graph, ratio, method): medians and worst seeds."""
     table = {}
     for row in results:
         for method, r in row["methods"].items():
-            key = (row["graph"], row["ratio"], method)
+            key = (variant_of(row), row["ratio"], method)
             entry = table.setdefault(key, {"ate_ratio": [], "ate": [], "precision": [], "recall": [],
                                            "time_ratio": [], "wall": [], "errors": 0})
             if "error" in r:
@@ -198,8 +296,8 @@ def render(args, results, elapsed):
     table = summarise(results, args.methods)
     graphs = []
     for row in results:
-        if row["graph"] not in graphs:
-            graphs.append(row["graph"])
+        if variant_of(row) not in graphs:
+            graphs.append(variant_of(row))
     lines = [
         "# Outlier robustness",
         "",
@@ -215,7 +313,7 @@ def render(args, results, elapsed):
         with open(notes) as f:
             lines += [f.read().strip(), ""]
     for graph in graphs:
-        public = graph in PUBLIC
+        public = graph.split(",")[0] in PUBLIC
         lines += [f"## {graph}", ""]
         ate_header = "ATE vs the outlier-free solve, m (median / worst)" if public else \
             "ATE / outlier-free ATE (median / worst)"
@@ -250,7 +348,7 @@ def plot(table, graphs, ratios, methods, out_dir):
     plot_style.apply()
     made = []
     for graph in graphs:
-        public = graph in PUBLIC
+        public = graph.split(",")[0] in PUBLIC
         # Only the robust methods classify edges: without one, the recall and
         # precision panels would be empty, so the figure has the ATE alone.
         classifies = any((table.get((graph, r, m)) or {}).get("recall") for r in ratios for m in methods)
@@ -294,7 +392,7 @@ def plot(table, graphs, ratios, methods, out_dir):
         fig.suptitle(f"{graph}: median over the seeds")
         handles, labels = axes[0].get_legend_handles_labels()
         plot_style.legend_below(fig, handles, labels, columns=len(labels))
-        name = f"robust-{graph}.png"
+        name = "robust-" + graph.replace(", ", "-").replace(" ", "") + ".png"
         plot_style.save(fig, os.path.join(out_dir, name), tight=False)
         made.append(name)
     return made
@@ -303,8 +401,8 @@ def plot(table, graphs, ratios, methods, out_dir):
 def graphs_of(results):
     graphs = []
     for row in results:
-        if row["graph"] not in graphs:
-            graphs.append(row["graph"])
+        if variant_of(row) not in graphs:
+            graphs.append(variant_of(row))
     return graphs
 
 
@@ -318,7 +416,18 @@ def main():
     parser.add_argument("--plots", default=os.path.join(root, "bench", "plots"))
     parser.add_argument("--graphs", default=",".join(list(GENERATED) + PUBLIC))
     parser.add_argument("--ratios", default=",".join(str(r) for r in RATIOS))
-    parser.add_argument("--methods", default=",".join(METHODS))
+    parser.add_argument("--methods", default=",".join(METHODS),
+                        help="liegraph's methods, and gtsam_gnc_tls / gtsam_gnc_gm (GTSAM's GncOptimizer, "
+                             "through LIEGRAPH_PEER_GTSAM_GNC)")
+    parser.add_argument("--policies", default="random",
+                        help="wrong-closure policies (random, local, random_grouped, local_grouped)")
+    parser.add_argument("--information_scales", default="1",
+                        help="factors every information matrix is multiplied by (liegraph_generate "
+                             "--information_scale)")
+    parser.add_argument("--group_size", type=int, default=10)
+    parser.add_argument("--neighborhood", type=int, default=20)
+    parser.add_argument("--offset_translation", type=float, default=3.0)
+    parser.add_argument("--offset_rotation", type=float, default=0.35)
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--baseline_seeds", type=int, default=3)
     parser.add_argument("--method_seeds", default="",
@@ -332,6 +441,8 @@ def main():
     args.graphs = args.graphs.split(",")
     args.ratios = [float(r) for r in args.ratios.split(",")]
     args.methods = args.methods.split(",")
+    args.policies = args.policies.split(",")
+    args.information_scales = [float(k) for k in args.information_scales.split(",")]
     args.seeds_of = seeds_of(args)
     os.makedirs(args.work, exist_ok=True)
     os.makedirs(args.plots, exist_ok=True)

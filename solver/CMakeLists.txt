@@ -28,7 +28,7 @@
 # CMakeLists.txt).
 liegraph_library(solver
   SOURCES initialize.cc metrics.cc objectives.cc analytic_costs.cc autodiff_costs.cc
-          parametrization.cc robust.cc consistent_groups.cc solve.cc solve_stages.cc gnc_stage.cc openmp_thread_cap.cc blas.cc
+          parametrization.cc robust.cc consistent_groups.cc solve.cc solve_stages.cc gnc_stage.cc noise_scale.cc tree_innovations.cc openmp_thread_cap.cc blas.cc
           linear_solver_choice.cc planar_costs.cc planar_solve.cc
           certificate.cc certificate_matrices.cc chordal_newton.cc staircase.cc jacobi_cg.cc
   DEPS ${LIEGRAPH_BLAS_LINK} liegraph::manifolds liegraph::core Ceres::ceres

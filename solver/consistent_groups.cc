@@ -55,17 +55,15 @@ bool Agree(const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
   return std::isfinite(squared) && 0.5 * squared <= bound;
 }
 
-}  // namespace
-
+// The groups of the `candidate` edges (internal/consistent_groups.h).
 template <typename Group>
-std::vector<std::vector<int>> ConsistentHeldOutGroups(
+std::vector<std::vector<int>> ConsistentGroupsOf(
     const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
-    const std::vector<double>& weights, const std::vector<char>& trusted,
-    double bound, int window) {
+    const std::vector<char>& candidate, double bound, int window) {
   std::vector<HeldOut> held;
   for (int e = 0; e < graph.num_edges(); ++e) {
     const EdgeEnds& ends = graph.ends(e);
-    if (trusted[e] || !(weights[e] < 0.5) || ends.from == ends.to) continue;
+    if (!candidate[e] || ends.from == ends.to) continue;
     held.push_back(
         {e, std::min(ends.from, ends.to), std::max(ends.from, ends.to)});
   }
@@ -94,10 +92,40 @@ std::vector<std::vector<int>> ConsistentHeldOutGroups(
   return groups;
 }
 
+}  // namespace
+
+template <typename Group>
+std::vector<std::vector<int>> ConsistentHeldOutGroups(
+    const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
+    const std::vector<double>& weights, const std::vector<char>& trusted,
+    double bound, int window) {
+  std::vector<char> candidate(graph.num_edges(), 0);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    candidate[e] = !trusted[e] && weights[e] < 0.5;
+  return ConsistentGroupsOf(graph, poses, candidate, bound, window);
+}
+
+template <typename Group>
+std::vector<std::vector<int>> ConsistentKeptGroups(
+    const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
+    const std::vector<double>& weights, const std::vector<char>& trusted,
+    double bound, int window) {
+  std::vector<char> candidate(graph.num_edges(), 0);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    candidate[e] = !trusted[e] && weights[e] >= 0.5;
+  return ConsistentGroupsOf(graph, poses, candidate, bound, window);
+}
+
 template std::vector<std::vector<int>> ConsistentHeldOutGroups(
     const BasicPoseGraph<SE3d>&, const std::vector<SE3d>&,
     const std::vector<double>&, const std::vector<char>&, double, int);
 template std::vector<std::vector<int>> ConsistentHeldOutGroups(
+    const BasicPoseGraph<SE2d>&, const std::vector<SE2d>&,
+    const std::vector<double>&, const std::vector<char>&, double, int);
+template std::vector<std::vector<int>> ConsistentKeptGroups(
+    const BasicPoseGraph<SE3d>&, const std::vector<SE3d>&,
+    const std::vector<double>&, const std::vector<char>&, double, int);
+template std::vector<std::vector<int>> ConsistentKeptGroups(
     const BasicPoseGraph<SE2d>&, const std::vector<SE2d>&,
     const std::vector<double>&, const std::vector<char>&, double, int);
 

@@ -1,6 +1,7 @@
 // Stage 6b of Solve(): graduated non-convexity (robust.h, internal/gnc.h).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/solver/internal/consistent_groups.h"
@@ -48,20 +49,35 @@ std::vector<char> EdgeMaskOf(const std::vector<int>& edges, size_t size) {
   return mask;
 }
 
-double EstimatedInlierScale(const std::vector<double>& squared,
-                            const std::vector<char>& excluded,
-                            const std::vector<char>& trusted, int dof,
-                            double margin) {
-  std::vector<double> kept;
-  kept.reserve(squared.size());
-  for (size_t e = 0; e < squared.size(); ++e)
-    if (!excluded[e] && !trusted[e] && std::isfinite(squared[e]))
-      kept.push_back(squared[e]);
-  if (kept.size() < static_cast<size_t>(kMinimumScaleEdges)) return 1;
-  const auto middle = kept.begin() + kept.size() / 2;
-  std::nth_element(kept.begin(), middle, kept.end());
-  const double scale = *middle / ChiSquareQuantile(0.5, dof);
-  return std::clamp(margin * scale, kMinimumInlierScale, 1.0);
+std::optional<NoiseFit> EstimatedNoise(const std::vector<double>& squared,
+                                       const std::vector<char>& excluded,
+                                       const std::vector<char>& trusted,
+                                       int dof, double threshold,
+                                       int free_vertices,
+                                       const SolveOptions& options) {
+  // 1 − h̄: from the residuals in the solution to the innovations TLS
+  // compares with the threshold, and from a held-out edge's prediction
+  // residual, (1 − h)⁻¹ of its innovation, to what it would leave in.
+  const auto in_solution =
+      static_cast<double>(std::count(excluded.begin(), excluded.end(), 0));
+  const double redundancy =
+      1 - static_cast<double>(free_vertices) / std::max(in_solution, 1.0);
+  if (!(redundancy > kMinimumRedundancy)) return std::nullopt;
+  std::vector<double> fitted;
+  fitted.reserve(squared.size());
+  for (size_t e = 0; e < squared.size(); ++e) {
+    if (trusted[e]) continue;
+    if (!excluded[e]) {
+      fitted.push_back(squared[e]);
+    } else if (redundancy * squared[e] <= kHeldOutFitBound * threshold) {
+      fitted.push_back(redundancy * redundancy * squared[e]);
+    }
+  }
+  NoiseFit fit = FitResidualNoise(fitted, dof, options.inlier_threshold);
+  if (!fit.valid) return std::nullopt;
+  fit.scale /= redundancy;
+  fit.threshold *= options.inlier_scale_margin / redundancy;
+  return fit;
 }
 
 EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
@@ -70,6 +86,22 @@ EdgeMask ActiveEdges(const PoseGraph& graph, const std::vector<double>& weights,
   for (int e = 0; e < graph.num_edges(); ++e)
     wanted[e] = trusted[e] || weights[e] > kInactiveWeight;
   return KeepConnected(graph.topology(), std::move(wanted));
+}
+
+GroupTest GroupTestOf(
+    const SolveOptions& options, int dof, double noise_scale, double tail_dof,
+    double threshold, std::function<std::function<void()>()> checkpoint,
+    std::function<std::vector<std::vector<int>>(const std::vector<double>&)>
+        kept_groups) {
+  GroupTest test;
+  test.probability = options.inlier_threshold;
+  test.dof = dof;
+  test.scale = noise_scale;
+  test.tail_dof = tail_dof;
+  test.floor = threshold;
+  test.checkpoint = std::move(checkpoint);
+  test.kept_groups = std::move(kept_groups);
+  return test;
 }
 
 GncSchedule GncScheduleOf(const GncPass& pass, const SolveOptions& options,
@@ -150,8 +182,24 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
           MakeGncStep(iteration, mu, weights, step_squared, totals->solves));
   };
   GncOutcome outcome;
-  const Status status = RunGncSchedule(schedule, trusted, std::move(squared),
-                                       solve, residuals, on_step, &outcome);
+  Status status = RunGncSchedule(schedule, trusted, std::move(squared), solve,
+                                 residuals, on_step, &outcome);
+  if (status.ok() && pass.test_groups) {
+    int rejected = 0;
+    status = RejectInconsistentGroups(
+        GroupTestOf(options, 6, report->inlier_noise_scale,
+                    report->inlier_tail_dof, schedule.threshold,
+                    schedule.checkpoint,
+                    [&graph, &trusted, problem,
+                     bound = kReadmissionBound * schedule.threshold](
+                        const std::vector<double>& weights) {
+                      return ConsistentKeptGroups(graph, problem->Poses(),
+                                                  weights, trusted, bound);
+                    }),
+        trusted, solve, residuals, &outcome.weights, &outcome.squared,
+        &rejected);
+    report->group_rejected_edges += rejected;
+  }
   if (status.code() == StatusCode::kCancelled) {
     report->interrupted = true;
   } else if (!status.ok()) {

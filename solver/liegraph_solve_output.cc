@@ -30,6 +30,11 @@ void AddRobust(const BasicSolveToolRun<Group>& run, SummaryFields* json) {
   json->Add("inlier_scale_margin", run.options.inlier_scale_margin);
   json->Add("inlier_scale_factor", report.inlier_scale_factor);
   json->Add("inlier_scale_rounds", report.inlier_scale_rounds);
+  json->Add("inlier_noise_scale", report.inlier_noise_scale);
+  json->Add("inlier_tail_dof", report.inlier_tail_dof);
+  json->Add("inlier_translation_scale", report.inlier_translation_scale);
+  json->Add("inlier_rotation_scale", report.inlier_rotation_scale);
+  json->Add("group_rejected_edges", report.group_rejected_edges);
   json->Add("trusted_edges", NameOf(run.options.trusted_edges));
   json->Add("gnc_start", NameOf(report.gnc_start));
   json->Add("gnc_iterations", report.gnc_iterations);
@@ -371,13 +376,19 @@ void PrintSummary(const BasicSolveToolRun<Group>& run, std::FILE* out) {
                  report.inlier_threshold_squared, report.gnc_iterations,
                  report.gnc_solves,
                  std::string(NameOf(report.gnc_start)).c_str());
-    if (report.inlier_scale_rounds > 0)
+    if (run.options.inlier_scale == InlierScale::kEstimated) {
+      char tail[32] = "Gaussian";
+      if (report.inlier_tail_dof > 0)
+        std::snprintf(tail, sizeof tail, "nu = %.3g", report.inlier_tail_dof);
       std::fprintf(out,
-                   "inlier scale     estimated from the residuals: the "
-                   "threshold is %.3g x the information's (lowered %d "
-                   "time%s)\n",
-                   report.inlier_scale_factor, report.inlier_scale_rounds,
+                   "inlier scale     estimated: the noise's variance is %.3g x "
+                   "the information's in translation, %.3g x in rotation; "
+                   "threshold %.3g x c2 of those (tail %s, %d estimate%s)\n",
+                   report.inlier_translation_scale,
+                   report.inlier_rotation_scale, report.inlier_scale_factor,
+                   tail, report.inlier_scale_rounds,
                    report.inlier_scale_rounds == 1 ? "" : "s");
+    }
     if (run.classification)
       std::fprintf(out,
                    "vs ground truth  %d true outliers: precision %.4f, recall "

@@ -117,6 +117,11 @@ struct PlanarRobustStart {
   std::vector<char> outliers;  // per edge; empty: no robust start
   double mu = 0;               // where the schedule ended
   int iterations = 0;          // GNC steps of both stages
+  // The start's scales of the information's translation and rotation
+  // blocks (internal::EstimateStartNoise; 1 without them): the translation
+  // and rotation stages' thresholds take them. Set before the call.
+  double translation_scale = 1;
+  double rotation_scale = 1;
 };
 double PlanarChordalRotationThreshold(double inlier_probability);
 double PlanarChordalTranslationThreshold(double inlier_probability);

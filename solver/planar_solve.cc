@@ -25,6 +25,7 @@
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
+#include "liegraph/solver/internal/tree_innovations.h"
 #include "liegraph/solver/linear_solver_choice.h"
 #include "liegraph/solver/parametrization.h"
 #include "liegraph/solver/planar.h"
@@ -375,7 +376,9 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
   schedule.kind = options.robust;
   schedule.mu_step = options.gnc_mu_step;
   schedule.max_iterations = options.gnc_max_iterations;
-  schedule.threshold = PlanarChordalRotationThreshold(options.inlier_threshold);
+  schedule.threshold =
+      PlanarChordalRotationThreshold(options.inlier_threshold) *
+      start->rotation_scale;
   internal::GncOutcome rotations;
   status = internal::RunGncSchedule(
       schedule, trusted, stages.RotationResiduals(),
@@ -404,7 +407,8 @@ Status InitializeRobustPlanarChordal(const PoseGraph2D& graph,
     return squared;
   };
   schedule.threshold =
-      PlanarChordalTranslationThreshold(options.inlier_threshold);
+      PlanarChordalTranslationThreshold(options.inlier_threshold) *
+      start->translation_scale;
   internal::GncOutcome translations;
   status = internal::RunGncSchedule(
       schedule, trusted, residuals(),
@@ -668,9 +672,25 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
                                                 totals->solves));
   };
   internal::GncOutcome outcome;
-  const Status status =
+  Status status =
       internal::RunGncSchedule(schedule, trusted, problem->SquaredResiduals(),
                                solve, residuals, on_step, &outcome);
+  if (status.ok() && pass.test_groups) {
+    int rejected = 0;
+    status = internal::RejectInconsistentGroups(
+        internal::GroupTestOf(
+            options, SE2d::kDof, report->inlier_noise_scale,
+            report->inlier_tail_dof, schedule.threshold, schedule.checkpoint,
+            [&graph, &trusted, problem,
+             bound = internal::kReadmissionBound *
+                     schedule.threshold](const std::vector<double>& weights) {
+              return internal::ConsistentKeptGroups(graph, problem->Poses(),
+                                                    weights, trusted, bound);
+            }),
+        trusted, solve, residuals, &outcome.weights, &outcome.squared,
+        &rejected);
+    report->group_rejected_edges += rejected;
+  }
   if (status.code() == StatusCode::kCancelled) {
     report->interrupted = true;
   } else if (!status.ok()) {
@@ -722,7 +742,14 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
   start = std::chrono::steady_clock::now();
   phase("init", false, 0);
   std::vector<SE2d> poses;
+  // With the start's noise the robust solve classifies on the information
+  // corrected by its scales, and the kept edges are solved once more with
+  // the file's at the end.
+  const internal::StartNoise noise =
+      internal::EstimateStartNoise(graph, options, anchors);
   PlanarRobustStart robust_start;
+  robust_start.translation_scale = noise.translation_scale;
+  robust_start.rotation_scale = noise.rotation_scale;
   status = PlanarInitialPoses(graph, anchors, options, &poses, &robust_start);
   if (!status.ok()) return status;
   result.init_seconds = Seconds(start);
@@ -732,20 +759,22 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
 
   start = std::chrono::steady_clock::now();
   phase("build", false, 0);
+  std::vector<Eigen::Matrix3d> classifying;
+  if (noise.valid)
+    for (const Eigen::Matrix3d& omega : information)
+      classifying.push_back(internal::ScaleInformationBlocks<SE2d>(
+          omega, noise.translation_scale, noise.rotation_scale));
   PlanarProblem problem;
-  status = problem.Build(graph, information, poses, anchors, options);
+  status = problem.Build(graph, noise.valid ? classifying : information, poses,
+                         anchors, options);
   if (!status.ok()) return status;
   std::vector<SE2d> initial_poses = problem.Poses();
   // The trusted tree's start classifies: an untrusted edge above the
   // threshold there starts as an outlier; so do the robust chordal start's.
   if (internal::UsesTrustedTreeStart(options)) {
-    const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
-    const std::vector<double> squared = problem.SquaredResiduals();
-    const double threshold =
-        ChiSquareQuantile(options.inlier_threshold, SE2d::kDof);
-    robust_start.outliers.assign(graph.num_edges(), 0);
-    for (int e = 0; e < graph.num_edges(); ++e)
-      robust_start.outliers[e] = !trusted[e] && !(squared[e] <= threshold);
+    robust_start.outliers = internal::ClassifyAtTreeStart(
+        internal::TrustedEdgeMask(graph, options), problem.SquaredResiduals(),
+        ChiSquareQuantile(options.inlier_threshold, SE2d::kDof), noise);
     robust_start.mu = 1;
   }
   for (size_t e = 0; e < robust_start.outliers.size(); ++e)
@@ -771,15 +800,32 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
                           &result);
     };
     status = internal::RunRobustStagesWithScale(
-        options, SE2d::kDof, internal::TrustedEdgeMask(graph, options),
-        robust_start.outliers, robust_start.mu,
+        options, SE2d::kDof,
+        graph.num_vertices() - static_cast<int>(anchors.size()),
+        internal::TrustedEdgeMask(graph, options), robust_start.outliers,
+        robust_start.mu, noise.valid ? internal::kStartThresholdMargin : 1.0,
         [&] { return problem.SquaredResiduals(); }, run, &result);
     if (!status.ok()) return status;
+    result.inlier_translation_scale = noise.translation_scale;
+    result.inlier_rotation_scale = noise.rotation_scale;
+  }
+  // The kept edges with the file's own information (as Solve()'s refit).
+  std::optional<PlanarProblem> refit;
+  if (noise.valid && options.robust != Robust::kNone && !result.interrupted) {
+    refit.emplace();
+    status =
+        refit->Build(graph, information, problem.Poses(), anchors, options);
+    if (!status.ok()) return status;
+    std::copy(problem.weights().begin(), problem.weights().end(),
+              refit->weights().begin());
+    status = internal::RunCeresOn(options, setup, &*refit, &result.summary);
+    if (!status.ok()) return status;
+    totals.Add(result.summary);
   }
   phase("solve", true, Seconds(start));
   internal::CopyTotals(totals, &result);
-  internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
-                       &result);
+  internal::FillReport(graph, setup, std::move(initial_poses),
+                       refit ? refit->Poses() : problem.Poses(), &result);
   *report = std::move(result);
   return Status::Ok();
 }

@@ -3,9 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/internal/noise_scale.h"
 
 namespace liegraph {
 namespace {
@@ -368,6 +372,86 @@ Status RunGncSchedule(
     mu = GncNextMu(schedule.kind, mu, schedule.mu_step, &last);
   }
   SetOutcome(std::move(weights), std::move(squared), iteration, mu, outcome);
+  return Status::Ok();
+}
+
+// GroupTest's limit for a group of k edges.
+double GroupLimit(const GroupTest& test, int k) {
+  const double d = test.dof;
+  const double gaussian =
+      test.scale * ChiSquareQuantile(test.probability, test.dof * k);
+  if (test.tail_dof == 0) return std::max(test.floor, gaussian);
+  const double nu = test.tail_dof;
+  const double variance = nu / (nu - 2);
+  const double rarer = 1 - (1 - test.probability) / k;
+  const double largest = d * FQuantile(rarer, d, nu) + (k - 1) * d * variance;
+  return std::max({test.floor, gaussian * variance, test.scale * largest});
+}
+
+Status RejectInconsistentGroups(
+    const GroupTest& test, const std::vector<char>& trusted,
+    const std::function<Status(const std::vector<double>&)>& solve,
+    const std::function<std::vector<double>()>& residuals,
+    std::vector<double>* weights, std::vector<double>* squared, int* rejected) {
+  *rejected = 0;
+  if (test.tail_dof > 0 && test.tail_dof <= 2) return Status::Ok();
+  std::vector<double> kept;
+  for (size_t e = 0; e < squared->size(); ++e)
+    if (!trusted[e] && (*weights)[e] >= 0.5 && std::isfinite((*squared)[e]))
+      kept.push_back((*squared)[e]);
+  if (kept.empty()) return Status::Ok();
+  std::nth_element(kept.begin(), kept.begin() + kept.size() / 2, kept.end());
+  const double median = kept[kept.size() / 2];
+  // The suspects, most suspicious first.
+  std::vector<std::pair<double, std::vector<int>>> suspects;
+  for (std::vector<int>& group : test.kept_groups(*weights)) {
+    if (group.size() < 2 || group.size() > size_t{kMaxTestedGroupSize})
+      continue;
+    double mean = 0;
+    for (const int e : group) mean += (*squared)[e];
+    mean /= static_cast<double>(group.size());
+    if (mean >= median) suspects.emplace_back(mean, std::move(group));
+  }
+  std::sort(suspects.begin(), suspects.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  int passed = 0;  // groups tested and kept
+  // Σ r² of the edges in the solution: the least-squares cost it minimises.
+  const auto cost = [&](const std::vector<double>& w,
+                        const std::vector<double>& r2) {
+    double sum = 0;
+    for (size_t e = 0; e < r2.size(); ++e)
+      if (w[e] >= 0.5 && std::isfinite(r2[e])) sum += r2[e];
+    return sum;
+  };
+  double with = cost(*weights, *squared);
+  for (const auto& [mean, group] : suspects) {
+    if (passed >= kMaxGroupTests) break;
+    const std::function<void()> restore =
+        test.checkpoint ? test.checkpoint() : std::function<void()>();
+    std::vector<double> trial = *weights;
+    for (const int e : group) trial[e] = 0;
+    Status status = solve(trial);
+    if (!status.ok()) return status;
+    std::vector<double> after = residuals();
+    const double without = cost(trial, after);
+    const double limit = GroupLimit(test, static_cast<int>(group.size()));
+    if (with - without > limit) {
+      *weights = std::move(trial);
+      *squared = std::move(after);
+      with = without;
+      *rejected += static_cast<int>(group.size());
+      continue;
+    }
+    ++passed;
+    if (restore) {
+      restore();
+    } else {
+      status = solve(*weights);
+      if (!status.ok()) return status;
+      *squared = residuals();
+      with = cost(*weights, *squared);
+    }
+  }
   return Status::Ok();
 }
 

@@ -14,6 +14,7 @@
 #include "liegraph/solver/internal/certified_solve.h"
 #include "liegraph/solver/internal/openmp_thread_cap.h"
 #include "liegraph/solver/internal/solve_stages.h"
+#include "liegraph/solver/internal/tree_innovations.h"
 #include "liegraph/solver/metrics.h"
 
 namespace liegraph {
@@ -144,20 +145,16 @@ class PhaseClock {
   std::chrono::steady_clock::time_point start_;
 };
 
-// The trusted-tree start's classification: an untrusted edge whose
-// whitened residual at the start is above the threshold is an outlier; GNC
-// goes on from μ = 1 (RunRobustStages).
+// The trusted-tree start's classification (ClassifyAtTreeStart); GNC goes
+// on from μ = 1 (RunRobustStages).
 void ClassifyAtTrustedTreeStart(const PoseGraph& graph,
                                 const SolveOptions& options,
                                 const internal::PoseGraphProblem& problem,
                                 internal::RobustStart* start) {
   if (!internal::UsesTrustedTreeStart(options)) return;
-  const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
-  const std::vector<double> squared = problem.SquaredResiduals();
-  const double threshold = ChiSquareQuantile(options.inlier_threshold, 6);
-  start->outliers.assign(graph.num_edges(), 0);
-  for (int e = 0; e < graph.num_edges(); ++e)
-    start->outliers[e] = !trusted[e] && !(squared[e] <= threshold);
+  start->outliers = internal::ClassifyAtTreeStart(
+      internal::TrustedEdgeMask(graph, options), problem.SquaredResiduals(),
+      ChiSquareQuantile(options.inlier_threshold, SE3d::kDof), start->noise);
   start->mu = 1;
 }
 
@@ -256,6 +253,29 @@ Status SolveByChordalNewton(const PoseGraph& graph, const SolveOptions& options,
   return Status::Ok();
 }
 
+// The kept edges (the robust solve's weights, held edges and all) solved
+// once more from its solution with the file's own information, so that the
+// answer is their least-squares solution and its costs are the file's.
+Status RefitWithFileInformation(
+    const PoseGraph& graph, const internal::CheckedGraph& checked,
+    const std::vector<int>& anchors, const SolveOptions& options,
+    const internal::PoseGraphProblem& classified,
+    internal::PoseGraphProblem* refit, internal::LinearSolverSetup* setup,
+    ceres::Solver::Summary* summary, internal::SolveTotals* totals) {
+  Status status =
+      refit->Build(graph, checked, classified.Poses(), anchors, options);
+  if (!status.ok()) return status;
+  std::vector<double> weights = classified.weights();
+  std::copy(weights.begin(), weights.end(), refit->weights().begin());
+  refit->SetActiveEdges(classified.active_edges());
+  *setup = internal::ChooseLinearSolverSetup(graph, anchors, options,
+                                             refit->active_edges());
+  status = internal::RunCeresOn(options, *setup, refit, summary);
+  if (!status.ok()) return status;
+  totals->Add(*summary);
+  return Status::Ok();
+}
+
 Status Cancelled(const char* phase) {
   return CancelledError(std::string("interrupted during the ") + phase);
 }
@@ -312,8 +332,17 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
   }
 
   clock.Begin("build");
+  // With the start's noise the robust solve classifies on the information
+  // corrected by its scales (RobustStart::noise), and the kept edges are
+  // solved once more with the file's at the end (RefitWithFileInformation).
+  const bool corrected = start.noise.valid;
+  const internal::CheckedGraph classifying =
+      corrected ? checked.WithScaledBlocks(graph, start.noise.translation_scale,
+                                           start.noise.rotation_scale)
+                : internal::CheckedGraph();
   internal::PoseGraphProblem problem;
-  status = problem.Build(graph, checked, poses, anchors, options);
+  status = problem.Build(graph, corrected ? classifying : checked, poses,
+                         anchors, options);
   if (!status.ok()) return status;
   // Read back from the blocks: exactly where the optimiser starts.
   std::vector<SE3d> initial_poses = problem.Poses();
@@ -336,15 +365,27 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
       return internal::RunGnc(graph, options, pass, anchors, &problem, &setup,
                               &result.summary, &totals, &result);
     };
+    result.inlier_translation_scale = start.noise.translation_scale;
+    result.inlier_rotation_scale = start.noise.rotation_scale;
     status = internal::RunRobustStagesWithScale(
-        options, SE3d::kDof, internal::TrustedEdgeMask(graph, options),
-        start.outliers, start.mu, [&] { return problem.SquaredResiduals(); },
-        run, &result);
+        options, SE3d::kDof,
+        graph.num_vertices() - static_cast<int>(anchors.size()),
+        internal::TrustedEdgeMask(graph, options), start.outliers, start.mu,
+        corrected ? internal::kStartThresholdMargin : 1.0,
+        [&] { return problem.SquaredResiduals(); }, run, &result);
+    if (!status.ok()) return status;
+  }
+  std::optional<internal::PoseGraphProblem> refit;
+  if (corrected && !result.interrupted) {
+    refit.emplace();
+    status =
+        RefitWithFileInformation(graph, checked, anchors, options, problem,
+                                 &*refit, &setup, &result.summary, &totals);
     if (!status.ok()) return status;
   }
   clock.End();
-  internal::FillReport(graph, setup, std::move(initial_poses), problem.Poses(),
-                       &result);
+  internal::FillReport(graph, setup, std::move(initial_poses),
+                       refit ? refit->Poses() : problem.Poses(), &result);
   internal::CopyTotals(totals, &result);
   *report = std::move(result);
   return Status::Ok();

@@ -219,9 +219,9 @@ struct SolveOptions {
   // 6).
   double inlier_threshold = 0.9999;
   // Whether that threshold trusts the information's scale or estimates it
-  // from the data (robust.h), and the estimate's margin (≥ 1).
+  // from the data (robust.h), and a factor (≥ 1) on the estimated threshold.
   InlierScale inlier_scale = InlierScale::kEstimated;
-  double inlier_scale_margin = 100;
+  double inlier_scale_margin = 1;
   // Edges GNC holds as known inliers: the odometry (consecutive ids), or
   // none; plus those listed here (edge indices).
   TrustedEdges trusted_edges = TrustedEdges::kOdometry;
@@ -332,11 +332,24 @@ struct BasicSolveReport {
   double inlier_threshold_squared = 0;
   // The start GNC ran from (SolveOptions::gnc_start, kAuto resolved).
   GncStart gnc_start = GncStart::kAuto;
-  // The factor on the information's threshold (1, or below with
-  // InlierScale::kEstimated), and how many estimates lowered it (at the
-  // start's first solve and after each GNC run; at most 1 + 3).
+  // The factor on the information's threshold (1 with
+  // InlierScale::kInformation; the estimated noise's threshold over c̄²
+  // with kEstimated), and how many estimates set it (at the start's first
+  // solve and after each GNC run; at most 1 + 3). The last estimate's noise
+  // scale s² (the information's scale is off by this factor) and tail ν
+  // (internal/noise_scale.h; 0 for the Gaussian).
   double inlier_scale_factor = 1;
   int inlier_scale_rounds = 0;
+  double inlier_noise_scale = 1;
+  double inlier_tail_dof = 0;
+  // The start's scales of the information's translation and rotation blocks
+  // (EstimateStartNoise, internal/tree_innovations.h; 1 without them): the
+  // robust solve classifies on the information divided by them.
+  double inlier_translation_scale = 1;
+  double inlier_rotation_scale = 1;
+  // Edges the group test held out (internal/gnc.h, GroupTest), over the
+  // whole solve.
+  int group_rejected_edges = 0;
   std::vector<double> edge_weights;
   std::vector<int> outlier_edges;
   int gnc_iterations = 0;

@@ -10,6 +10,7 @@
 #include "liegraph/core/graph_algorithms.h"
 #include "liegraph/core/information.h"
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/tree_innovations.h"
 #include "liegraph/solver/metrics.h"
 #include "liegraph/solver/planar.h"
 
@@ -123,11 +124,22 @@ Status CheckGraph(const PoseGraph& graph, const SolveOptions& options,
   return Status::Ok();
 }
 
+CheckedGraph CheckedGraph::WithScaledBlocks(const PoseGraph& graph,
+                                            double alpha, double beta) const {
+  CheckedGraph scaled = *this;
+  scaled.clamped_.resize(graph.num_edges());
+  for (int e = 0; e < graph.num_edges(); ++e)
+    scaled.clamped_[e] =
+        ScaleInformationBlocks<SE3d>(information(graph, e), alpha, beta);
+  return scaled;
+}
+
 Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
                     const SolveOptions& options, std::vector<SE3d>* poses,
                     RobustStart* start) {
   *poses = graph.poses();
   *start = RobustStart();
+  start->noise = EstimateStartNoise(graph, options, anchors);
   Status status;
   if (UsesTrustedTreeStart(options)) {
     const std::vector<char> trusted = TrustedEdgeMask(graph, options);
@@ -140,12 +152,18 @@ Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
     if (options.robust != Robust::kNone &&
         options.gnc_start != GncStart::kLeastSquares) {
       chordal.joint = options.gnc_start == GncStart::kJointChordal;
-      chordal.joint_threshold = ChordalJointThreshold(options.inlier_threshold);
+      // The stages' residuals are of the file's information: their
+      // thresholds take the start's scales (the joint one the larger).
+      const double alpha = start->noise.translation_scale;
+      const double beta = start->noise.rotation_scale;
+      chordal.joint_threshold =
+          ChordalJointThreshold(options.inlier_threshold) *
+          std::max(alpha, beta);
       chordal.robust = options.robust;
       chordal.rotation_threshold =
-          ChordalRotationThreshold(options.inlier_threshold);
+          ChordalRotationThreshold(options.inlier_threshold) * beta;
       chordal.translation_threshold =
-          ChordalTranslationThreshold(options.inlier_threshold);
+          ChordalTranslationThreshold(options.inlier_threshold) * alpha;
       chordal.trusted = TrustedEdgeMask(graph, options);
       chordal.gnc_mu_step = options.gnc_mu_step;
       chordal.gnc_max_iterations = options.gnc_max_iterations;

@@ -56,6 +56,13 @@ std::vector<std::vector<int>> ConsistentHeldOutGroups(
     const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
     const std::vector<double>& weights, const std::vector<char>& trusted,
     double bound, int window = kConsistencyWindow);
+// The same of the untrusted edges whose weights are at least ½ (the kept
+// ones): the candidates of the group test (internal/gnc.h, GroupTest).
+template <typename Group>
+std::vector<std::vector<int>> ConsistentKeptGroups(
+    const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
+    const std::vector<double>& weights, const std::vector<char>& trusted,
+    double bound, int window = kConsistencyWindow);
 
 }  // namespace internal
 }  // namespace liegraph

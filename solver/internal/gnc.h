@@ -145,6 +145,50 @@ struct GncOutcome {
   double mu = 0;  // the last μ used
 };
 
+// Groups of kept closures judged together (InlierScale::kEstimated, after a
+// TLS schedule): wrong closures that agree with each other and with the
+// odometry (perceptual aliasing: one stretch of the trajectory closed onto
+// another with one wrong offset) bend a loosely tied graph until each of
+// them fits, and each then passes the per-edge test, which charges a group
+// of k at most k c̄² for the bending it causes. Judged as one measurement,
+// a right group's innovation (what letting it in adds to the others'
+// least-squares cost, which a solve without it measures) is s² χ²_{d k}, and
+// its quantile at the inlier probability is far below k c̄² (for k = 10, d =
+// 6: 104 against 279). The limit is at least one edge's threshold, and
+// allows for a heavy tail (GroupTest::tail_dof). The candidates: groups of kept
+// untrusted closures that agree at the solution (GroupTest::kept_groups), of 2
+// to kMaxTestedGroupSize edges, whose mean r² is at least the median of the
+// kept untrusted edges' (the bending keeps a wrong group's residuals up),
+// most suspicious first; each is held out and solved without, and stays out
+// if its innovation is above the quantile. The tests stop once
+// kMaxGroupTests groups have passed.
+constexpr int kMaxTestedGroupSize = 50;
+constexpr int kMaxGroupTests = 8;
+struct GroupTest {
+  double probability = 0.9999;  // of χ²_{d k}
+  int dof = 6;                  // d
+  double scale = 1;             // s²: the quantile's scale
+  // ν of the noise's tail (internal/noise_scale.h; 0: Gaussian). A sum of
+  // k heavy-tailed innovations exceeds a high quantile mostly through its
+  // largest term: the limit is then also s² (d F_{1−(1−p)/k}(d, ν) + (k −
+  // 1) d ν/(ν − 2)), the k-fold rarer quantile of one plus the mean of the
+  // others (no test where ν ≤ 2, whose mean is infinite), and the
+  // Gaussian's is scaled by the variance's ν/(ν − 2).
+  double tail_dof = 0;
+  double floor = 0;  // the limit is at least this (one edge's threshold)
+  std::function<std::vector<std::vector<int>>(const std::vector<double>&)>
+      kept_groups;
+  std::function<std::function<void()>()> checkpoint;
+};
+// From binary *weights with *squared (r²) at their solution; `solve` and
+// `residuals` as for RunGncSchedule. On return both describe the solution
+// the problem is left at; *rejected counts the edges held out.
+Status RejectInconsistentGroups(
+    const GroupTest& test, const std::vector<char>& trusted,
+    const std::function<Status(const std::vector<double>&)>& solve,
+    const std::function<std::vector<double>()>& residuals,
+    std::vector<double>* weights, std::vector<double>* squared, int* rejected);
+
 // Whether an edge counts as an outlier at the schedule's end: a TLS weight
 // below ½; a GM residual above the threshold (its weight never reaches 0).
 inline bool IsGncOutlier(Robust kind, double weight, double squared,

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +23,8 @@
 #include "liegraph/core/pose_graph.h"
 #include "liegraph/core/status.h"
 #include "liegraph/solver/internal/gnc.h"
+#include "liegraph/solver/internal/noise_scale.h"
+#include "liegraph/solver/internal/tree_innovations.h"
 #include "liegraph/solver/solve.h"
 
 namespace liegraph {
@@ -37,6 +40,11 @@ class CheckedGraph {
   }
   int clamped_edges() const { return clamped_edges_; }
   int components() const { return components_; }
+  // The same with every information's translation, rotation and cross
+  // blocks divided by α, β and √(αβ) (ScaleInformationBlocks,
+  // internal/tree_innovations.h).
+  CheckedGraph WithScaledBlocks(const PoseGraph& graph, double alpha,
+                                double beta) const;
 
  private:
   friend Status CheckGraph(const PoseGraph&, const SolveOptions&,
@@ -137,6 +145,10 @@ struct RobustStart {
   std::vector<char> outliers;  // empty: no robust start
   double mu = 0;
   int iterations = 0;
+  // The start's noise (EstimateStartNoise, internal/tree_innovations.h):
+  // where valid, the robust solve classifies with the information's blocks
+  // divided by its scales.
+  StartNoise noise;
 };
 Status InitialPoses(const PoseGraph& graph, const std::vector<int>& anchors,
                     const SolveOptions& options, std::vector<SE3d>* poses,
@@ -174,6 +186,7 @@ class PoseGraphProblem {
   std::vector<double> SquaredResiduals() const;
   // The edges' weights (robust solves only; all 1 after Build).
   std::vector<double>& weights() { return weights_; }
+  const std::vector<double>& weights() const { return weights_; }
   // Rebuilds the ceres::Problem from the edges `active` marks unless those
   // are the edges it holds; true if it did. After Build all are active.
   bool SetActiveEdges(const std::vector<char>& active);
@@ -273,7 +286,19 @@ struct GncPass {
   std::optional<double> initial_mu;
   double cost_tolerance = 1e-5;
   double min_function_tolerance = 0;
+  // TLS: the group test after the schedule (internal/gnc.h, GroupTest), with
+  // the report's noise estimate.
+  bool test_groups = false;
 };
+// The group test (internal/gnc.h) of a TLS pass with the estimated noise
+// scale s² (SolveReport::inlier_noise_scale).
+// scale s² and tail ν (SolveReport::inlier_noise_scale, inlier_tail_dof),
+// the single edge's `threshold` its floor.
+GroupTest GroupTestOf(
+    const SolveOptions& options, int dof, double noise_scale, double tail_dof,
+    double threshold, std::function<std::function<void()>()> checkpoint,
+    std::function<std::vector<std::vector<int>>(const std::vector<double>&)>
+        kept_groups);
 // The schedule of one pass on a problem whose edges have `dof` degrees of
 // freedom: the options' threshold (times `inlier_scale_factor`), μ step and
 // iteration limit, the pass's surrogate, start and tolerance, and TLS's
@@ -358,67 +383,97 @@ Status RunRobustStages(const SolveOptions& options, bool classified,
   return run(final_pass);
 }
 
-// InlierScale::kEstimated (robust.h): min(1, margin · s²), with s² the
-// median of the finite `squared` over the edges neither `excluded` nor
-// `trusted` divided by the median of χ² with `dof` degrees of freedom, and
-// at least kMinimumInlierScale; 1 when fewer than kMinimumScaleEdges edges
-// are left. Trusted edges are left out: the threshold judges only the
-// others, and the trusted ones, which the start composes exactly, fit
-// tighter than the rest at any solution near it.
-constexpr int kMinimumScaleEdges = 10;
-constexpr double kMinimumInlierScale = 1e-8;
-double EstimatedInlierScale(const std::vector<double>& squared,
-                            const std::vector<char>& excluded,
-                            const std::vector<char>& trusted, int dof,
-                            double margin);
+// InlierScale::kEstimated (robust.h): the noise of the untrusted edges'
+// residuals `squared` at a solution (FitResidualNoise,
+// internal/noise_scale.h) and its threshold at the probability
+// options.inlier_threshold, times the margin. The fit takes the edges that
+// are not `excluded` (held out) and the held-out ones whose r² is within
+// kHeldOutFitBound of the `threshold` GNC ran with: a threshold too tight
+// holds out the right closures of the noise's upper tail, and a fit of the
+// kept ones alone would find that truncated tail and confirm the threshold.
+// TLS judges an edge by its innovation, what letting it in adds to the
+// least-squares cost, which is its residual in the solution over 1 − h, h
+// its leverage (the share of its noise the poses absorb): the fit's scale
+// and threshold are divided by the average 1 − h̄ = 1 − n_free / m of the
+// m edges in the solution (n_free the free vertices; about ½ on the
+// spheres and tori, a few % on planar graphs of few loops). Unset when too
+// few residuals are left to fit, or 1 − h̄ is below kMinimumRedundancy.
+constexpr double kHeldOutFitBound = 4;
+constexpr double kMinimumRedundancy = 1e-3;
+std::optional<NoiseFit> EstimatedNoise(const std::vector<double>& squared,
+                                       const std::vector<char>& excluded,
+                                       const std::vector<char>& trusted,
+                                       int dof, double threshold,
+                                       int free_vertices,
+                                       const SolveOptions& options);
 // The mask of `edges` (indices) among `size` edges.
 std::vector<char> EdgeMaskOf(const std::vector<int>& edges, size_t size);
 
+// With InlierScale::kEstimated and the start's noise, the first GNC
+// threshold is c̄² times this (the information corrected by the start's
+// scales, whose residuals are then about χ², before their tail is known).
+constexpr double kStartThresholdMargin = 4;
+
 // The robust stages (RunRobustStages) with SolveOptions::inlier_scale.
-// With kEstimated, from a classified start (`start_outliers` not empty):
-// the first estimate is taken at the start's first solve, without the
-// start's outliers, and kStartScaleMargin times larger, because that
-// solve is still pulled by the wrong closures the start let in and bent
-// by its drift (on parking-garage with 50 % wrong closures, from the
-// trusted tree: ×1 ends at 0.67 m ATE with 139 right closures rejected;
-// ×10 at the outlier-free solve in 1.5 s; ×100 there too, in 12 s;
-// without a first estimate, 108 s). After the stages, while the estimate
-// at their solution is below half of report->inlier_scale_factor, it
-// becomes the factor and the stages run again from that solution (TLS
-// from μ = 1 after a Geman–McClure pass), at most kMaxScaleRounds times.
-// Every GNC run's threshold is c̄² times the factor;
-// report->inlier_scale_rounds counts the estimates that lowered it (the
-// start's included). `residuals()` gives ‖r_e‖² at the current solution.
-constexpr double kStartScaleMargin = 10;
+// With kEstimated, GNC first runs at the start's threshold (start_factor
+// times c̄²); then, at most kMaxScaleRounds times, the noise is estimated at
+// its solution (EstimatedNoise; report->inlier_noise_scale and
+// inlier_tail_dof follow every estimate), the threshold follows it where it
+// moved by more than kScaleRoundChange either way, and one TLS pass from
+// μ = kRoundInitialMu runs with the group test (GncPass::test_groups), until a
+// pass changes neither the threshold nor a weight. (An estimate at the start's
+// own first solve would see the drift of the closures held out there as a
+// tail, and is not taken.) Every GNC run's threshold is c̄² times
+// report->inlier_scale_factor; report->inlier_scale_rounds counts the
+// estimates. `residuals()` gives ‖r_e‖² at the current solution.
+constexpr double kScaleRoundChange = 1.25;
 constexpr int kMaxScaleRounds = 3;
+// Where a round's TLS pass starts: μ large enough that its weights are
+// binary at once (the band (μ/(μ+1), (μ+1)/μ) c̄² is ±0.1 % wide), so that
+// a round that moves nothing solves nothing; what the threshold's move lets
+// back in, the readmission step takes (internal/gnc.h).
+constexpr double kRoundInitialMu = 1e3;
 template <typename Report, typename Residuals, typename RunSchedule>
 Status RunRobustStagesWithScale(const SolveOptions& options, int dof,
+                                int free_vertices,
                                 const std::vector<char>& trusted,
                                 const std::vector<char>& start_outliers,
-                                double start_mu, const Residuals& residuals,
+                                double start_mu, double start_factor,
+                                const Residuals& residuals,
                                 const RunSchedule& run, Report* report) {
-  const bool estimated = options.inlier_scale == InlierScale::kEstimated;
   const bool classified = !start_outliers.empty();
-  const auto adopt = [report](double factor) {
-    if (!(factor < 0.5 * report->inlier_scale_factor)) return false;
-    report->inlier_scale_factor = factor;
-    ++report->inlier_scale_rounds;
-    return true;
-  };
-  if (estimated && classified)
-    adopt(
-        EstimatedInlierScale(residuals(), start_outliers, trusted, dof,
-                             kStartScaleMargin * options.inlier_scale_margin));
-  Status status = RunRobustStages(options, classified, start_mu, report, run);
-  for (int round = 0; estimated && status.ok() && !report->interrupted &&
-                      round < kMaxScaleRounds;
+  Status status;
+  if (options.inlier_scale != InlierScale::kEstimated)
+    return RunRobustStages(options, classified, start_mu, report, run);
+  const double information_threshold =
+      ChiSquareQuantile(options.inlier_threshold, dof);
+  report->inlier_scale_factor = start_factor;
+  status = RunRobustStages(options, classified, start_mu, report, run);
+  for (int round = 0;
+       status.ok() && !report->interrupted && round < kMaxScaleRounds;
        ++round) {
     const std::vector<double> squared = residuals();
-    if (!adopt(EstimatedInlierScale(
-            squared, EdgeMaskOf(report->outlier_edges, squared.size()), trusted,
-            dof, options.inlier_scale_margin)))
-      break;
-    status = RunRobustStages(options, true, 1.0, report, run);
+    const std::optional<NoiseFit> fit = EstimatedNoise(
+        squared, EdgeMaskOf(report->outlier_edges, squared.size()), trusted,
+        dof, information_threshold * report->inlier_scale_factor, free_vertices,
+        options);
+    if (!fit) break;
+    ++report->inlier_scale_rounds;
+    report->inlier_noise_scale = fit->scale;
+    report->inlier_tail_dof = fit->tail_dof;
+    const double factor = fit->threshold / information_threshold;
+    const double change = factor / report->inlier_scale_factor;
+    const bool moved =
+        change > kScaleRoundChange || change < 1 / kScaleRoundChange;
+    if (moved) report->inlier_scale_factor = factor;
+    if (!moved && round > 0) break;
+    const std::vector<int> before = report->outlier_edges;
+    GncPass pass;
+    pass.kind = options.robust;
+    pass.initial_mu = options.robust == Robust::kGncTls ? kRoundInitialMu : 1.0;
+    pass.test_groups = options.robust == Robust::kGncTls;
+    status = run(pass);
+    if (!moved && report->outlier_edges == before) break;
   }
   return status;
 }

@@ -20,6 +20,7 @@
 
 #include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/generate.h"
+#include "liegraph/datasets/outliers.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/solve.h"
@@ -759,8 +760,10 @@ TEST(PlanarRobust, FindsTheWrongClosuresOfAGeneratedWorld) {
     options.gnc_start = start;
     const PlanarSolveReport report = SolveOrDie(generated.graph, options);
     EXPECT_EQ(report.outlier_edges, wrong);
-    EXPECT_DOUBLE_EQ(report.inlier_threshold_squared,
-                     ChiSquareQuantile(options.inlier_threshold, 3));
+    EXPECT_NEAR(report.inlier_threshold_squared,
+                ChiSquareQuantile(options.inlier_threshold, 3) *
+                    report.inlier_scale_factor,
+                1e-9 * report.inlier_threshold_squared);
     double largest = 0;
     for (size_t v = 0; v < reference.size(); ++v)
       largest = std::max(
@@ -776,6 +779,45 @@ TEST(PlanarRobust, FindsTheWrongClosuresOfAGeneratedWorld) {
         largest,
         (plain.poses[v].translation() - reference[v].translation()).norm());
   EXPECT_GT(largest, 1.0);
+}
+
+// The same world with every information matrix × k, k in 0.01 … 100: the
+// same edges rejected, the start's scales × k; and without the wrong
+// closures, nothing rejected and the plain solve's χ².
+TEST(PlanarRobust, InformationOfAnyScaleRejectsTheSameEdges) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kManhattan;
+  generate.poses = 400;
+  generate.seed = 6;
+  generate.outlier_ratio = 0.3;
+  GeneratedGraph2D generated;
+  ASSERT_TRUE(GeneratePlanar(generate, &generated).ok());
+  std::vector<int> wrong;
+  std::vector<char> keep(generated.graph.num_edges());
+  for (int e = 0; e < generated.graph.num_edges(); ++e) {
+    if (generated.edge_is_outlier[e]) wrong.push_back(e);
+    keep[e] = !generated.edge_is_outlier[e];
+  }
+  const PoseGraph2D clean = KeepEdges(generated.graph, keep);
+  SolveOptions options = Tight();
+  options.robust = Robust::kGncTls;
+  const PlanarSolveReport one = SolveOrDie(generated.graph, options);
+  EXPECT_EQ(one.outlier_edges, wrong);
+  for (const double k : {1e-2, 1e-1, 10.0, 1e2}) {
+    SCOPED_TRACE("information x " + std::to_string(k));
+    PoseGraph2D scaled, scaled_clean;
+    ASSERT_TRUE(ScaleInformation(generated.graph, k, &scaled).ok());
+    ASSERT_TRUE(ScaleInformation(clean, k, &scaled_clean).ok());
+    const PlanarSolveReport report = SolveOrDie(scaled, options);
+    EXPECT_EQ(report.outlier_edges, wrong);
+    EXPECT_NEAR(report.inlier_rotation_scale / k, one.inlier_rotation_scale,
+                1e-9 * one.inlier_rotation_scale);
+    const PlanarSolveReport plain = SolveOrDie(scaled_clean, Tight());
+    const PlanarSolveReport robust = SolveOrDie(scaled_clean, options);
+    EXPECT_TRUE(robust.outlier_edges.empty());
+    EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
+                1e-9 * plain.g2o_chi2_final);
+  }
 }
 
 TEST(PlanarRobust, RejectsNothingOnACleanGraphAndMapsTheJointStart) {

@@ -135,7 +135,11 @@ INSTANTIATE_TEST_SUITE_P(
 // the trusted tree's start, whose drift is largest where the trajectory
 // closes on itself, TLS used to reject the 139 right closures between the
 // first 40 poses and the last 40 with the wrong ones (0.67 m from the
-// truth); the group readmission (internal/gnc.h) brings them back.
+// truth); the group readmission (internal/gnc.h) brings them back. With
+// the start's noise estimated (internal/tree_innovations.h) the same holds
+// only if β is estimated over the plausible closures, not all of them: over
+// all, at 80 % wrong it came out 8× too large, α could not be placed, and
+// the start held out the same 139 right closures.
 TEST(RobustOnPublicGraphs, ParkingGarageWithFourWrongClosuresPerRightOne) {
   PoseGraph graph;
   if (!ReadShared("parking-garage.g2o", &graph))

@@ -16,6 +16,7 @@
 
 #include "liegraph/core/pose_graph_builder.h"
 #include "liegraph/datasets/generate.h"
+#include "liegraph/datasets/outliers.h"
 #include "liegraph/solver/initialize.h"
 #include "liegraph/solver/internal/gnc.h"
 #include "liegraph/solver/internal/solve_stages.h"
@@ -368,7 +369,11 @@ TEST(RobustSolveTest, PlantedOutliersAreFoundExactly) {
     EXPECT_THAT(report.outlier_edges,
                 ElementsAreArray(PlantedOutliers(generated)));
     EXPECT_GT(report.gnc_solves, 1);
-    EXPECT_NEAR(report.inlier_threshold_squared, 27.8563, 1e-4);
+    // c̄² of the information divided by the start's scales, times the
+    // estimated noise's factor.
+    EXPECT_NEAR(report.inlier_threshold_squared,
+                27.8563 * report.inlier_scale_factor,
+                1e-5 * report.inlier_threshold_squared);
     if (robust == Robust::kGncTls) {
       // The last solve the report shows held the kept edges alone: the
       // removal's trial, which holds some of them out too and is turned
@@ -414,8 +419,9 @@ TEST(RobustSolveTest, WithoutOutliersItIsThePlainSolve) {
   }
 }
 
-// The robust benchmark's sphere, seed 3, without wrong closures: two
-// closures end up held out at the schedule's fixed point (prediction
+// The robust benchmark's sphere, seed 3, without wrong closures, by the
+// information's threshold (InlierScale::kInformation): two closures end up
+// held out at the schedule's fixed point (prediction
 // residuals r² ≈ 55 and 58 against c̄² = 27.86). Letting the first back
 // in costs √(r_p² r_i²) ≈ 26.7 < c̄²: readmitted. The second's 28.1 is
 // above: it stays out, as the truncated cost says it should.
@@ -429,6 +435,14 @@ TEST(RobustSolveTest, ReadmissionKeepsTheInlierWhoseInclusionPays) {
   ASSERT_TRUE(Generate(generate, &generated).ok());
   SolveOptions options;
   options.robust = Robust::kGncTls;
+  // Measured against the residuals the graph has (a start at 0.64× the
+  // information's variance in translation, 1.1× in rotation; then a tail of
+  // ν ≈ 55 and a threshold 1.5× c̄²), neither closure is held out.
+  SolveReport estimated;
+  ASSERT_TRUE(Solve(generated.graph, options, &estimated).ok());
+  EXPECT_TRUE(estimated.outlier_edges.empty());
+  // By the information's χ² alone:
+  options.inlier_scale = InlierScale::kInformation;
   SolveReport report;
   ASSERT_TRUE(Solve(generated.graph, options, &report).ok());
   ASSERT_EQ(report.outlier_edges.size(), 1u);
@@ -551,41 +565,6 @@ TEST(RobustSolveTest, TrustedTreeStartNeedsTrustedEdgesEverywhere) {
                                    "trusted edges"));
 }
 
-TEST(EstimatedInlierScaleTest, MedianOfTheKeptUntrustedEdges) {
-  // 21 kept untrusted edges with r² = k·10⁻³ (median 0.011), with excluded
-  // and trusted edges around them that must not count.
-  std::vector<double> squared;
-  std::vector<char> excluded, trusted;
-  for (int k = 1; k <= 21; ++k) {
-    squared.push_back(k * 1e-3);
-    excluded.push_back(0);
-    trusted.push_back(0);
-    squared.push_back(1e6);  // an outlier
-    excluded.push_back(1);
-    trusted.push_back(0);
-    squared.push_back(0);  // a trusted edge along a tree: no residual
-    excluded.push_back(0);
-    trusted.push_back(1);
-  }
-  const double median_chi2 = ChiSquareQuantile(0.5, 6);  // 5.348
-  EXPECT_NEAR(internal::EstimatedInlierScale(squared, excluded, trusted, 6, 10),
-              10 * 0.011 / median_chi2, 1e-15);
-  // Never above the information's scale.
-  EXPECT_EQ(internal::EstimatedInlierScale(squared, excluded, trusted, 6, 1e4),
-            1.0);
-  // Another dof, another median.
-  EXPECT_NEAR(internal::EstimatedInlierScale(squared, excluded, trusted, 3, 10),
-              10 * 0.011 / ChiSquareQuantile(0.5, 3), 1e-15);
-  // Residuals that vanish give the floor, not 0.
-  std::vector<double> zero(squared.size(), 0.0);
-  EXPECT_EQ(internal::EstimatedInlierScale(zero, excluded, trusted, 6, 100),
-            internal::kMinimumInlierScale);
-  // Fewer than kMinimumScaleEdges kept: no estimate.
-  std::vector<char> most(squared.size(), 1);
-  for (int k = 0; k < internal::kMinimumScaleEdges - 1; ++k) most[3 * k] = 0;
-  EXPECT_EQ(internal::EstimatedInlierScale(squared, most, trusted, 6, 10), 1.0);
-}
-
 // A sphere whose noise is 100× (σ) smaller than its information says, and
 // `count` wrong loop closures 0.5 m off the truth: 2.5 stated σ, inliers by
 // the information (χ² ≈ 6 < 27.9), but 250 true σ.
@@ -624,12 +603,8 @@ PoseGraph LooseInformationWithNearOutliers(int count,
 }
 
 TEST(RobustSolveTest, EstimatedInlierScaleFindsOutliersTheInformationHides) {
-  // Three such closures among 380 right ones. With eight, their pull on
-  // the solution inflates the right closures' residuals 20-fold, the
-  // estimate stops at 0.12 and some stay in: the estimate needs the
-  // closures the information cannot tell to be few.
   std::vector<int> planted;
-  const PoseGraph graph = LooseInformationWithNearOutliers(3, &planted);
+  const PoseGraph graph = LooseInformationWithNearOutliers(8, &planted);
   SolveOptions options;
   options.robust = Robust::kGncTls;
   options.gnc_start = GncStart::kTrustedTree;
@@ -639,27 +614,137 @@ TEST(RobustSolveTest, EstimatedInlierScaleFindsOutliersTheInformationHides) {
   ASSERT_TRUE(Solve(graph, options, &given).ok());
   EXPECT_EQ(given.inlier_scale_factor, 1.0);
   EXPECT_EQ(given.inlier_scale_rounds, 0);
+  EXPECT_EQ(given.inlier_translation_scale, 1.0);
   int found = 0;
   for (const int e : planted)
     found +=
         std::count(given.outlier_edges.begin(), given.outlier_edges.end(), e);
   EXPECT_EQ(found, 0);
-  // Measured against the residuals, every one is found, and nothing else.
+  // Measured against the innovations and residuals, every one is found,
+  // and nothing else.
   options.inlier_scale = InlierScale::kEstimated;
   SolveReport estimated;
   ASSERT_TRUE(Solve(graph, options, &estimated).ok());
   EXPECT_THAT(estimated.outlier_edges, ElementsAreArray(planted));
-  // σ is 100× smaller than stated: χ² scale 1e-4, times the margin 100.
-  EXPECT_GT(estimated.inlier_scale_factor, 1e-3);
-  EXPECT_LT(estimated.inlier_scale_factor, 1e-1);
-  // Lowered at the start and at least once more after a GNC run, which
-  // then ran again.
-  EXPECT_GE(estimated.inlier_scale_rounds, 2);
-  EXPECT_GT(estimated.gnc_solves, given.gnc_solves);
-  EXPECT_NEAR(estimated.inlier_threshold_squared,
-              ChiSquareQuantile(options.inlier_threshold, 6) *
-                  estimated.inlier_scale_factor,
-              1e-12);
+  // The noise's variance is 1e-4 × the information's, in both blocks.
+  for (const double scale :
+       {estimated.inlier_translation_scale, estimated.inlier_rotation_scale}) {
+    EXPECT_GT(scale, 0.3e-4);
+    EXPECT_LT(scale, 3e-4);
+  }
+  EXPECT_GE(estimated.inlier_scale_rounds, 1);
+  // The answer is the plain solve of the right edges, with the file's
+  // information.
+  PoseGraphBuilder builder("right edges");
+  for (const auto& vertex : graph.vertices())
+    builder.AddVertex(vertex.id, vertex.pose);
+  for (int e = 0; e < graph.num_edges(); ++e)
+    if (std::find(planted.begin(), planted.end(), e) == planted.end()) {
+      const Edge& edge = graph.edges()[e];
+      builder.AddEdge(edge.from, edge.to, edge.measurement, edge.information);
+    }
+  PoseGraph right;
+  ASSERT_TRUE(builder.Build(&right).ok());
+  SolveReport plain;
+  ASSERT_TRUE(Solve(right, SolveOptions(), &plain).ok());
+  EXPECT_NEAR(G2oChi2(right, estimated.poses), plain.g2o_chi2_final,
+              1e-6 * plain.g2o_chi2_final);
+}
+
+// Every information matrix × k (a front-end that misstates its σ by √k):
+// the same edges rejected, the start's scales (the noise's variance over
+// the information's) × k, the same poses.
+TEST(RobustSolveTest, InformationOfAnyScaleRejectsTheSameEdges) {
+  const GeneratedGraph generated = Sphere(0.3, 12);
+  const std::vector<int> planted = PlantedOutliers(generated);
+  ASSERT_GT(planted.size(), 50u);
+  SolveOptions options;
+  options.robust = Robust::kGncTls;
+  SolveReport one;
+  ASSERT_TRUE(Solve(generated.graph, options, &one).ok());
+  EXPECT_THAT(one.outlier_edges, ElementsAreArray(planted));
+  for (const double k : {1e-2, 1e-1, 10.0, 1e2}) {
+    SCOPED_TRACE("information x " + std::to_string(k));
+    PoseGraph scaled;
+    ASSERT_TRUE(ScaleInformation(generated.graph, k, &scaled).ok());
+    SolveReport report;
+    ASSERT_TRUE(Solve(scaled, options, &report).ok());
+    EXPECT_THAT(report.outlier_edges, ElementsAreArray(planted));
+    EXPECT_NEAR(report.inlier_translation_scale / k,
+                one.inlier_translation_scale,
+                1e-2 * one.inlier_translation_scale);
+    EXPECT_NEAR(report.inlier_rotation_scale / k, one.inlier_rotation_scale,
+                1e-9 * one.inlier_rotation_scale);
+    EXPECT_NEAR(report.g2o_chi2_final / k, one.g2o_chi2_final,
+                1e-6 * one.g2o_chi2_final);
+  }
+}
+
+// Without wrong closures, information × 0.01 … × 100: nothing rejected and
+// the plain solve's χ².
+TEST(RobustSolveTest, MisstatedInformationWithoutOutliersIsThePlainSolve) {
+  const GeneratedGraph generated = Sphere(0.0, 13);
+  for (const double k : {1e-2, 1.0, 1e2}) {
+    SCOPED_TRACE("information x " + std::to_string(k));
+    PoseGraph scaled;
+    ASSERT_TRUE(ScaleInformation(generated.graph, k, &scaled).ok());
+    SolveReport plain;
+    ASSERT_TRUE(Solve(scaled, SolveOptions(), &plain).ok());
+    SolveOptions options;
+    options.robust = Robust::kGncTls;
+    SolveReport robust;
+    ASSERT_TRUE(Solve(scaled, options, &robust).ok());
+    EXPECT_TRUE(robust.outlier_edges.empty());
+    EXPECT_NEAR(robust.g2o_chi2_final, plain.g2o_chi2_final,
+                1e-9 * plain.g2o_chi2_final);
+  }
+}
+
+// Perceptual aliasing: groups of consecutive closures that agree with each
+// other and with the odometry, one stretch closed onto another moved by 3 m
+// and 20°. Each closure alone passes the per-edge test at a solution the
+// group has bent; the group test (internal/gnc.h) sees what the group does
+// to the rest of the graph.
+TEST(RobustSolveTest, GroupsOfAgreeingWrongClosuresAreRejected) {
+  for (const OutlierPolicy policy :
+       {OutlierPolicy::kRandomGrouped, OutlierPolicy::kLocalGrouped}) {
+    SCOPED_TRACE(std::string(NameOf(policy)));
+    const GeneratedGraph generated = Sphere(0.0, 14);
+    OutlierOptions outliers;
+    outliers.policy = policy;
+    outliers.count = 30;
+    outliers.group_size = 10;
+    outliers.offset_translation = 3.0;
+    outliers.offset_rotation = 0.35;
+    outliers.seed = 5;
+    std::vector<SE3d> truth;
+    for (const auto& vertex : generated.ground_truth.vertices())
+      truth.push_back(vertex.pose);
+    PoseGraph corrupted;
+    std::vector<bool> is_outlier;
+    ASSERT_TRUE(
+        AddOutliers(generated.graph, outliers, truth, &corrupted, &is_outlier)
+            .ok());
+    std::vector<int> planted;
+    for (size_t e = 0; e < is_outlier.size(); ++e)
+      if (is_outlier[e]) planted.push_back(static_cast<int>(e));
+    ASSERT_EQ(planted.size(), 30u);
+    SolveOptions options;
+    options.robust = Robust::kGncTls;
+    SolveReport report;
+    ASSERT_TRUE(Solve(corrupted, options, &report).ok());
+    EXPECT_THAT(report.outlier_edges, ElementsAreArray(planted));
+    SolveReport clean;
+    ASSERT_TRUE(Solve(generated.graph, SolveOptions(), &clean).ok());
+    // The same gauge (the first pose held): the same poses.
+    ASSERT_EQ(report.poses.size(), clean.poses.size());
+    double farthest = 0;
+    for (size_t v = 0; v < clean.poses.size(); ++v)
+      farthest = std::max(farthest, (report.poses[v].translation() -
+                                     clean.poses[v].translation())
+                                        .norm());
+    EXPECT_LT(farthest, 1e-6);
+  }
 }
 
 TEST(RobustSolveTest, PublishedScheduleFromALeastSquaresStartRunsToo) {
@@ -706,7 +791,7 @@ TEST(RobustSolveTest, BadOptionsAreInvalidArguments) {
   options.inlier_scale_margin = 0.5;
   EXPECT_EQ(Solve(generated.graph, options, &report).code(),
             StatusCode::kInvalidArgument);
-  options.inlier_scale_margin = 100;
+  options.inlier_scale_margin = 1;
   options.gnc_start = GncStart::kTrustedTree;  // makes its own start
   options.init = Initialization::kFile;
   EXPECT_EQ(Solve(generated.graph, options, &report).code(),

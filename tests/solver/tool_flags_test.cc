@@ -330,10 +330,18 @@ TEST_F(SolveFlags, RobustSolveReportsAndWritesItsOutliers) {
   EXPECT_EQ(JsonNumber(json, "outliers"), planted);
   EXPECT_EQ(JsonNumber(json, "outlier_precision"), 1.0);
   EXPECT_EQ(JsonNumber(json, "true_outliers"), planted);
-  // A generated graph's information is right: the estimate keeps it.
+  // A generated graph's information is right: the estimates are near 1.
   EXPECT_THAT(json, HasSubstr("\"inlier_scale\": \"estimated\""));
-  EXPECT_EQ(JsonNumber(json, "inlier_scale_factor"), 1.0);
-  EXPECT_EQ(JsonNumber(json, "inlier_scale_rounds"), 0);
+  EXPECT_GE(JsonNumber(json, "inlier_scale_rounds"), 1);
+  for (const char* key : {"inlier_translation_scale", "inlier_rotation_scale",
+                          "inlier_noise_scale"}) {
+    EXPECT_GT(JsonNumber(json, key), 0.3) << key;
+    EXPECT_LT(JsonNumber(json, key), 3.0) << key;
+  }
+  EXPECT_GT(JsonNumber(json, "inlier_scale_factor"), 0.3);
+  EXPECT_LT(JsonNumber(json, "inlier_scale_factor"), 10.0);
+  EXPECT_THAT(run.out, HasSubstr("inlier scale     estimated: the noise's "
+                                 "variance is "));
   // One row per outlier: from, to, line, weight.
   const size_t begin = json.find("\"outlier_edges\": [");
   ASSERT_NE(begin, std::string::npos);
