@@ -13,6 +13,8 @@
 #   solve_bindings.cc      solve() and the metrics
 #   liegraph/__init__.py   the Python layer: solve()'s signature, SolveReport,
 #                          Ctrl-C; __init__.pyi the type stubs
+#   liegraph/_view.py      view(): an interactive HTML page of a graph (plotly);
+#                          _view.js the page's script
 #
 # Debian's /usr/bin/python3 (with python3-numpy) is the default: the python3
 # first on PATH may be a bare interpreter without numpy.
@@ -38,7 +40,8 @@ set_target_properties(liegraph_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${package_dir}")
 target_link_libraries(liegraph_python PRIVATE liegraph_solve_report Threads::Threads)
 liegraph_warnings(liegraph_python)
-foreach(file __init__.py __init__.pyi so3.pyi se3.pyi so2.pyi se2.pyi py.typed)
+foreach(file __init__.py __init__.pyi _view.py _view.js so3.pyi se3.pyi so2.pyi se2.pyi
+             py.typed)
   configure_file(liegraph/${file} "${package_dir}/${file}" COPYONLY)
 endforeach()
 
@@ -51,7 +54,8 @@ set(LIEGRAPH_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the liegraph package (relative to the prefix)")
 if(LIEGRAPH_INSTALL)
   install(TARGETS liegraph_python LIBRARY DESTINATION "${LIEGRAPH_PYTHON_INSTALL_DIR}/liegraph")
-  install(FILES liegraph/__init__.py liegraph/__init__.pyi liegraph/so3.pyi
+  install(FILES liegraph/__init__.py liegraph/__init__.pyi liegraph/_view.py
+                liegraph/_view.js liegraph/so3.pyi
                 liegraph/se3.pyi liegraph/so2.pyi liegraph/se2.pyi liegraph/py.typed
           DESTINATION "${LIEGRAPH_PYTHON_INSTALL_DIR}/liegraph")
 endif()

@@ -5,7 +5,7 @@
 # runs the manifold and dataset tests there.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh"
+LIEGRAPH_BROWSER_TESTS=${LIEGRAPH_BROWSER_TESTS:-1} "$root/scripts/install-deps.sh"
 jobs=${LIEGRAPH_JOBS:-$(nproc)}
 if [[ ${LIEGRAPH_SANITIZE:-0} == 1 ]]; then
   build="$root/build-sanitize"

@@ -10,6 +10,10 @@ command line's (liegraph_solve --help), its report's fields those of
     graph, truth = liegraph.generate(shape="sphere", seed=1)
     report = liegraph.solve(graph, parametrization="se3", ground_truth=truth)
     print(report.termination, report.final_cost, report.ate_rmse_m)
+    liegraph.view(graph, report, ground_truth=truth, output="graph.html")
+
+view() (liegraph/_view.py, needs plotly) writes the interactive page of a
+graph: docs/view.md.
 """
 
 import inspect as _inspect
@@ -41,6 +45,7 @@ from ._liegraph import (  # noqa: F401  (re-exported)
     write_tum,
 )
 from . import _liegraph
+from ._view import edge_chi2, edge_errors, view  # noqa: F401  (re-exported)
 import sys as _sys
 
 # The types are liegraph's (help(), repr and pickles name them so).
@@ -57,7 +62,7 @@ __all__ = [
     "NumericalFailureError", "add_outliers", "chordal_objective",
     "format_g2o", "g2o_chi2", "generate", "get_num_threads", "parse_g2o", "read_g2o", "scale_information", "se2",
     "se3", "set_num_threads", "so2", "so3", "solve", "solve_option_defaults",
-    "trajectory_errors", "write_g2o", "write_tum",
+    "trajectory_errors", "view", "edge_chi2", "edge_errors", "write_g2o", "write_tum",
 ]
 
 

@@ -111,6 +111,10 @@ def g2o_chi2(graph: Graph, poses: Optional[ArrayLike] = None) -> float: ...
 def chordal_objective(graph: Graph,
                       poses: Optional[ArrayLike] = None) -> float: ...
 def trajectory_errors(estimate: Graph, truth: Graph) -> Dict[str, Any]: ...
+def edge_errors(graph: Graph,
+                poses: Optional[ArrayLike] = None) -> NDArray[np.float64]: ...
+def edge_chi2(graph: Graph,
+              poses: Optional[ArrayLike] = None) -> NDArray[np.float64]: ...
 
 class SolveReport:
     summary: Dict[str, Any]
@@ -149,7 +153,7 @@ def solve(
     inlier_threshold: float = 0.9999,
     trusted_edges: str = "odometry",
     inlier_scale: str = "estimated",
-    inlier_scale_margin: float = 100.0,
+    inlier_scale_margin: float = 1.0,
     trusted_edge_indices: Sequence[int] = (),
     gnc_start: str = "auto",
     gnc_mu_step: float = 1.4,
@@ -180,3 +184,20 @@ def solve(
     on_gnc_step: Optional[Callable[[Dict[str, Any]], None]] = None,
     on_init_stage: Optional[Callable[[Dict[str, Any]], None]] = None,
 ) -> SolveReport: ...
+
+_GraphOrPath = Union[Graph, str, "os.PathLike[str]"]
+
+def view(
+    graph: _GraphOrPath,
+    solved: Union[None, SolveReport, _GraphOrPath] = None,
+    *,
+    ground_truth: Optional[_GraphOrPath] = None,
+    outliers: Union[None, ArrayLike, Dict[str, Any], str, "os.PathLike[str]"] = None,
+    weights: Optional[ArrayLike] = None,
+    color_by: str = "kind",
+    axes_every: int = 0,
+    max_edges: int = 20000,
+    title: Optional[str] = None,
+    colors: Optional[Dict[str, str]] = None,
+    output: Union[None, str, "os.PathLike[str]"] = None,
+) -> str: ...
