@@ -181,6 +181,7 @@ class PlanarChordalStages {
         weights_(UsableWeights(graph, &usable_)),
         order_(FillReducingOrder(
             free_.count(), FreeCouplings(graph.topology(), free_, usable_))),
+        held_(usable_),
         anchors_(anchors),
         on_stage_(std::move(on_stage)),
         cancel_(cancel) {}
@@ -194,10 +195,11 @@ class PlanarChordalStages {
                                           RotationSystem::Row::Zero());
     for (const int a : anchors_)
       held[a](0) = std::polar(1.0, graph_.vertices()[a].pose.angle());
+    const EdgeMask& active = Hold(scale);
     RotationSystem system(free_, order_, graph_.num_edges());
     const RotationSystem::Row zero = RotationSystem::Row::Zero();
     for (int e = 0; e < graph_.num_edges(); ++e) {
-      if (!usable_[e]) continue;
+      if (!active[e]) continue;
       const EdgeEnds& ends = graph_.ends(e);
       system.Add(ends.from, ends.to, weights_[e].kappa * Scale(scale, e),
                  std::polar(1.0, graph_.edges()[e].measurement.angle()), zero,
@@ -224,9 +226,10 @@ class PlanarChordalStages {
                                              TranslationSystem::Row::Zero());
     for (const int a : anchors_)
       held[a] = graph_.vertices()[a].pose.translation().transpose();
+    const EdgeMask& active = Hold(scale);
     TranslationSystem system(free_, order_, graph_.num_edges());
     for (int e = 0; e < graph_.num_edges(); ++e) {
-      if (!usable_[e]) continue;
+      if (!active[e]) continue;
       const EdgeEnds& ends = graph_.ends(e);
       const Eigen::Vector2d c = so2::Exp(angle_[ends.from]) *
                                 graph_.edges()[e].measurement.translation();
@@ -278,6 +281,28 @@ class PlanarChordalStages {
   const std::vector<SE2d>& poses() const { return poses_; }
 
  private:
+  // The edges a stage's system holds at GNC's weights `scale`, as the 3-D
+  // solves (ActiveEdges): every usable edge without weights; with them,
+  // those weighted above kInactiveWeight and as few others as keep the
+  // usable edges' components (KeepConnected). The rows' fill-reducing
+  // order follows the set: wrong closures between far-apart poses, once
+  // weighted out, no longer fill the factor in (city10000 with 4580 random
+  // ones: 5.6 s a solve with all of them).
+  const EdgeMask& Hold(const std::vector<double>& scale) {
+    EdgeMask active = usable_;
+    if (!scale.empty()) {
+      for (int e = 0; e < graph_.num_edges(); ++e)
+        active[e] = usable_[e] && scale[e] > internal::kInactiveWeight;
+      active = KeepConnected(graph_.topology(), std::move(active), usable_);
+    }
+    if (active != held_) {
+      order_ = FillReducingOrder(
+          free_.count(), FreeCouplings(graph_.topology(), free_, active));
+      held_ = std::move(active);
+    }
+    return held_;
+  }
+
   // A GNC weight, floored so that the systems stay positive definite when
   // an edge that ties a vertex to the rest is weighted out.
   static double Scale(const std::vector<double>& scale, int e) {
@@ -309,7 +334,9 @@ class PlanarChordalStages {
   const FreeVertices free_;
   EdgeMask usable_;
   const std::vector<ChordalWeights> weights_;
-  const std::vector<int> order_;  // the systems' rows (VertexSystem)
+  // The systems' rows (VertexSystem), for the edges held_ (Hold()).
+  std::vector<int> order_;
+  EdgeMask held_;
   const std::vector<int> anchors_;
   const std::function<void(const ChordalStageProgress&)> on_stage_;
   const CancelFlag* const cancel_;
