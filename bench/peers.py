@@ -86,12 +86,17 @@ def _with_poses(graph_path, poses, out_path, planar):
                 out.write(line)
 
 
+def _failure(text, code, wall):
+    """A peer that failed: its last line of output (or its exit code)."""
+    return {"error": (text.strip().splitlines() or ["exit %d" % code])[-1][:200], "wall": wall}
+
+
 def run_sesync(binary, graph, tight=False, timeout=600):
     """SE-Sync's objective of its rounded poses, its certificate and time."""
     command = [binary, graph, "--quiet"] + (["--tight"] if tight else [])
     wall, text, code = _run(command, timeout=timeout)
     if code != 0:
-        return {"error": (text.strip().splitlines() or ["exit %d" % code])[-1][:200], "wall": wall}
+        return _failure(text, code, wall)
     return {
         "wall": wall,
         "sesync_f": _number(r"^F\(xhat\) rounded\s*=\s*(\S+)", text),
@@ -110,7 +115,7 @@ def run_g2o(binary, graph, work, planar, evaluate, timeout=600):
     wall, text, code = _run([binary, "-v", "-solver", "lm_var_cholmod", "-i", "100", "-o", out, graph],
                             timeout=timeout)
     if code != 0 or not os.path.exists(out):
-        return {"error": (text.strip().splitlines() or ["exit %d" % code])[-1][:200], "wall": wall}
+        return _failure(text, code, wall)
     iterations = re.findall(r"^iteration= (\d+)", text, re.MULTILINE)
     printed = re.findall(r"chi2= (\S+)", text)
     result = evaluate(out)
@@ -128,7 +133,7 @@ def run_gtsam(binary, graph, method, chordal, planar, timeout=600):
         command += (["chordal"] if chordal else []) + ["g2oinfo"]
     wall, text, code = _run(command, timeout=timeout)
     if code != 0:
-        return {"error": (text.strip().splitlines() or ["exit %d" % code])[-1][:200], "wall": wall}
+        return _failure(text, code, wall)
     return {
         "wall": wall,
         "g2o_chi2_final": _number(r"^chi2_g2o final\s*\(g2o EdgeSE\d error\)\s*=\s*(\S+)", text),
@@ -156,7 +161,7 @@ def run_ceres_example(binary, graph, work, planar, evaluate, timeout=600):
         wall, text, code = _run([binary, f"--input={os.path.abspath(graph)}"], cwd=folder, timeout=timeout)
         optimized = os.path.join(folder, "poses_optimized.txt")
         if code != 0 or not os.path.exists(optimized):
-            return {"error": (text.strip().splitlines() or ["exit %d" % code])[-1][:200], "wall": wall}
+            return _failure(text, code, wall)
         answer = os.path.join(work, "peer_ceres_out.g2o")
         _with_poses(graph, _read_ceres_poses(optimized, planar), answer, planar)
         result = evaluate(answer)

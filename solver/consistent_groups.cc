@@ -92,6 +92,16 @@ std::vector<std::vector<int>> ConsistentGroupsOf(
   return groups;
 }
 
+// The untrusted edges held out (weight below ½) or, `kept`, the others.
+std::vector<char> UntrustedByWeight(const std::vector<double>& weights,
+                                    const std::vector<char>& trusted,
+                                    bool kept) {
+  std::vector<char> candidate(weights.size(), 0);
+  for (size_t e = 0; e < weights.size(); ++e)
+    candidate[e] = !trusted[e] && (kept ? weights[e] >= 0.5 : weights[e] < 0.5);
+  return candidate;
+}
+
 }  // namespace
 
 template <typename Group>
@@ -99,10 +109,8 @@ std::vector<std::vector<int>> ConsistentHeldOutGroups(
     const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
     const std::vector<double>& weights, const std::vector<char>& trusted,
     double bound, int window) {
-  std::vector<char> candidate(graph.num_edges(), 0);
-  for (int e = 0; e < graph.num_edges(); ++e)
-    candidate[e] = !trusted[e] && weights[e] < 0.5;
-  return ConsistentGroupsOf(graph, poses, candidate, bound, window);
+  return ConsistentGroupsOf(
+      graph, poses, UntrustedByWeight(weights, trusted, false), bound, window);
 }
 
 template <typename Group>
@@ -110,10 +118,8 @@ std::vector<std::vector<int>> ConsistentKeptGroups(
     const BasicPoseGraph<Group>& graph, const std::vector<Group>& poses,
     const std::vector<double>& weights, const std::vector<char>& trusted,
     double bound, int window) {
-  std::vector<char> candidate(graph.num_edges(), 0);
-  for (int e = 0; e < graph.num_edges(); ++e)
-    candidate[e] = !trusted[e] && weights[e] >= 0.5;
-  return ConsistentGroupsOf(graph, poses, candidate, bound, window);
+  return ConsistentGroupsOf(
+      graph, poses, UntrustedByWeight(weights, trusted, true), bound, window);
 }
 
 template std::vector<std::vector<int>> ConsistentHeldOutGroups(

@@ -68,22 +68,24 @@ FTail FDistribution(double f, double d1, double d2) {
   return {1 - upper, upper};
 }
 
-// The q-quantile (by the order statistic ⌊q (n − 1)⌋) of `values`, which it
-// reorders.
-double Quantile(std::vector<double>* values, double q) {
-  const auto at =
-      values->begin() +
-      static_cast<std::ptrdiff_t>(q * static_cast<double>(values->size() - 1));
-  std::nth_element(values->begin(), at, values->end());
-  return *at;
-}
-
 // F's 90 % over its median, which falls with ν to the Gaussian's.
 double TailRatio(int dof, double nu) {
   return FQuantile(0.9, dof, nu) / FQuantile(0.5, dof, nu);
 }
 
 }  // namespace
+
+double FiniteQuantile(std::vector<double> values, double q) {
+  values.erase(std::remove_if(values.begin(), values.end(),
+                              [](double v) { return !std::isfinite(v); }),
+               values.end());
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto at =
+      values.begin() +
+      static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), at, values.end());
+  return *at;
+}
 
 double RegularizedBeta(double a, double b, double x) {
   if (x <= 0) return 0;
@@ -116,8 +118,8 @@ NoiseFit FitResidualNoise(const std::vector<double>& squared, int dof,
     if (std::isfinite(r2) && r2 >= 0) values.push_back(r2);
   fit.edges = static_cast<int>(values.size());
   if (fit.edges < kMinimumNoiseFitEdges) return fit;
-  const double median = Quantile(&values, 0.5);
-  const double upper = Quantile(&values, 0.9);
+  const double median = FiniteQuantile(values, 0.5);
+  const double upper = FiniteQuantile(values, 0.9);
   if (!(median > 0)) return fit;
   const double ratio = upper / median;
   const double gaussian =

@@ -265,8 +265,8 @@ Status RefitWithFileInformation(
   Status status =
       refit->Build(graph, checked, classified.Poses(), anchors, options);
   if (!status.ok()) return status;
-  std::vector<double> weights = classified.weights();
-  std::copy(weights.begin(), weights.end(), refit->weights().begin());
+  std::copy(classified.weights().begin(), classified.weights().end(),
+            refit->weights().begin());
   refit->SetActiveEdges(classified.active_edges());
   *setup = internal::ChooseLinearSolverSetup(graph, anchors, options,
                                              refit->active_edges());

@@ -11,6 +11,7 @@
 #include "liegraph/manifold/se2.h"
 #include "liegraph/manifold/se3.h"
 #include "liegraph/solver/initialize.h"
+#include "liegraph/solver/internal/noise_scale.h"
 #include "liegraph/solver/internal/solve_stages.h"
 #include "liegraph/solver/objectives.h"
 #include "liegraph/solver/planar.h"
@@ -206,19 +207,6 @@ class Innovations {
   std::vector<int> unjoined_;
 };
 
-// The q-quantile (order statistic ⌊q (n − 1)⌋) of the finite values.
-double Quantile(std::vector<double> values, double q) {
-  values.erase(std::remove_if(values.begin(), values.end(),
-                              [](double v) { return !std::isfinite(v); }),
-               values.end());
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto at =
-      values.begin() +
-      static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), at, values.end());
-  return *at;
-}
-
 Status ComposeTree(const PoseGraph& graph, const std::vector<int>& anchors,
                    const std::vector<char>& trusted, std::vector<SE3d>* poses) {
   return InitializeOdometry(graph, anchors, trusted, poses);
@@ -271,7 +259,7 @@ StartNoise EstimateStartNoise(const BasicPoseGraph<Group>& graph,
   const double rotation_bound =
       kStartInnovationMargin * ChiSquareQuantile(options.inlier_threshold, kR);
   const double rotation_target = ChiSquareQuantile(q, kR);
-  double beta = Quantile(rotation, q) / rotation_target;
+  double beta = FiniteQuantile(rotation, q) / rotation_target;
   std::vector<char> plausible(rotation.size(), 1);
   for (int round = 0; round < kStartScaleRounds; ++round) {
     if (!(beta > 0) || !std::isfinite(beta)) return {};
@@ -281,7 +269,7 @@ StartNoise EstimateStartNoise(const BasicPoseGraph<Group>& graph,
       if (plausible[k]) kept.push_back(rotation[k]);
     }
     if (kept.size() < static_cast<size_t>(kMinimumStartEdges)) break;
-    const double next = Quantile(kept, q) / rotation_target;
+    const double next = FiniteQuantile(kept, q) / rotation_target;
     if (!(next > 0) || std::abs(next / beta - 1) < 1e-3) break;
     beta = next;
   }
@@ -296,7 +284,7 @@ StartNoise EstimateStartNoise(const BasicPoseGraph<Group>& graph,
     std::vector<double> kept;
     for (size_t k = 0; k < m.size(); ++k)
       if (plausible[k]) kept.push_back(m[k]);
-    return Quantile(kept, q);
+    return FiniteQuantile(kept, q);
   };
   double low = std::log(beta / kMaximumBlockRatio);
   double high = std::log(beta * kMaximumBlockRatio);
@@ -333,7 +321,7 @@ std::vector<char> ClassifyAtTreeStart(const std::vector<char>& trusted,
     out[e] = !trusted[e] && !(noise.innovations[e] <= bound);
     if (!trusted[e] && !out[e]) kept.push_back(squared[e]);
   }
-  const double first = Quantile(kept, kStartFirstQuantile);
+  const double first = FiniteQuantile(kept, kStartFirstQuantile);
   for (size_t e = 0; e < squared.size(); ++e)
     if (!trusted[e] && !out[e] && squared[e] > first) out[e] = 1;
   return out;

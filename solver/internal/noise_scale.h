@@ -39,6 +39,10 @@ double RegularizedBeta(double a, double b, double x);
 // (0, 1), d1, d2 > 0).
 double FQuantile(double probability, double d1, double d2);
 
+// The q-quantile (the order statistic ⌊q (n − 1)⌋) of the finite values
+// in `values`, q in [0, 1]; NaN when there are none.
+double FiniteQuantile(std::vector<double> values, double q);
+
 struct NoiseFit {
   bool valid = false;  // enough finite residuals to fit
   double scale = 1;    // s²: the information's scale is off by this factor

@@ -731,27 +731,42 @@ TEST(PlanarSolve, ThreeDimensionalChoicesAreInvalidArguments) {
   EXPECT_TRUE(report.poses.empty());  // no report on error
 }
 
+// A generated manhattan world (400 poses) with 30 % of its loop closures
+// replaced by random poses: the wrong edges and the graph without them.
+struct ManhattanWithWrongClosures {
+  GeneratedGraph2D generated;
+  std::vector<int> wrong;
+  PoseGraph2D clean;
+};
+ManhattanWithWrongClosures MakeManhattanWithWrongClosures(uint64_t seed) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kManhattan;
+  generate.poses = 400;
+  generate.seed = seed;
+  generate.outlier_ratio = 0.3;
+  ManhattanWithWrongClosures world;
+  EXPECT_TRUE(GeneratePlanar(generate, &world.generated).ok());
+  const PoseGraph2D& graph = world.generated.graph;
+  std::vector<char> keep(graph.num_edges());
+  for (int e = 0; e < graph.num_edges(); ++e) {
+    if (world.generated.edge_is_outlier[e]) world.wrong.push_back(e);
+    keep[e] = !world.generated.edge_is_outlier[e];
+  }
+  world.clean = KeepEdges(graph, keep);
+  return world;
+}
+
 // GNC on a generated manhattan world with 30 % of its loop closures
 // replaced by random poses: from the robust chordal start and from the
 // trusted tree it judges exactly the wrong ones outliers (from the
 // least-squares start it may not: that start is pulled by them) and lands
 // where the solve of the outlier-free graph does.
 TEST(PlanarRobust, FindsTheWrongClosuresOfAGeneratedWorld) {
-  GenerateOptions generate;
-  generate.shape = GeneratorShape::kManhattan;
-  generate.poses = 400;
-  generate.seed = 5;
-  generate.outlier_ratio = 0.3;
-  GeneratedGraph2D generated;
-  ASSERT_TRUE(GeneratePlanar(generate, &generated).ok());
-  std::vector<int> wrong;
-  std::vector<char> keep(generated.graph.num_edges());
-  for (int e = 0; e < generated.graph.num_edges(); ++e) {
-    if (generated.edge_is_outlier[e]) wrong.push_back(e);
-    keep[e] = !generated.edge_is_outlier[e];
-  }
+  const ManhattanWithWrongClosures world = MakeManhattanWithWrongClosures(5);
+  const GeneratedGraph2D& generated = world.generated;
+  const std::vector<int>& wrong = world.wrong;
   ASSERT_GT(wrong.size(), 20u);
-  const PoseGraph2D clean = KeepEdges(generated.graph, keep);
+  const PoseGraph2D& clean = world.clean;
   const std::vector<SE2d> reference = SolveOrDie(clean, Tight()).poses;
   for (const GncStart start : {GncStart::kChordal, GncStart::kTrustedTree}) {
     SCOPED_TRACE(NameOf(start));
@@ -785,20 +800,10 @@ TEST(PlanarRobust, FindsTheWrongClosuresOfAGeneratedWorld) {
 // same edges rejected, the start's scales × k; and without the wrong
 // closures, nothing rejected and the plain solve's χ².
 TEST(PlanarRobust, InformationOfAnyScaleRejectsTheSameEdges) {
-  GenerateOptions generate;
-  generate.shape = GeneratorShape::kManhattan;
-  generate.poses = 400;
-  generate.seed = 6;
-  generate.outlier_ratio = 0.3;
-  GeneratedGraph2D generated;
-  ASSERT_TRUE(GeneratePlanar(generate, &generated).ok());
-  std::vector<int> wrong;
-  std::vector<char> keep(generated.graph.num_edges());
-  for (int e = 0; e < generated.graph.num_edges(); ++e) {
-    if (generated.edge_is_outlier[e]) wrong.push_back(e);
-    keep[e] = !generated.edge_is_outlier[e];
-  }
-  const PoseGraph2D clean = KeepEdges(generated.graph, keep);
+  const ManhattanWithWrongClosures world = MakeManhattanWithWrongClosures(6);
+  const GeneratedGraph2D& generated = world.generated;
+  const std::vector<int>& wrong = world.wrong;
+  const PoseGraph2D& clean = world.clean;
   SolveOptions options = Tight();
   options.robust = Robust::kGncTls;
   const PlanarSolveReport one = SolveOrDie(generated.graph, options);
