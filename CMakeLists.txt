@@ -22,7 +22,9 @@ option(LIEGRAPH_INSTALL "Generate the install rules" ${LIEGRAPH_IS_TOP_LEVEL})
 option(LIEGRAPH_BUILD_PYTHON "Build the liegraph Python module" ON)
 
 if(LIEGRAPH_BUILD_TESTS)
-  enable_testing()  # before any folder adds tests (python/ does)
+  # CTest's module (before any folder adds tests: python/ does) gives every
+  # test ctest's default timeout; liegraph_test sets its own.
+  include(CTest)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")

@@ -23,8 +23,12 @@ endfunction()
 
 # liegraph_test(NAME SOURCES ... DEPS ...): a GoogleTest binary run by ctest,
 # its tests labelled with the layer (the part of NAME before the first "_").
+# Every test has a timeout (a hang fails instead of holding CI), and is
+# labelled with its layer; SLOW adds the label `slow` (solves of the public
+# graphs, tools run many times), so that `ctest -LE slow` is a quick pass.
+set(LIEGRAPH_TEST_TIMEOUT 300 CACHE STRING "Seconds a test may run before ctest fails it")
 function(liegraph_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "SLOW" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -40,8 +44,19 @@ function(liegraph_test name)
   add_dependencies(liegraph_${layer}_tests ${name})
   if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.18)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS ${layer})
+                         PROPERTIES LABELS ${layer} TIMEOUT ${LIEGRAPH_TEST_TIMEOUT})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${layer} TIMEOUT ${LIEGRAPH_TEST_TIMEOUT})
+  endif()
+  if(ARG_SLOW)
+    # gtest_discover_tests flattens a list of labels; both are set by a file
+    # ctest reads after the discovered tests.
+    set(slow_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_slow.cmake")
+    file(WRITE "${slow_file}"
+         "foreach(test IN LISTS ${name}_TESTS)\n"
+         "  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"${layer};slow\")\n"
+         "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${slow_file}")
   endif()
 endfunction()

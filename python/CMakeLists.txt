@@ -76,7 +76,12 @@ if(LIEGRAPH_BUILD_TESTS)
       get_filename_component(test_name ${test_file} NAME_WE)
       add_test(NAME python.${test_name}
                COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider ${test_file})
-      set_tests_properties(python.${test_name} PROPERTIES LABELS python ENVIRONMENT
+      set(labels python)
+      if(test_name MATCHES "browser")
+        set(labels "python;slow")
+      endif()
+      set_tests_properties(python.${test_name} PROPERTIES LABELS "${labels}"
+          TIMEOUT ${LIEGRAPH_TEST_TIMEOUT} ENVIRONMENT
           "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LIEGRAPH_BINARY_DIR=${PROJECT_BINARY_DIR};LIEGRAPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};LIEGRAPH_DATASETS_DIR=${LIEGRAPH_DATASETS_DIR};MPLBACKEND=Agg")
     endforeach()
     # The README's example runs (and plots, without a display).
@@ -85,6 +90,6 @@ if(LIEGRAPH_BUILD_TESTS)
                      "${PROJECT_SOURCE_DIR}/examples/python/compare_parametrizations.py"
                      "${CMAKE_CURRENT_BINARY_DIR}/compare_parametrizations.png")
     set_tests_properties(python.example_compare_parametrizations PROPERTIES LABELS python
-        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
+        TIMEOUT ${LIEGRAPH_TEST_TIMEOUT} ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
   endif()
 endif()

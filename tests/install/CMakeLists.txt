@@ -11,6 +11,6 @@ foreach(mode install subdirectory)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${mode}
                    -DMODE=${mode} -DCXX_COMPILER=${CMAKE_CXX_COMPILER} ${python_args}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
-  set_tests_properties(Install.ConsumerBuildsAndRuns_${mode} PROPERTIES LABELS install TIMEOUT 1200
+  set_tests_properties(Install.ConsumerBuildsAndRuns_${mode} PROPERTIES LABELS "install;slow" TIMEOUT 1200
                        RESOURCE_LOCK consumer_build)
 endforeach()

@@ -11,7 +11,7 @@ add_dependencies(scripts_plot_graph_test liegraph_solve liegraph_generate)
 # view-graph.py is liegraph.view() on the command line: it needs the Python
 # module (its browser test is python/tests/test_view_browser.py).
 if(LIEGRAPH_PYTHON_MODULE)
-  liegraph_test(scripts_view_graph_test SOURCES view_graph_test.cc DEPS liegraph::datasets)
+  liegraph_test(scripts_view_graph_test SLOW SOURCES view_graph_test.cc DEPS liegraph::datasets)
   target_compile_definitions(scripts_view_graph_test PRIVATE
       LIEGRAPH_SOLVE_BINARY="$<TARGET_FILE:liegraph_solve>"
       LIEGRAPH_GENERATE_BINARY="$<TARGET_FILE:liegraph_generate>"
