@@ -118,13 +118,6 @@ GncSchedule GncScheduleOf(const GncPass& pass, const SolveOptions& options,
   return schedule;
 }
 
-LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
-                                               double tolerance) {
-  LinearSolverSetup loosened = setup;
-  loosened.function_tolerance = std::max(setup.function_tolerance, tolerance);
-  return loosened;
-}
-
 Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
               const GncPass& pass, const std::vector<int>& anchors,
               PoseGraphProblem* problem, LinearSolverSetup* setup,
@@ -163,10 +156,8 @@ Status RunGnc(const PoseGraph& graph, const SolveOptions& options,
     if (problem->SetActiveEdges(ActiveEdges(graph, weights, trusted)))
       *setup = ChooseLinearSolverSetup(graph, anchors, options,
                                        problem->active_edges());
-    const Status status = RunCeresOn(
-        options,
-        WithFunctionToleranceAtLeast(*setup, pass.min_function_tolerance),
-        problem, summary);
+    const Status status = RunCeresOn(options, setup, problem, summary,
+                                     pass.min_function_tolerance);
     if (!status.ok()) return status;
     totals->Add(*summary);
     if (IsCancelled(options.cancel))

@@ -161,7 +161,8 @@ DEFINE_validator(trust_region, &lg::IsNameOf<ceres::TrustRegionStrategyType>);
 DEFINE_string(linear_solver, "auto",
               lg::ChoicesHelp<ceres::LinearSolverType>(
                   "auto (sparse_normal_cholesky, or cgnr when the "
-                  "factorisation would cost more than 2e10 flops) or"));
+                  "factorisation would cost more than 2e10 flops, back to "
+                  "sparse_normal_cholesky when a step's CG costs more) or"));
 DEFINE_validator(linear_solver, &lg::IsAutoOrNameOf<ceres::LinearSolverType>);
 DEFINE_string(sparse_library, "auto",
               lg::ChoicesHelp<ceres::SparseLinearAlgebraLibraryType>(

@@ -2,6 +2,8 @@
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace liegraph {
@@ -98,6 +100,19 @@ ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
     *reason = line;
   }
   return direct ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::CGNR;
+}
+
+int CgIterationsWorthFactorising(const CholeskyEstimate& estimate, int edges,
+                                 int max_cg_iterations) {
+  const double b = estimate.block_size;
+  const double factor_bytes = estimate.factor_blocks * b * b * sizeof(double);
+  if (!estimate.complete || factor_bytes > kMaxFallbackFactorBytes ||
+      edges <= 0 || max_cg_iterations <= 0)
+    return 0;
+  const double worth = estimate.flops / (kCgIterationFlopsPerEdge * edges *
+                                         kCgnrIterationsPerDirectIteration);
+  return static_cast<int>(std::clamp(std::ceil(worth), 1.0,
+                                     static_cast<double>(max_cg_iterations)));
 }
 
 double MaxSimplicialFlops(int block_size) {

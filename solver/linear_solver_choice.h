@@ -59,6 +59,30 @@ inline constexpr double kMaxSparseCholeskyFlops = 2e10;
 ceres::LinearSolverType ChooseLinearSolver(const CholeskyEstimate& estimate,
                                            std::string* reason);
 
+// An automatic CGNR on a graph whose factorisation is still affordable (the
+// count is complete and the factor fits in kMaxFallbackFactorBytes) is
+// watched: conjugate gradients converge in few iterations on lattices and
+// in many on long, thin graphs of the same size (tori, spheres, corridors:
+// the same topology can differ by 5x), which no count of the pattern shows.
+// Once an LM step's solve runs CgIterationsWorthFactorising() iterations the
+// rest of the solve goes to the sparse Cholesky factorisation.
+//
+// The work of one CG iteration per edge of the graph, in flops of the
+// factorisation (CG is memory bound, CHOLMOD's supernodes are not):
+// measured in bench/scale.md ("When CGNR gives way").
+inline constexpr double kCgIterationFlopsPerEdge = 2000;
+// CGNR's inexact steps take this many times the LM iterations of the exact
+// ones (7-11 against 2-4 on the generated shapes).
+inline constexpr double kCgnrIterationsPerDirectIteration = 2.5;
+inline constexpr double kMaxFallbackFactorBytes = 4.0 * (1 << 30);
+// The CG iterations of one LM step above which the factorisation costs
+// less: kCgIterationFlopsPerEdge·edges·k·kCgnrIterationsPerDirectIteration
+// = flops, at most max_cg_iterations (CG that stops at its cap has not met
+// its tolerance). 0 when the factorisation is out of reach (incomplete
+// count, or a factor above kMaxFallbackFactorBytes): never give way.
+int CgIterationsWorthFactorising(const CholeskyEstimate& estimate, int edges,
+                                 int max_cg_iterations);
+
 // Below this many flops the factorisation is so small that CHOLMOD's
 // supernodal machinery (an OpenMP region and BLAS calls per supernode)
 // costs more than it saves, and Eigen's simplicial Cholesky is faster

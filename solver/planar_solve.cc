@@ -650,13 +650,9 @@ class PlanarProblem {
 // every edge kept in the problem: planar factorisations are cheap).
 Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
                     const internal::GncPass& pass,
-                    const internal::LinearSolverSetup& given_setup,
-                    PlanarProblem* problem, internal::SolveTotals* totals,
-                    PlanarSolveReport* report) {
+                    internal::LinearSolverSetup* setup, PlanarProblem* problem,
+                    internal::SolveTotals* totals, PlanarSolveReport* report) {
   const Robust kind = pass.kind;
-  const internal::LinearSolverSetup setup =
-      internal::WithFunctionToleranceAtLeast(given_setup,
-                                             pass.min_function_tolerance);
   const std::vector<char> trusted = internal::TrustedEdgeMask(graph, options);
   internal::GncSchedule schedule = internal::GncScheduleOf(
       pass, options, SE2d::kDof, report->inlier_scale_factor);
@@ -682,8 +678,8 @@ Status RunPlanarGnc(const PoseGraph2D& graph, const SolveOptions& options,
   const auto solve = [&](const std::vector<double>& weights) {
     // Copied into the weights' own buffer, which the weight losses point at.
     std::copy(weights.begin(), weights.end(), problem->weights().begin());
-    const Status status =
-        internal::RunCeresOn(options, setup, problem, &report->summary);
+    const Status status = internal::RunCeresOn(
+        options, setup, problem, &report->summary, pass.min_function_tolerance);
     if (!status.ok()) return status;
     totals->Add(report->summary);
     if (IsCancelled(options.cancel))
@@ -807,7 +803,7 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
   for (size_t e = 0; e < robust_start.outliers.size(); ++e)
     if (robust_start.outliers[e]) problem.weights()[e] = 0;
   result.start_gnc_iterations = robust_start.iterations;
-  const internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
+  internal::LinearSolverSetup setup = internal::ChooseLinearSolverSetup(
       graph.topology(), anchors, options, {}, SE2d::kDof);
   result.build_seconds = Seconds(start);
   phase("build", true, result.build_seconds);
@@ -816,14 +812,14 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
 
   start = std::chrono::steady_clock::now();
   phase("solve", false, 0);
-  status = internal::RunCeresOn(options, setup, &problem, &result.summary);
+  status = internal::RunCeresOn(options, &setup, &problem, &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);
   result.interrupted = IsCancelled(options.cancel);
   if (options.robust != Robust::kNone && !result.interrupted) {
     const auto run = [&](const internal::GncPass& pass) {
-      return RunPlanarGnc(graph, options, pass, setup, &problem, &totals,
+      return RunPlanarGnc(graph, options, pass, &setup, &problem, &totals,
                           &result);
     };
     status = internal::RunRobustStagesWithScale(
@@ -845,7 +841,7 @@ Status SolvePlanarUncertified(const PoseGraph2D& graph,
     if (!status.ok()) return status;
     std::copy(problem.weights().begin(), problem.weights().end(),
               refit->weights().begin());
-    status = internal::RunCeresOn(options, setup, &*refit, &result.summary);
+    status = internal::RunCeresOn(options, &setup, &*refit, &result.summary);
     if (!status.ok()) return status;
     totals.Add(result.summary);
   }

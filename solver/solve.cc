@@ -270,7 +270,7 @@ Status RefitWithFileInformation(
   refit->SetActiveEdges(classified.active_edges());
   *setup = internal::ChooseLinearSolverSetup(graph, anchors, options,
                                              refit->active_edges());
-  status = internal::RunCeresOn(options, *setup, refit, summary);
+  status = internal::RunCeresOn(options, setup, refit, summary);
   if (!status.ok()) return status;
   totals->Add(*summary);
   return Status::Ok();
@@ -355,7 +355,7 @@ Status SolveUncertified(const PoseGraph& graph, const SolveOptions& given,
   if (IsCancelled(options.cancel)) return Cancelled("build");
 
   clock.Begin("solve");
-  status = internal::RunCeresOn(options, setup, &problem, &result.summary);
+  status = internal::RunCeresOn(options, &setup, &problem, &result.summary);
   if (!status.ok()) return status;
   internal::SolveTotals totals;
   totals.Add(result.summary);

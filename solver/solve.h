@@ -162,7 +162,9 @@ struct SolveOptions {
 
   ceres::TrustRegionStrategyType trust_region = ceres::LEVENBERG_MARQUARDT;
   // Unset: chosen per graph by ChooseLinearSolver() (sparse Cholesky unless
-  // its factorisation would be too expensive, then CGNR).
+  // its factorisation would be too expensive, then CGNR, which gives way to
+  // the sparse Cholesky when a step's CG costs more than a factorisation:
+  // CgIterationsWorthFactorising()). A given solver is never replaced.
   std::optional<ceres::LinearSolverType> linear_solver;
   // Unset: chosen per graph by ChooseSparseLibrary() (Eigen's simplicial
   // Cholesky for small factorisations, CHOLMOD's supernodal one otherwise).

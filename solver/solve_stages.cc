@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "liegraph/core/graph_algorithms.h"
@@ -287,6 +288,10 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
                                           const EdgeMask& active,
                                           int block_size) {
   LinearSolverSetup setup;
+  int held = topology.num_edges();
+  if (!active.empty())
+    held = static_cast<int>(std::count_if(active.begin(), active.end(),
+                                          [](char a) { return a != 0; }));
   // The estimate is needed to choose the linear solver, or the library of a
   // sparse Cholesky (given or to be chosen).
   const bool needs_estimate =
@@ -304,6 +309,9 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
     setup.reason = "given";
   } else {
     setup.type = ChooseLinearSolver(setup.estimate, &setup.reason);
+    if (setup.type == ceres::CGNR)
+      setup.cg_iterations_worth_factorising = CgIterationsWorthFactorising(
+          setup.estimate, held, options.max_cg_iterations);
   }
   if (options.sparse_library.has_value()) {
     setup.library = *options.sparse_library;
@@ -312,8 +320,6 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
     setup.library = ChooseSparseLibrary(setup.estimate, &why);
     if (setup.type == ceres::SPARSE_NORMAL_CHOLESKY) setup.reason += "; " + why;
   }
-  int held = 0;
-  for (const char a : active) held += a != 0;
   if (needs_estimate && !active.empty() && held < topology.num_edges()) {
     setup.reason += " (the " + std::to_string(held) + " of " +
                     std::to_string(topology.num_edges()) + " edges GNC keeps)";
@@ -347,9 +353,63 @@ int CeresThreads(int requested, int residuals, int hardware) {
                     std::max(1, hardware));
 }
 
-Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
-                const std::vector<ceres::ResidualBlockId>& subgraph,
-                ceres::Problem* problem, ceres::Solver::Summary* summary) {
+namespace {
+
+// Ends a cgnr solve once a step's conjugate gradients ran `budget`
+// iterations (the factorisation is then cheaper), and records that.
+class CgWatch final : public ceres::IterationCallback {
+ public:
+  explicit CgWatch(int budget) : budget_(budget) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& it) override {
+    if (it.linear_solver_iterations < budget_) return ceres::SOLVER_CONTINUE;
+    cg_iterations_ = it.linear_solver_iterations;
+    // Not SOLVER_ABORT: Ceres leaves the parameters at the start of a solve
+    // that failed, and the factorisation goes on from where cgnr got to.
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  int cg_iterations() const { return cg_iterations_; }  // 0: never ended
+
+ private:
+  int budget_;
+  int cg_iterations_ = 0;
+};
+
+// `later` continued from where `earlier` stopped: one summary of both.
+void AppendSummary(const ceres::Solver::Summary& earlier,
+                   ceres::Solver::Summary* later) {
+  std::vector<ceres::IterationSummary> iterations = earlier.iterations;
+  const double offset = earlier.total_time_in_seconds;
+  for (size_t k = 1; k < later->iterations.size(); ++k) {
+    ceres::IterationSummary it = later->iterations[k];
+    it.iteration = static_cast<int>(iterations.size());
+    it.cumulative_time_in_seconds += offset;
+    iterations.push_back(it);
+  }
+  later->iterations = std::move(iterations);
+  later->initial_cost = earlier.initial_cost;
+  later->num_successful_steps += earlier.num_successful_steps;
+  later->num_unsuccessful_steps += earlier.num_unsuccessful_steps;
+  later->total_time_in_seconds += earlier.total_time_in_seconds;
+  later->minimizer_time_in_seconds += earlier.minimizer_time_in_seconds;
+  later->preprocessor_time_in_seconds += earlier.preprocessor_time_in_seconds;
+  later->postprocessor_time_in_seconds += earlier.postprocessor_time_in_seconds;
+  later->residual_evaluation_time_in_seconds +=
+      earlier.residual_evaluation_time_in_seconds;
+  later->jacobian_evaluation_time_in_seconds +=
+      earlier.jacobian_evaluation_time_in_seconds;
+  later->linear_solver_time_in_seconds += earlier.linear_solver_time_in_seconds;
+  later->num_linear_solves += earlier.num_linear_solves;
+  later->num_residual_evaluations += earlier.num_residual_evaluations;
+  later->num_jacobian_evaluations += earlier.num_jacobian_evaluations;
+}
+
+// One Ceres solve; *cg_gave_way is the CG iterations of the step that ended
+// a watched cgnr solve (0: it was not ended).
+Status RunCeresOnce(const SolveOptions& options, const LinearSolverSetup& setup,
+                    const std::vector<ceres::ResidualBlockId>& subgraph,
+                    double min_function_tolerance, ceres::Problem* problem,
+                    ceres::Solver::Summary* summary, int* cg_gave_way) {
   ceres::Solver::Options ceres_options;
   ceres_options.minimizer_type = ceres::TRUST_REGION;
   ceres_options.trust_region_strategy_type = options.trust_region;
@@ -366,7 +426,8 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
   ceres_options.eta = options.cg_tolerance;
   ceres_options.max_linear_solver_iterations = options.max_cg_iterations;
   ceres_options.max_num_iterations = options.max_iterations;
-  ceres_options.function_tolerance = setup.function_tolerance;
+  ceres_options.function_tolerance =
+      std::max(setup.function_tolerance, min_function_tolerance);
   ceres_options.gradient_tolerance = options.gradient_tolerance;
   ceres_options.parameter_tolerance = options.parameter_tolerance;
   ceres_options.initial_trust_region_radius =
@@ -379,11 +440,57 @@ Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
     callback = std::make_unique<CallbackAdapter>(options);
     ceres_options.callbacks.push_back(callback.get());
   }
+  std::optional<CgWatch> watch;
+  if (setup.type == ceres::CGNR && setup.cg_iterations_worth_factorising > 0) {
+    watch.emplace(setup.cg_iterations_worth_factorising);
+    ceres_options.callbacks.push_back(&*watch);
+  }
   std::string invalid;
   if (!ceres_options.IsValid(&invalid))
     return InvalidArgumentError("solver options: " + invalid);
   ceres::Solve(ceres_options, problem, summary);
+  *cg_gave_way = watch ? watch->cg_iterations() : 0;
   return Status::Ok();
+}
+
+}  // namespace
+
+LinearSolverSetup FactorisingInstead(const LinearSolverSetup& cgnr,
+                                     const SolveOptions& options,
+                                     int cg_iterations) {
+  LinearSolverSetup direct = cgnr;
+  direct.type = ceres::SPARSE_NORMAL_CHOLESKY;
+  direct.subgraph_edges.clear();
+  direct.cg_iterations_worth_factorising = 0;
+  std::string why;
+  direct.library =
+      options.sparse_library.value_or(ChooseSparseLibrary(cgnr.estimate, &why));
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(direct.library))
+    direct.library = ceres::EIGEN_SPARSE;
+  direct.function_tolerance =
+      options.function_tolerance.value_or(kDirectFunctionTolerance);
+  direct.reason += "; an LM step's CG ran " + std::to_string(cg_iterations) +
+                   " iterations (the factorisation costs about " +
+                   std::to_string(cgnr.cg_iterations_worth_factorising) +
+                   "): sparse Cholesky from there on";
+  return direct;
+}
+
+Status RunCeres(const SolveOptions& options, LinearSolverSetup* setup,
+                const std::vector<ceres::ResidualBlockId>& subgraph,
+                ceres::Problem* problem, ceres::Solver::Summary* summary,
+                double min_function_tolerance) {
+  int cg_gave_way = 0;
+  Status status =
+      RunCeresOnce(options, *setup, subgraph, min_function_tolerance, problem,
+                   summary, &cg_gave_way);
+  if (!status.ok() || cg_gave_way == 0) return status;
+  const ceres::Solver::Summary cgnr = *summary;
+  *setup = FactorisingInstead(*setup, options, cg_gave_way);
+  status = RunCeresOnce(options, *setup, {}, min_function_tolerance, problem,
+                        summary, &cg_gave_way);
+  if (status.ok()) AppendSummary(cgnr, summary);
+  return status;
 }
 
 template <typename Group>

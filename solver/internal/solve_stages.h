@@ -223,7 +223,16 @@ struct LinearSolverSetup {
   // cgnr with Preconditioner::kSubgraph: the edges of the spanning forest
   // whose residuals make the preconditioner (empty: Jacobi).
   std::vector<int> subgraph_edges;
+  // An automatic cgnr whose factorisation is affordable: an LM step whose
+  // CG runs this many iterations hands the rest of the solve to sparse
+  // Cholesky (CgIterationsWorthFactorising). 0: never.
+  int cg_iterations_worth_factorising = 0;
 };
+// The sparse Cholesky setup an automatic cgnr gives way to, once a step's
+// CG ran `cg_iterations` (reason says so).
+LinearSolverSetup FactorisingInstead(const LinearSolverSetup& cgnr,
+                                     const SolveOptions& options,
+                                     int cg_iterations);
 // `active` (empty: all) marks the edges the problem holds; `block_size` is
 // the tangent size of a pose (6, or 3 for planar graphs).
 LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
@@ -249,17 +258,25 @@ int CeresThreads(int requested, int residuals, int hardware);
 
 // Stage 6: runs Ceres with `options` and `setup` on the problem;
 // `subgraph` holds the residual blocks of setup.subgraph_edges.
-Status RunCeres(const SolveOptions& options, const LinearSolverSetup& setup,
+// When an automatic cgnr gives way to the factorisation (setup->
+// cg_iterations_worth_factorising), *setup becomes FactorisingInstead()'s
+// and *summary covers both runs: their iterations in turn, times added, the
+// first run's initial cost.
+// Each solve stops at the setup's function tolerance or
+// `min_function_tolerance`, whichever is looser.
+Status RunCeres(const SolveOptions& options, LinearSolverSetup* setup,
                 const std::vector<ceres::ResidualBlockId>& subgraph,
-                ceres::Problem* problem, ceres::Solver::Summary* summary);
+                ceres::Problem* problem, ceres::Solver::Summary* summary,
+                double min_function_tolerance = 0);
 // The same on a problem class (PoseGraphProblem, the planar one) that maps
 // edges to its residual blocks.
 template <typename Problem>
-Status RunCeresOn(const SolveOptions& options, const LinearSolverSetup& setup,
-                  Problem* problem, ceres::Solver::Summary* summary) {
+Status RunCeresOn(const SolveOptions& options, LinearSolverSetup* setup,
+                  Problem* problem, ceres::Solver::Summary* summary,
+                  double min_function_tolerance = 0) {
   return RunCeres(options, setup,
-                  problem->ResidualBlocksOf(setup.subgraph_edges),
-                  &problem->problem(), summary);
+                  problem->ResidualBlocksOf(setup->subgraph_edges),
+                  &problem->problem(), summary, min_function_tolerance);
 }
 
 // Stage 6b (robust != none): graduated non-convexity from the solution
@@ -305,9 +322,6 @@ GroupTest GroupTestOf(
 // readmission step.
 GncSchedule GncScheduleOf(const GncPass& pass, const SolveOptions& options,
                           int dof, double inlier_scale_factor);
-// The setup with its function tolerance loosened to at least `tolerance`.
-LinearSolverSetup WithFunctionToleranceAtLeast(const LinearSolverSetup& setup,
-                                               double tolerance);
 // Each solve holds only the ActiveEdges of its weights; *setup is re-chosen
 // for them whenever they change.
 Status RunGnc(const PoseGraph& graph, const SolveOptions& options,

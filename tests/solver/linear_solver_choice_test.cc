@@ -165,6 +165,33 @@ TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
                    .complete);
 }
 
+// The budget is one factorisation's flops in CG iterations over the
+// iteration ratio: it grows with the flops, shrinks with the edges, stays
+// within [1, max_cg_iterations], and is 0 where nothing can be factorised.
+TEST(CgIterationsWorthFactorising, TheFactorisationsCostInCgIterations) {
+  CholeskyEstimate estimate;
+  estimate.vertices = 10000;
+  estimate.factor_blocks = 1e6;
+  estimate.flops = 1e10;
+  const int edges = 20000;
+  // 1e10 / (2000 · 2e4 · 2.5), worked by hand: 100.
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 500), 100);
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, 2 * edges, 500), 50);
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 80), 80);
+  estimate.flops = 1e11;  // 1000: CG's cap
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 500), 500);
+  estimate.flops = 1;
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 500), 1);
+  estimate.flops = 1e10;
+  estimate.complete = false;  // a lower bound: out of reach
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 500), 0);
+  estimate.complete = true;
+  estimate.factor_blocks = kMaxFallbackFactorBytes / (36 * 8) * 1.01;
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, edges, 500), 0);
+  estimate.factor_blocks = 1e6;
+  EXPECT_EQ(CgIterationsWorthFactorising(estimate, 0, 500), 0);
+}
+
 TEST(ChooseSparseLibrary, SimplicialForSmallFactorisationsSupernodalAbove) {
   CholeskyEstimate estimate;
   std::string reason;

@@ -110,6 +110,28 @@ TEST(ChooseLinearSolverSetupTest, GivenOrChosenWithTheToleranceThatGoes) {
             1e-3);
 }
 
+// Only a cgnr liegraph chose, on a graph it could factorise, is watched.
+TEST(ChooseLinearSolverSetupTest, AnAutomaticCgnrIsWatched) {
+  const PoseGraph grid = Generated(GeneratorShape::kGrid, 6000);
+  SolveOptions options;
+  LinearSolverSetup setup = ChooseLinearSolverSetup(grid, {0}, options);
+  ASSERT_EQ(setup.type, ceres::CGNR) << setup.reason;
+  ASSERT_TRUE(setup.estimate.complete);
+  EXPECT_EQ(setup.cg_iterations_worth_factorising,
+            CgIterationsWorthFactorising(setup.estimate, grid.num_edges(),
+                                         options.max_cg_iterations));
+  EXPECT_GT(setup.cg_iterations_worth_factorising, 0);
+  options.linear_solver = ceres::CGNR;
+  EXPECT_EQ(ChooseLinearSolverSetup(grid, {0}, options)
+                .cg_iterations_worth_factorising,
+            0);
+  options.linear_solver.reset();
+  EXPECT_EQ(ChooseLinearSolverSetup(Generated(GeneratorShape::kSphere, 100),
+                                    {0}, options)
+                .cg_iterations_worth_factorising,
+            0);
+}
+
 // The subgraph preconditioner's edges form a spanning tree of the graph:
 // one edge per vertex but the anchor, and joining every vertex to it.
 TEST(ChooseLinearSolverSetupTest, SubgraphPreconditionerIsASpanningTree) {
@@ -161,9 +183,87 @@ TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
   setup.library = ceres::SUITE_SPARSE;
   options.max_iterations = -1;  // and Ceres refuses this
   ceres::Solver::Summary summary;
-  const Status status = RunCeresOn(options, setup, &problem, &summary);
+  const Status status = RunCeresOn(options, &setup, &problem, &summary);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_THAT(status.message(), HasSubstr("solver options: "));
+}
+
+// An automatic cgnr whose first step's CG runs the budget gives way: the
+// rest is factorised, the summary covers both runs, and the answer is the
+// one a factorisation from the start reaches.
+TEST(RunCeresTest, AWatchedCgnrGivesWayToTheFactorisation) {
+  GenerateOptions generate;
+  generate.shape = GeneratorShape::kTorus;
+  generate.poses = 400;
+  generate.seed = 3;
+  GeneratedGraph generated;
+  ASSERT_TRUE(Generate(generate, &generated).ok());
+  const PoseGraph& graph = generated.graph;
+  CheckedGraph checked;
+  ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
+  SolveOptions options;
+  const auto solve = [&](LinearSolverSetup* setup,
+                         ceres::Solver::Summary* summary) {
+    PoseGraphProblem problem;
+    EXPECT_TRUE(
+        problem.Build(graph, checked, graph.poses(), {0}, options).ok());
+    EXPECT_TRUE(RunCeresOn(options, setup, &problem, summary).ok());
+  };
+  LinearSolverSetup direct = ChooseLinearSolverSetup(graph, {0}, options);
+  ASSERT_EQ(direct.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  ceres::Solver::Summary factorised;
+  solve(&direct, &factorised);
+
+  LinearSolverSetup watched = direct;
+  watched.type = ceres::CGNR;
+  watched.function_tolerance = kIterativeFunctionTolerance;
+  watched.cg_iterations_worth_factorising = 2;
+  ceres::Solver::Summary summary;
+  // Both runs as Ceres reported them: the factorisation's iteration 0 is
+  // where cgnr's last accepted step left the poses.
+  std::vector<ceres::IterationSummary> seen;
+  options.on_iteration = [&seen](const ceres::IterationSummary& it) {
+    seen.push_back(it);
+  };
+  solve(&watched, &summary);
+  options.on_iteration = nullptr;
+  std::vector<size_t> starts;
+  for (size_t k = 0; k < seen.size(); ++k)
+    if (seen[k].iteration == 0) starts.push_back(k);
+  ASSERT_EQ(starts.size(), 2u);
+  double accepted = seen[0].cost;
+  for (size_t k = 1; k < starts[1]; ++k)
+    if (seen[k].step_is_successful) accepted = seen[k].cost;
+  EXPECT_LT(accepted, seen[0].cost);
+  EXPECT_NEAR(seen[starts[1]].cost, accepted, 1e-12 * accepted);
+  EXPECT_EQ(watched.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_EQ(watched.function_tolerance, kDirectFunctionTolerance);
+  EXPECT_EQ(watched.cg_iterations_worth_factorising, 0);
+  EXPECT_THAT(watched.reason, HasSubstr("sparse Cholesky from there on"));
+  EXPECT_EQ(summary.linear_solver_type_used, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_TRUE(summary.IsSolutionUsable());
+  EXPECT_EQ(summary.initial_cost, factorised.initial_cost);
+  for (size_t k = 0; k < summary.iterations.size(); ++k) {
+    EXPECT_EQ(summary.iterations[k].iteration, static_cast<int>(k));
+    if (k > 0) {
+      EXPECT_GE(summary.iterations[k].cumulative_time_in_seconds,
+                summary.iterations[k - 1].cumulative_time_in_seconds);
+    }
+  }
+  // Iteration 1 was cgnr's (more than one CG iteration), the last the
+  // factorisation's (one solve).
+  ASSERT_GE(summary.iterations.size(), 3u);
+  EXPECT_GE(summary.iterations[1].linear_solver_iterations, 2);
+  EXPECT_EQ(summary.iterations.back().linear_solver_iterations, 1);
+  EXPECT_NEAR(summary.final_cost, factorised.final_cost,
+              1e-9 * factorised.final_cost);
+  // A budget no step reaches leaves cgnr alone.
+  LinearSolverSetup unreached = direct;
+  unreached.type = ceres::CGNR;
+  unreached.cg_iterations_worth_factorising = options.max_cg_iterations + 1;
+  solve(&unreached, &summary);
+  EXPECT_EQ(unreached.type, ceres::CGNR);
+  EXPECT_EQ(summary.linear_solver_type_used, ceres::CGNR);
 }
 
 TEST(CeresThreadsTest, OnePerShareOfResidualsWithinTheHardware) {
@@ -187,10 +287,9 @@ TEST(RunCeresTest, ASmallProblemRunsOnOneThreadUnlessTold) {
     SolveOptions options;
     options.num_threads = requested;
     options.max_iterations = 1;
-    const LinearSolverSetup setup =
-        ChooseLinearSolverSetup(graph, {0}, options);
+    LinearSolverSetup setup = ChooseLinearSolverSetup(graph, {0}, options);
     ceres::Solver::Summary summary;
-    ASSERT_TRUE(RunCeresOn(options, setup, &problem, &summary).ok());
+    ASSERT_TRUE(RunCeresOn(options, &setup, &problem, &summary).ok());
     EXPECT_EQ(summary.num_threads_given, requested == 0 ? 1 : requested);
   }
 }
