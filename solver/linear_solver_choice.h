@@ -82,6 +82,11 @@ inline constexpr double kMaxFallbackFactorBytes = 4.0 * (1 << 30);
 // count, or a factor above kMaxFallbackFactorBytes): never give way.
 int CgIterationsWorthFactorising(const CholeskyEstimate& estimate, int edges,
                                  int max_cg_iterations);
+// CGNR can only win where its steps stay below that budget, and no graph
+// measured here needed fewer CG iterations per LM step than 3-D lattices
+// (65-120, bench/cgnr-gives-way.md): below this budget the factorisation
+// runs from the start instead of after CGNR's first steps.
+inline constexpr int kFewestCgIterationsPerStep = 150;
 
 // Below this many flops the factorisation is so small that CHOLMOD's
 // supernodal machinery (an OpenMP region and BLAS calls per supernode)

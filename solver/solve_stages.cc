@@ -309,9 +309,18 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
     setup.reason = "given";
   } else {
     setup.type = ChooseLinearSolver(setup.estimate, &setup.reason);
-    if (setup.type == ceres::CGNR)
-      setup.cg_iterations_worth_factorising = CgIterationsWorthFactorising(
+    if (setup.type == ceres::CGNR) {
+      const int budget = CgIterationsWorthFactorising(
           setup.estimate, held, options.max_cg_iterations);
+      if (budget > 0 && budget < kFewestCgIterationsPerStep) {
+        setup.type = ceres::SPARSE_NORMAL_CHOLESKY;
+        setup.reason += "; but CGNR would have to converge in " +
+                        std::to_string(budget) +
+                        " iterations per step to cost less";
+      } else {
+        setup.cg_iterations_worth_factorising = budget;
+      }
+    }
   }
   if (options.sparse_library.has_value()) {
     setup.library = *options.sparse_library;

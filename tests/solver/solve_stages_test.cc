@@ -130,6 +130,17 @@ TEST(ChooseLinearSolverSetupTest, AnAutomaticCgnrIsWatched) {
                                     {0}, options)
                 .cg_iterations_worth_factorising,
             0);
+  // A sphere whose factorisation passes the bound has a budget no CGNR step
+  // meets: the factorisation from the start.
+  const PoseGraph sphere = Generated(GeneratorShape::kSphere, 30000);
+  setup = ChooseLinearSolverSetup(sphere, {0}, options);
+  EXPECT_GT(setup.estimate.flops, kMaxSparseCholeskyFlops);
+  EXPECT_EQ(setup.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_EQ(setup.cg_iterations_worth_factorising, 0);
+  EXPECT_THAT(setup.reason, HasSubstr("would have to converge in"));
+  EXPECT_LT(CgIterationsWorthFactorising(setup.estimate, sphere.num_edges(),
+                                         options.max_cg_iterations),
+            kFewestCgIterationsPerStep);
 }
 
 // The subgraph preconditioner's edges form a spanning tree of the graph:
