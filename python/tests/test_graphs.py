@@ -227,6 +227,20 @@ def test_a_missing_file_is_an_error_not_a_crash(tmp_path):
     assert not os.listdir(tmp_path)  # nothing half-written
 
 
+def test_errors_are_the_builtin_exceptions_the_readme_names(tmp_path):
+    # What a caller that does not know liegraph's classes catches.
+    path = tmp_path / "bad.g2o"
+    path.write_text("VERTEX_SE3:QUAT 0 0 0 0 0 0 0\n")
+    with pytest.raises(ValueError, match=f"{path}:1:"):
+        liegraph.read_g2o(str(path))
+    graph, _ = liegraph.generate(poses=20)
+    with pytest.raises(OSError):
+        liegraph.write_g2o(graph, str(tmp_path / "no" / "dir.g2o"))
+    assert issubclass(liegraph.InvalidInputError, ValueError)
+    assert issubclass(liegraph.IoError, OSError)
+    assert not issubclass(liegraph.IoError, ValueError)
+
+
 def test_bad_arrays_raise_naming_the_argument():
     pose = [[0, 0, 0, 0, 0, 0, 1]] * 2
     with pytest.raises(ValueError, match=r"PoseGraph: edges must have shape "

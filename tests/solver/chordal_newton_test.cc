@@ -147,25 +147,26 @@ TEST(ChordalNewton, IsRefusedWhereItDoesNotApply) {
             "chordal_solver newton needs loss none (it minimises the "
             "least-squares objective)");
   // An edge that cannot weight the objective is refused as Ceres' path
-  // refuses it.
+  // refuses it: a rotation block the builder takes (positive definite) but
+  // whose inverse's trace overflows, so that κ = 3 / (2·∞) = 0.
   Matrix6d degenerate = Matrix6d::Identity();
-  degenerate.bottomRightCorner<3, 3>().setZero();
+  degenerate.bottomRightCorner<3, 3>() *= 1e-310;
   PoseGraphBuilder builder("degenerate");
   builder.AddVertex(0, SE3d());
   builder.AddVertex(1, SE3d());
   builder.AddEdge(0, 1, SE3d(), degenerate, 7);
   PoseGraph bad;
-  if (builder.Build(&bad).ok()) {
-    options.loss = Loss::kNone;
-    for (ChordalSolver solver :
-         {ChordalSolver::kNewton, ChordalSolver::kCeres}) {
-      options.chordal_solver = solver;
-      EXPECT_EQ(
-          Solve(bad, options, &report).message(),
-          "degenerate:7: information cannot weight the chordal objective");
-    }
-    options.chordal_solver = ChordalSolver::kNewton;
+  ASSERT_TRUE(builder.Build(&bad).ok());
+  ASSERT_FALSE(CanWeightChordal(ChordalWeightsOf(degenerate)));
+  options.loss = Loss::kNone;
+  options.init = Initialization::kFile;  // the chordal start refuses it first
+  for (ChordalSolver solver : {ChordalSolver::kNewton, ChordalSolver::kCeres}) {
+    options.chordal_solver = solver;
+    EXPECT_EQ(Solve(bad, options, &report).message(),
+              "degenerate:7: information cannot weight the chordal objective");
   }
+  options.chordal_solver = ChordalSolver::kNewton;
+  options.init = SolveOptions().init;
   // Planar graphs have no Newton solver; auto gives them Ceres.
   GenerateOptions planar_options;
   planar_options.shape = GeneratorShape::kManhattan;

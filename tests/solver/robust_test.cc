@@ -761,6 +761,8 @@ TEST(RobustSolveTest, PublishedScheduleFromALeastSquaresStartRunsToo) {
   const OutlierClassification quality = ClassifyOutliers(
       generated.graph, report.outlier_edges, TrueGraph(generated));
   EXPECT_GE(quality.recall, 0.9);
+  // Rejecting every closure would meet the recall: the right ones stay.
+  EXPECT_GE(quality.precision, 0.9);
 }
 
 TEST(RobustSolveTest, BadOptionsAreInvalidArguments) {
