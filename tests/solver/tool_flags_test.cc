@@ -376,6 +376,24 @@ TEST_F(SolveFlags, RobustFlagsRefuseBadValues) {
                  "unknown value 'odometry' for --gnc_start");
 }
 
+// A write that fails part-way (here: a file-size limit below the output's
+// size, its signal ignored so that write() fails with EFBIG) leaves an
+// existing regular file as it was: the temporary file is dropped, never
+// renamed over it.
+TEST_F(SolveFlags, AFailedWriteKeepsTheExistingFileWhole) {
+  Write("out.g2o", "the previous solution\n");
+  const RunResult run =
+      Exec("ulimit -f 2; trap '' XFSZ; " LIEGRAPH_SOLVE_BINARY,
+           "--quiet --input=" + Path("grid.g2o") + " --output=" +
+               Path("out.g2o"));
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_THAT(run.err, HasSubstr(Path("out.g2o") + ": cannot write"));
+  EXPECT_EQ(Slurp(Path("out.g2o")), "the previous solution\n");
+  for (const auto& entry : fs::directory_iterator(Path("")))
+    EXPECT_THAT(entry.path().filename().string(), Not(HasSubstr(".tmp.")));
+}
+
 TEST_F(SolveFlags, TheInlierOutputIsAtomic) {
   fs::create_directory(Path("taken"));
   const RunResult run =
