@@ -84,7 +84,7 @@ if(LIEGRAPH_BUILD_TESTS)
           TIMEOUT ${LIEGRAPH_TEST_TIMEOUT} ENVIRONMENT
           "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LIEGRAPH_BINARY_DIR=${PROJECT_BINARY_DIR};LIEGRAPH_SOURCE_DIR=${PROJECT_SOURCE_DIR};LIEGRAPH_DATASETS_DIR=${LIEGRAPH_DATASETS_DIR};MPLBACKEND=Agg")
     endforeach()
-    # The README's example runs (and plots, without a display).
+    # docs/python.md's example runs (and plots, without a display).
     add_test(NAME python.example_compare_parametrizations
              COMMAND "${Python3_EXECUTABLE}"
                      "${PROJECT_SOURCE_DIR}/examples/python/compare_parametrizations.py"

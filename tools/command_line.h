@@ -12,7 +12,7 @@
 
 namespace liegraph {
 
-// The tools' exit statuses (README, "Exit status").
+// The tools' exit statuses (docs/tools.md, "Exit status").
 inline constexpr int kExitSuccess = 0;
 inline constexpr int kExitSolverFailed = 1;   // the result is still written
 inline constexpr int kExitBadInput = 2;       // bad flags or input

@@ -38,7 +38,7 @@ inline constexpr bool kHaveHugePageTunable = false;
 // Inputs from this size on (a grid of about 80 000 poses) are solved with
 // kHugePageTunable. Below it (a grid of 30 000 poses is 25 MB) the tunable
 // saved nothing measurable, and starting the tool a second time costs about
-// 7 ms (README, Benchmarks).
+// 7 ms (docs/benchmarks.md).
 inline constexpr int64_t kHugePageTunableInputBytes = int64_t{64} << 20;
 
 // Set (to 1) in a second start: it never starts a third time, and says
