@@ -382,10 +382,9 @@ TEST_F(SolveFlags, RobustFlagsRefuseBadValues) {
 // renamed over it.
 TEST_F(SolveFlags, AFailedWriteKeepsTheExistingFileWhole) {
   Write("out.g2o", "the previous solution\n");
-  const RunResult run =
-      Exec("ulimit -f 2; trap '' XFSZ; " LIEGRAPH_SOLVE_BINARY,
-           "--quiet --input=" + Path("grid.g2o") + " --output=" +
-               Path("out.g2o"));
+  const RunResult run = Exec(
+      "ulimit -f 2; trap '' XFSZ; " LIEGRAPH_SOLVE_BINARY,
+      "--quiet --input=" + Path("grid.g2o") + " --output=" + Path("out.g2o"));
   EXPECT_EQ(run.exit_code, 3) << run.err;
   EXPECT_EQ(Lines(run.err), 1) << run.err;
   EXPECT_THAT(run.err, HasSubstr(Path("out.g2o") + ": cannot write"));
