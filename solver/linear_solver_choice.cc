@@ -1,5 +1,7 @@
 #include "liegraph/solver/linear_solver_choice.h"
 
+#include <suitesparse/cholmod.h>
+
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -43,6 +45,40 @@ std::vector<int> FillReducingOrder(
   Eigen::AMDOrdering<int>()(SymmetricPattern(vertices, edges), inverse_order);
   std::vector<int> order(vertices);
   for (int k = 0; k < vertices; ++k) order[inverse_order.indices()[k]] = k;
+  return order;
+}
+
+std::vector<int> NestedDissectionOrder(
+    int vertices, const std::vector<std::pair<int, int>>& edges) {
+  if (vertices <= 0) return {};
+  const Pattern pattern = SymmetricPattern(vertices, edges);
+  cholmod_common common;
+  cholmod_start(&common);
+  common.print = 0;
+  // The upper triangle is what CHOLMOD reads of a symmetric matrix
+  // (stype 1); the full pattern's columns hold it, sorted.
+  cholmod_sparse* upper =
+      cholmod_allocate_sparse(vertices, vertices, pattern.nonZeros(), 1, 1, 1,
+                              CHOLMOD_PATTERN, &common);
+  std::vector<int> order;
+  if (upper != nullptr) {
+    int* columns = static_cast<int*>(upper->p);
+    int* rows = static_cast<int*>(upper->i);
+    int count = 0;
+    for (int k = 0; k < vertices; ++k) {
+      columns[k] = count;
+      for (Pattern::InnerIterator it(pattern, k); it; ++it)
+        if (it.index() <= k) rows[count++] = it.index();
+    }
+    columns[vertices] = count;
+    std::vector<int> permutation(vertices);  // the vertex at each position
+    if (cholmod_metis(upper, nullptr, 0, 1, permutation.data(), &common)) {
+      order.assign(vertices, 0);
+      for (int k = 0; k < vertices; ++k) order[permutation[k]] = k;
+    }
+    cholmod_free_sparse(&upper, &common);
+  }
+  cholmod_finish(&common);
   return order;
 }
 

@@ -41,6 +41,18 @@ inline constexpr double kStopCountingAboveFlops = 1e12;
 std::vector<int> FillReducingOrder(
     int vertices, const std::vector<std::pair<int, int>>& edges);
 
+// METIS's nested-dissection order of the same pattern (through CHOLMOD,
+// which Ceres' SuiteSparse is), order[v] as for FillReducingOrder. On
+// surfaces and lattices its factor needs half AMD's flops or less
+// (generated 100k spheres and tori 2.2x, corridors 1.9x, a 10k grid 1.8x:
+// bench/cgnr-gives-way.md). Empty when CHOLMOD has no METIS.
+std::vector<int> NestedDissectionOrder(
+    int vertices, const std::vector<std::pair<int, int>>& edges);
+// From this many flops (AMD's count) the sparse Cholesky factors under
+// NestedDissectionOrder(): METIS takes 0.1-0.3 s on 30k-100k poses, a few
+// percent of one such factorisation.
+inline constexpr double kNestedDissectionAboveFlops = 1e10;
+
 // `edges` index vertices 0 … vertices−1 (edges to held-constant vertices
 // left out: they add no fill). Self-loops and repeated edges are ignored.
 // The count stops (complete = false) once the flops exceed

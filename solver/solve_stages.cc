@@ -282,6 +282,31 @@ std::vector<double> PoseGraphProblem::SquaredResiduals() const {
   return squared;
 }
 
+void OrderForNestedDissection(const GraphTopology& topology,
+                              const std::vector<int>& anchors,
+                              const EdgeMask& active,
+                              LinearSolverSetup* setup) {
+  setup->elimination_order.clear();
+  // A watched cgnr keeps the order for the factorisation it may give way to.
+  const bool factorises = setup->type == ceres::SPARSE_NORMAL_CHOLESKY &&
+                          setup->library == ceres::SUITE_SPARSE;
+  const bool may_factorise =
+      setup->type == ceres::CGNR && setup->cg_iterations_worth_factorising > 0;
+  if (!(factorises || may_factorise) ||
+      setup->estimate.flops < kNestedDissectionAboveFlops)
+    return;
+  const FreeVertices free =
+      NumberFreeVertices(topology.num_vertices(), anchors);
+  const std::vector<int> order = NestedDissectionOrder(
+      free.count(), FreeCouplings(topology, free, active));
+  if (order.empty()) return;
+  setup->elimination_order.assign(topology.num_vertices(), -1);
+  for (int v = 0; v < topology.num_vertices(); ++v)
+    if (free.position[v] >= 0)
+      setup->elimination_order[v] = order[free.position[v]];
+  if (factorises) setup->reason += "; METIS nested-dissection order";
+}
+
 LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
                                           const std::vector<int>& anchors,
                                           const SolveOptions& options,
@@ -349,6 +374,7 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
   }
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
     setup.library = ceres::EIGEN_SPARSE;
+  OrderForNestedDissection(topology, anchors, active, &setup);
   const bool iterative =
       setup.type == ceres::CGNR || setup.type == ceres::ITERATIVE_SCHUR;
   setup.function_tolerance = options.function_tolerance.value_or(
@@ -449,6 +475,22 @@ Status RunCeresOnce(const SolveOptions& options, const LinearSolverSetup& setup,
     callback = std::make_unique<CallbackAdapter>(options);
     ceres_options.callbacks.push_back(callback.get());
   }
+  if (!setup.elimination_order.empty() &&
+      setup.type == ceres::SPARSE_NORMAL_CHOLESKY) {
+    // One group per free vertex, in the order's sequence (Ceres keeps the
+    // groups' order and orders within each), the held ones last.
+    std::vector<double*> blocks;
+    problem->GetParameterBlocks(&blocks);
+    if (blocks.size() == setup.elimination_order.size()) {
+      auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+      const int last = static_cast<int>(blocks.size());
+      for (size_t v = 0; v < blocks.size(); ++v) {
+        const int at = setup.elimination_order[v];
+        ordering->AddElementToGroup(blocks[v], at >= 0 ? at : last);
+      }
+      ceres_options.linear_solver_ordering = std::move(ordering);
+    }
+  }
   std::optional<CgWatch> watch;
   if (setup.type == ceres::CGNR && setup.cg_iterations_worth_factorising > 0) {
     watch.emplace(setup.cg_iterations_worth_factorising);
@@ -481,7 +523,10 @@ LinearSolverSetup FactorisingInstead(const LinearSolverSetup& cgnr,
   direct.reason += "; an LM step's CG ran " + std::to_string(cg_iterations) +
                    " iterations (the factorisation costs about " +
                    std::to_string(cgnr.cg_iterations_worth_factorising) +
-                   "): sparse Cholesky from there on";
+                   "): sparse Cholesky from there on" +
+                   (direct.elimination_order.empty()
+                        ? ""
+                        : ", in METIS's nested-dissection order");
   return direct;
 }
 

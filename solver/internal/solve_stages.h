@@ -227,6 +227,10 @@ struct LinearSolverSetup {
   // CG runs this many iterations hands the rest of the solve to sparse
   // Cholesky (CgIterationsWorthFactorising). 0: never.
   int cg_iterations_worth_factorising = 0;
+  // A sparse Cholesky by CHOLMOD of a large factor: each vertex's place in
+  // the elimination (NestedDissectionOrder over the free vertices; -1 for
+  // held ones, eliminated last). Empty: Ceres' own AMD order.
+  std::vector<int> elimination_order;
 };
 // The sparse Cholesky setup an automatic cgnr gives way to, once a step's
 // CG ran `cg_iterations` (reason says so).

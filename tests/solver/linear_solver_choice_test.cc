@@ -126,6 +126,56 @@ Edges Couplings(const PoseGraph& graph) {
   return edges;
 }
 
+// Σ_j c_j² over the columns of the scalar Cholesky factor of a diagonally
+// dominant matrix with the pattern of `edges`, each vertex v at row and
+// column order[v]: the factorisation's flops (up to a constant), counted by
+// Eigen's numeric factor, independently of EstimateCholesky.
+double FactorFlopsUnder(int n, const Edges& edges,
+                        const std::vector<int>& order) {
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd degree = Eigen::VectorXd::Ones(n);
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    entries.emplace_back(order[a], order[b], -0.5);
+    entries.emplace_back(order[b], order[a], -0.5);
+    degree[order[a]] += 1;
+    degree[order[b]] += 1;
+  }
+  for (int v = 0; v < n; ++v) entries.emplace_back(v, v, degree[v]);
+  Eigen::SparseMatrix<double> matrix(n, n);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                       Eigen::NaturalOrdering<int>>
+      cholesky(matrix);
+  EXPECT_EQ(cholesky.info(), Eigen::Success);
+  const Eigen::SparseMatrix<double> factor = cholesky.matrixL();
+  double flops = 0;
+  for (int j = 0; j < n; ++j) {
+    const double c = factor.outerIndexPtr()[j + 1] - factor.outerIndexPtr()[j];
+    flops += c * c;
+  }
+  return flops;
+}
+
+// METIS's order is a permutation, and on a surface (a generated sphere) its
+// factor costs less than AMD's.
+TEST(NestedDissectionOrder, APermutationWithLessWorkThanAmdOnASurface) {
+  const PoseGraph graph = Grid("sphere", 6400).graph;
+  const Edges edges = Couplings(graph);
+  const int n = graph.num_vertices();
+  const std::vector<int> nested = NestedDissectionOrder(n, edges);
+  ASSERT_EQ(static_cast<int>(nested.size()), n) << "CHOLMOD without METIS?";
+  std::vector<int> sorted = nested;
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < n; ++k) ASSERT_EQ(sorted[k], k);
+  const double amd = FactorFlopsUnder(n, edges, FillReducingOrder(n, edges));
+  const double metis = FactorFlopsUnder(n, edges, nested);
+  std::printf("sphere of %d poses: factor flops AMD %.3g, METIS %.3g\n", n, amd,
+              metis);
+  EXPECT_LT(metis, 0.8 * amd);
+  EXPECT_TRUE(NestedDissectionOrder(0, {}).empty());
+}
+
 TEST(ChooseLinearSolver, CholeskyForTrajectoriesConjugateGradientsForLattices) {
   const GeneratedGraph sphere = Grid("sphere", 2500);
   std::string reason;

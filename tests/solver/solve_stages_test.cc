@@ -138,6 +138,10 @@ TEST(ChooseLinearSolverSetupTest, AnAutomaticCgnrIsWatched) {
   EXPECT_EQ(setup.type, ceres::SPARSE_NORMAL_CHOLESKY);
   EXPECT_EQ(setup.cg_iterations_worth_factorising, 0);
   EXPECT_THAT(setup.reason, HasSubstr("would have to converge in"));
+  // and factorises in METIS's order: every free vertex has its place.
+  ASSERT_EQ(setup.elimination_order.size(), sphere.num_vertices());
+  EXPECT_EQ(setup.elimination_order[0], -1);  // the anchor
+  EXPECT_THAT(setup.reason, HasSubstr("METIS nested-dissection order"));
   EXPECT_LT(CgIterationsWorthFactorising(setup.estimate, sphere.num_edges(),
                                          options.max_cg_iterations),
             kFewestCgIterationsPerStep);
@@ -275,6 +279,39 @@ TEST(RunCeresTest, AWatchedCgnrGivesWayToTheFactorisation) {
   solve(&unreached, &summary);
   EXPECT_EQ(unreached.type, ceres::CGNR);
   EXPECT_EQ(summary.linear_solver_type_used, ceres::CGNR);
+}
+
+// An elimination order changes what the factorisation costs, not what it
+// solves: METIS's order and its reverse reach the default's minimum.
+TEST(RunCeresTest, AnEliminationOrderReachesTheSameMinimum) {
+  const PoseGraph graph = Generated(GeneratorShape::kTorus, 600);
+  CheckedGraph checked;
+  ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
+  const SolveOptions options;
+  const auto solve = [&](const std::vector<int>& order) {
+    PoseGraphProblem problem;
+    EXPECT_TRUE(
+        problem.Build(graph, checked, graph.poses(), {0}, options).ok());
+    LinearSolverSetup setup = ChooseLinearSolverSetup(graph, {0}, options);
+    setup.library = ceres::SUITE_SPARSE;
+    setup.elimination_order = order;
+    ceres::Solver::Summary summary;
+    EXPECT_TRUE(RunCeresOn(options, &setup, &problem, &summary).ok());
+    EXPECT_TRUE(summary.IsSolutionUsable()) << summary.message;
+    return summary.final_cost;
+  };
+  const FreeVertices free = NumberFreeVertices(graph.num_vertices(), {0});
+  const std::vector<int> nested = NestedDissectionOrder(
+      free.count(), FreeCouplings(graph.topology(), free));
+  ASSERT_EQ(static_cast<int>(nested.size()), free.count());
+  std::vector<int> order(graph.num_vertices(), -1), reversed = order;
+  for (int v = 1; v < graph.num_vertices(); ++v) {
+    order[v] = nested[free.position[v]];
+    reversed[v] = free.count() - 1 - order[v];
+  }
+  const double plain = solve({});
+  EXPECT_NEAR(solve(order), plain, 1e-9 * plain);
+  EXPECT_NEAR(solve(reversed), plain, 1e-9 * plain);
 }
 
 TEST(CeresThreadsTest, OnePerShareOfResidualsWithinTheHardware) {
