@@ -85,14 +85,27 @@ std::vector<int> NestedDissectionOrder(
 CholeskyEstimate EstimateCholesky(int vertices,
                                   const std::vector<std::pair<int, int>>& edges,
                                   int block_size, double stop_above_flops) {
+  if (vertices <= 0) {
+    CholeskyEstimate estimate;
+    estimate.block_size = block_size;
+    return estimate;
+  }
+  return EstimateCholeskyUnder(FillReducingOrder(vertices, edges), edges,
+                               block_size, stop_above_flops);
+}
+
+CholeskyEstimate EstimateCholeskyUnder(
+    const std::vector<int>& order,
+    const std::vector<std::pair<int, int>>& edges, int block_size,
+    double stop_above_flops) {
+  const int vertices = static_cast<int>(order.size());
   CholeskyEstimate estimate;
   estimate.vertices = vertices;
   estimate.block_size = block_size;
   if (vertices <= 0) return estimate;
 
-  // The symmetric block pattern in AMD's order.
-  const Pattern reordered =
-      SymmetricPattern(vertices, edges, FillReducingOrder(vertices, edges));
+  // The symmetric block pattern in that order.
+  const Pattern reordered = SymmetricPattern(vertices, edges, order);
 
   // Column counts of L from the elimination tree: row k of L is the set of
   // vertices reachable in the tree from the non-zeros of A(0:k−1, k).

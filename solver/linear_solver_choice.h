@@ -48,9 +48,10 @@ std::vector<int> FillReducingOrder(
 // bench/cgnr-gives-way.md). Empty when CHOLMOD has no METIS.
 std::vector<int> NestedDissectionOrder(
     int vertices, const std::vector<std::pair<int, int>>& edges);
-// From this many flops (AMD's count) the sparse Cholesky factors under
-// NestedDissectionOrder(): METIS takes 0.1-0.3 s on 30k-100k poses, a few
-// percent of one such factorisation.
+// From this many flops (AMD's count) the choice counts the factor under
+// NestedDissectionOrder() too, and takes it where it costs less (the
+// sparse Cholesky then factors in that order): METIS takes 0.1-0.3 s on
+// 30k-100k poses, a few percent of one such factorisation.
 inline constexpr double kNestedDissectionAboveFlops = 1e10;
 
 // `edges` index vertices 0 … vertices−1 (edges to held-constant vertices
@@ -60,6 +61,11 @@ inline constexpr double kNestedDissectionAboveFlops = 1e10;
 CholeskyEstimate EstimateCholesky(
     int vertices, const std::vector<std::pair<int, int>>& edges,
     int block_size = 6, double stop_above_flops = kStopCountingAboveFlops);
+// The same count under a given elimination order (order[v]: v's place).
+CholeskyEstimate EstimateCholeskyUnder(
+    const std::vector<int>& order,
+    const std::vector<std::pair<int, int>>& edges, int block_size = 6,
+    double stop_above_flops = kStopCountingAboveFlops);
 
 // Factorisations above this many flops go to conjugate gradients: about a
 // second per LM step at CHOLMOD's rate on OpenBLAS, where CGNR was already

@@ -282,37 +282,13 @@ std::vector<double> PoseGraphProblem::SquaredResiduals() const {
   return squared;
 }
 
-void OrderForNestedDissection(const GraphTopology& topology,
-                              const std::vector<int>& anchors,
-                              const EdgeMask& active,
-                              LinearSolverSetup* setup) {
-  setup->elimination_order.clear();
-  // A watched cgnr keeps the order for the factorisation it may give way to.
-  const bool factorises = setup->type == ceres::SPARSE_NORMAL_CHOLESKY &&
-                          setup->library == ceres::SUITE_SPARSE;
-  const bool may_factorise =
-      setup->type == ceres::CGNR && setup->cg_iterations_worth_factorising > 0;
-  if (!(factorises || may_factorise) ||
-      setup->estimate.flops < kNestedDissectionAboveFlops)
-    return;
-  const FreeVertices free =
-      NumberFreeVertices(topology.num_vertices(), anchors);
-  const std::vector<int> order = NestedDissectionOrder(
-      free.count(), FreeCouplings(topology, free, active));
-  if (order.empty()) return;
-  setup->elimination_order.assign(topology.num_vertices(), -1);
-  for (int v = 0; v < topology.num_vertices(); ++v)
-    if (free.position[v] >= 0)
-      setup->elimination_order[v] = order[free.position[v]];
-  if (factorises) setup->reason += "; METIS nested-dissection order";
-}
-
 LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
                                           const std::vector<int>& anchors,
                                           const SolveOptions& options,
                                           const EdgeMask& active,
                                           int block_size) {
   LinearSolverSetup setup;
+  std::string nested_reason;
   int held = topology.num_edges();
   if (!active.empty())
     held = static_cast<int>(std::count_if(active.begin(), active.end(),
@@ -326,8 +302,36 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
   if (needs_estimate) {
     const FreeVertices free =
         NumberFreeVertices(topology.num_vertices(), anchors);
-    setup.estimate = EstimateCholesky(
-        free.count(), FreeCouplings(topology, free, active), block_size);
+    const std::vector<std::pair<int, int>> couplings =
+        FreeCouplings(topology, free, active);
+    setup.estimate = EstimateCholesky(free.count(), couplings, block_size);
+    // A large factorisation by CHOLMOD: counted, and run, in METIS's order
+    // where that costs less than AMD's.
+    const bool cholmod_may_factor =
+        options.sparse_library.value_or(ceres::SUITE_SPARSE) ==
+        ceres::SUITE_SPARSE;
+    if (cholmod_may_factor && setup.estimate.complete &&
+        setup.estimate.flops >= kNestedDissectionAboveFlops) {
+      const std::vector<int> order =
+          NestedDissectionOrder(free.count(), couplings);
+      const CholeskyEstimate nested =
+          order.empty() ? CholeskyEstimate()
+                        : EstimateCholeskyUnder(order, couplings, block_size);
+      if (!order.empty() && nested.complete &&
+          nested.flops < setup.estimate.flops) {
+        char line[120];
+        std::snprintf(line, sizeof(line),
+                      "in METIS's nested-dissection order, which it factors "
+                      "in (AMD's: %.2g)",
+                      setup.estimate.flops);
+        nested_reason = line;
+        setup.estimate = nested;
+        setup.elimination_order.assign(topology.num_vertices(), -1);
+        for (int v = 0; v < topology.num_vertices(); ++v)
+          if (free.position[v] >= 0)
+            setup.elimination_order[v] = order[free.position[v]];
+      }
+    }
   }
   if (options.linear_solver.has_value()) {
     setup.type = *options.linear_solver;
@@ -374,7 +378,16 @@ LinearSolverSetup ChooseLinearSolverSetup(const GraphTopology& topology,
   }
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(setup.library))
     setup.library = ceres::EIGEN_SPARSE;
-  OrderForNestedDissection(topology, anchors, active, &setup);
+  // The order serves CHOLMOD's factorisation, now or after a watched cgnr.
+  const bool factorises = setup.type == ceres::SPARSE_NORMAL_CHOLESKY &&
+                          setup.library == ceres::SUITE_SPARSE;
+  const bool may_factorise =
+      setup.type == ceres::CGNR && setup.cg_iterations_worth_factorising > 0;
+  if (!factorises && !may_factorise) {
+    setup.elimination_order.clear();
+  } else if (!setup.elimination_order.empty()) {
+    setup.reason += "; flops counted " + nested_reason;
+  }
   const bool iterative =
       setup.type == ceres::CGNR || setup.type == ceres::ITERATIVE_SCHUR;
   setup.function_tolerance = options.function_tolerance.value_or(

@@ -130,21 +130,35 @@ TEST(ChooseLinearSolverSetupTest, AnAutomaticCgnrIsWatched) {
                                     {0}, options)
                 .cg_iterations_worth_factorising,
             0);
-  // A sphere whose factorisation passes the bound has a budget no CGNR step
-  // meets: the factorisation from the start.
-  const PoseGraph sphere = Generated(GeneratorShape::kSphere, 30000);
-  setup = ChooseLinearSolverSetup(sphere, {0}, options);
-  EXPECT_GT(setup.estimate.flops, kMaxSparseCholeskyFlops);
+  // A budget below what CG needs even on lattices (here: CG capped below
+  // it) leaves nothing for CGNR to win: the factorisation from the start.
+  options.max_cg_iterations = kFewestCgIterationsPerStep - 1;
+  setup = ChooseLinearSolverSetup(grid, {0}, options);
   EXPECT_EQ(setup.type, ceres::SPARSE_NORMAL_CHOLESKY);
   EXPECT_EQ(setup.cg_iterations_worth_factorising, 0);
-  EXPECT_THAT(setup.reason, HasSubstr("would have to converge in"));
-  // and factorises in METIS's order: every free vertex has its place.
+  EXPECT_THAT(setup.reason, HasSubstr("would have to converge in 149"));
+  options.max_cg_iterations = SolveOptions().max_cg_iterations;
+  // A sphere of 30k poses: counted, and factorised, in METIS's order, which
+  // costs less than AMD's; every free vertex has its place.
+  const PoseGraph sphere = Generated(GeneratorShape::kSphere, 30000);
+  setup = ChooseLinearSolverSetup(sphere, {0}, options);
+  EXPECT_EQ(setup.type, ceres::SPARSE_NORMAL_CHOLESKY);
+  EXPECT_THAT(setup.reason, HasSubstr("METIS's nested-dissection order"));
+  const FreeVertices free = NumberFreeVertices(sphere.num_vertices(), {0});
+  const std::vector<std::pair<int, int>> couplings =
+      FreeCouplings(sphere.topology(), free);
+  const CholeskyEstimate amd = EstimateCholesky(free.count(), couplings);
+  EXPECT_LT(setup.estimate.flops, 0.8 * amd.flops);
   ASSERT_EQ(setup.elimination_order.size(), sphere.num_vertices());
   EXPECT_EQ(setup.elimination_order[0], -1);  // the anchor
-  EXPECT_THAT(setup.reason, HasSubstr("METIS nested-dissection order"));
-  EXPECT_LT(CgIterationsWorthFactorising(setup.estimate, sphere.num_edges(),
-                                         options.max_cg_iterations),
-            kFewestCgIterationsPerStep);
+  std::vector<int> places(setup.elimination_order.begin() + 1,
+                          setup.elimination_order.end());
+  EXPECT_EQ(EstimateCholeskyUnder(places, couplings).flops,
+            setup.estimate.flops);
+  // Eigen's factorisation keeps its own order: none is given to it.
+  options.sparse_library = ceres::EIGEN_SPARSE;
+  EXPECT_TRUE(
+      ChooseLinearSolverSetup(sphere, {0}, options).elimination_order.empty());
 }
 
 // The subgraph preconditioner's edges form a spanning tree of the graph:
