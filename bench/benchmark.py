@@ -334,8 +334,7 @@ def compose_truth_start(noisy, truth, out_path):
         vertices = [l for l in f if l.startswith("VERTEX")]
     with open(noisy) as f:
         others = [l for l in f if not l.startswith("VERTEX")]
-    with open(out_path, "w") as f:
-        f.writelines(vertices + others)
+    write_atomically(out_path, "".join(vertices + others))
 
 
 def basin_levels(text):
@@ -765,8 +764,7 @@ def write_report(results, path, plots_dir):
     lines += basin_section(results)
     lines += plots_section(results, plots_dir)
     lines += matrix_section(results)
-    with open(path, "w") as f:
-        f.write("\n".join(lines).rstrip() + "\n")
+    write_atomically(path, "\n".join(lines).rstrip() + "\n")
 
 
 # --------------------------------------------------------------------------
@@ -855,8 +853,7 @@ def main():
             results["elapsed"] = time.monotonic() - started
             results["polluted_runs"] = tools.polluted_runs
             results["total_runs"] = tools.runs
-        with open(results_path, "w") as f:
-            json.dump(results, f)
+        write_atomically(results_path, json.dumps(results))
     if os.path.exists(args.notes):
         with open(args.notes) as f:
             results["notes"] = f.read()

@@ -242,8 +242,7 @@ def main():
         results["elapsed"] = time.monotonic() - started
         results["polluted_runs"] = tools.polluted_runs
         results["total_runs"] = tools.runs
-        with open(results_path, "w") as f:
-            json.dump(results, f)
+        B.write_atomically(results_path, json.dumps(results))
     write_report(results, args.report)
     B.log(f"certify benchmark: wrote {args.report}")
 

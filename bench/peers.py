@@ -78,12 +78,13 @@ def _with_poses(graph_path, poses, out_path, planar):
     """The g2o file at graph_path with its vertex lines replaced by `poses`
     ({id: [numbers]}): a peer's answer, for liegraph_solve to evaluate."""
     tag = "VERTEX_SE2" if planar else "VERTEX_SE3:QUAT"
-    with open(graph_path) as f, open(out_path, "w") as out:
+    with open(graph_path) as f, open(out_path + ".tmp", "w") as out:
         for vid in sorted(poses):
             out.write(tag + " " + str(vid) + " " + " ".join(repr(x) for x in poses[vid]) + "\n")
         for line in f:
             if line.startswith("EDGE"):
                 out.write(line)
+    os.replace(out_path + ".tmp", out_path)  # whole or not at all
 
 
 def _failure(text, code, wall):

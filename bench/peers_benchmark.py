@@ -248,8 +248,8 @@ def main():
             continue
         planar = is_planar(source)
         all_results.append((name, planar, run_graph(tools, name, source, planar, found, args)))
-    with open(os.path.join(args.work, "results.json"), "w") as f:
-        json.dump([[n, p, r] for n, p, r in all_results], f, indent=1, default=str)
+    write_atomically(os.path.join(args.work, "results.json"),
+                     json.dumps([[n, p, r] for n, p, r in all_results], indent=1, default=str))
     lines = ["# liegraph and its peers, in one run", "",
              f"Command: `{args.command}` ({datetime.date.today()}), {args.runs} runs per cell, "
              "alternating cell by cell; wall time of the whole process (read, initialise, solve, write).",

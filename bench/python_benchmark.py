@@ -202,7 +202,10 @@ def main():
     for name, t in times.items():
         m = statistics.median(t)
         lines.append(f"| {name} | {1000 * m:.1f} ms | {m / base:.2f} |")
-    open(args.report, "w").write("\n".join(lines) + "\n")
+    # Whole or not at all, as every report (bench/benchmark.py's write_atomically).
+    with open(args.report + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(args.report + ".tmp", args.report)
     log(f"wrote {args.report}")
     print("\n".join(lines))
 

@@ -102,7 +102,9 @@ def write_report(results, path):
              f"{results.get('total_runs', 0)} runs in {results.get('elapsed', 0) / 60:.1f} min, "
              f"{results.get('polluted_runs', 0)} of them while a compiler was running. "
              "Default configuration (the linear solver chosen per graph: the sparse Cholesky up to "
-             "2e10 flops per step, else CGNR with the block-Jacobi preconditioner); wall time of the "
+             "2e10 flops per step, counted in AMD's or METIS's order, else CGNR with the block-Jacobi "
+             "preconditioner, which gives way to the sparse Cholesky where its steps cost more: "
+             "bench/cgnr-gives-way.md); wall time of the "
              "whole process, median of the runs of each cell. \"vs direct\" is the default's final g2o "
              "χ² relative to that of the same graph solved with the sparse Cholesky forced (run where "
              "the graph has at most the --direct_up_to poses). \"Huge-page tunable\": the run started "
@@ -180,8 +182,7 @@ def main():
         results["elapsed"] = time.monotonic() - started
         results["polluted_runs"] = tools.polluted_runs
         results["total_runs"] = tools.runs
-        with open(results_path, "w") as f:
-            json.dump(results, f)
+        B.write_atomically(results_path, json.dumps(results))
     write_report(results, args.report)
     plot(results["rows"], args.plot)
     B.log(f"scale benchmark: wrote {args.report} and {args.plot}")

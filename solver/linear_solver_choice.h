@@ -50,8 +50,8 @@ std::vector<int> NestedDissectionOrder(
     int vertices, const std::vector<std::pair<int, int>>& edges);
 // From this many flops (AMD's count) the choice counts the factor under
 // NestedDissectionOrder() too, and takes it where it costs less (the
-// sparse Cholesky then factors in that order): METIS takes 0.1-0.3 s on
-// 30k-100k poses, a few percent of one such factorisation.
+// sparse Cholesky then factors in that order): METIS's own time is a few
+// percent of one such factorisation (bench/cgnr-gives-way.md).
 inline constexpr double kNestedDissectionAboveFlops = 1e10;
 
 // `edges` index vertices 0 … vertices−1 (edges to held-constant vertices

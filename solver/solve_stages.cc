@@ -489,7 +489,8 @@ Status RunCeresOnce(const SolveOptions& options, const LinearSolverSetup& setup,
     ceres_options.callbacks.push_back(callback.get());
   }
   if (!setup.elimination_order.empty() &&
-      setup.type == ceres::SPARSE_NORMAL_CHOLESKY) {
+      setup.type == ceres::SPARSE_NORMAL_CHOLESKY &&
+      setup.library == ceres::SUITE_SPARSE) {
     // One group per free vertex, in the order's sequence (Ceres keeps the
     // groups' order and orders within each), the held ones last.
     std::vector<double*> blocks;
@@ -533,13 +534,14 @@ LinearSolverSetup FactorisingInstead(const LinearSolverSetup& cgnr,
     direct.library = ceres::EIGEN_SPARSE;
   direct.function_tolerance =
       options.function_tolerance.value_or(kDirectFunctionTolerance);
-  direct.reason += "; an LM step's CG ran " + std::to_string(cg_iterations) +
-                   " iterations (the factorisation costs about " +
-                   std::to_string(cgnr.cg_iterations_worth_factorising) +
-                   "): sparse Cholesky from there on" +
-                   (direct.elimination_order.empty()
-                        ? ""
-                        : ", in METIS's nested-dissection order");
+  direct.reason +=
+      "; an LM step's CG ran " + std::to_string(cg_iterations) +
+      " iterations (the factorisation costs about " +
+      std::to_string(cgnr.cg_iterations_worth_factorising) +
+      "): sparse Cholesky from there on" +
+      (direct.elimination_order.empty() || direct.library != ceres::SUITE_SPARSE
+           ? ""
+           : ", in METIS's nested-dissection order");
   return direct;
 }
 
