@@ -85,13 +85,9 @@ std::vector<int> NestedDissectionOrder(
 CholeskyEstimate EstimateCholesky(int vertices,
                                   const std::vector<std::pair<int, int>>& edges,
                                   int block_size, double stop_above_flops) {
-  if (vertices <= 0) {
-    CholeskyEstimate estimate;
-    estimate.block_size = block_size;
-    return estimate;
-  }
-  return EstimateCholeskyUnder(FillReducingOrder(vertices, edges), edges,
-                               block_size, stop_above_flops);
+  const std::vector<int> order =
+      vertices > 0 ? FillReducingOrder(vertices, edges) : std::vector<int>();
+  return EstimateCholeskyUnder(order, edges, block_size, stop_above_flops);
 }
 
 CholeskyEstimate EstimateCholeskyUnder(

@@ -77,6 +77,27 @@ TEST(EstimateCholesky, ACliqueFillsTheWholeTriangle) {
   EXPECT_DOUBLE_EQ(estimate.flops, Flops(counts, 3));
 }
 
+// A diagonally dominant matrix with the pattern of `edges`, each vertex v
+// at row and column order[v] (v itself when `order` is empty): its numeric
+// Cholesky factor has exactly the symbolic pattern.
+Eigen::SparseMatrix<double> DiagonallyDominant(
+    int n, const Edges& edges, const std::vector<int>& order = {}) {
+  const auto at = [&order](int v) { return order.empty() ? v : order[v]; };
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd degree = Eigen::VectorXd::Ones(n);
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    entries.emplace_back(at(a), at(b), -0.5);
+    entries.emplace_back(at(b), at(a), -0.5);
+    degree[at(a)] += 1;
+    degree[at(b)] += 1;
+  }
+  for (int v = 0; v < n; ++v) entries.emplace_back(v, v, degree[v]);
+  Eigen::SparseMatrix<double> matrix(n, n);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  return matrix;
+}
+
 TEST(EstimateCholesky, MatchesEigensFactorUnderTheSameOrder) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 5; ++trial) {
@@ -86,20 +107,7 @@ TEST(EstimateCholesky, MatchesEigensFactorUnderTheSameOrder) {
     std::uniform_int_distribution<int> vertex(0, n - 1);
     for (int k = 0; k < 40 + 40 * trial; ++k)
       edges.emplace_back(vertex(rng), vertex(rng));
-    // A diagonally dominant matrix with this pattern: its numeric Cholesky
-    // factor has exactly the symbolic pattern.
-    std::vector<Eigen::Triplet<double>> entries;
-    Eigen::VectorXd degree = Eigen::VectorXd::Ones(n);
-    for (const auto& [a, b] : edges) {
-      if (a == b) continue;
-      entries.emplace_back(a, b, -0.5);
-      entries.emplace_back(b, a, -0.5);
-      degree[a] += 1;
-      degree[b] += 1;
-    }
-    for (int v = 0; v < n; ++v) entries.emplace_back(v, v, degree[v]);
-    Eigen::SparseMatrix<double> matrix(n, n);
-    matrix.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SparseMatrix<double> matrix = DiagonallyDominant(n, edges);
     Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower,
                          Eigen::AMDOrdering<int>>
         cholesky(matrix);
@@ -132,21 +140,9 @@ Edges Couplings(const PoseGraph& graph) {
 // Eigen's numeric factor, independently of EstimateCholesky.
 double FactorFlopsUnder(int n, const Edges& edges,
                         const std::vector<int>& order) {
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::VectorXd degree = Eigen::VectorXd::Ones(n);
-  for (const auto& [a, b] : edges) {
-    if (a == b) continue;
-    entries.emplace_back(order[a], order[b], -0.5);
-    entries.emplace_back(order[b], order[a], -0.5);
-    degree[order[a]] += 1;
-    degree[order[b]] += 1;
-  }
-  for (int v = 0; v < n; ++v) entries.emplace_back(v, v, degree[v]);
-  Eigen::SparseMatrix<double> matrix(n, n);
-  matrix.setFromTriplets(entries.begin(), entries.end());
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower,
                        Eigen::NaturalOrdering<int>>
-      cholesky(matrix);
+      cholesky(DiagonallyDominant(n, edges, order));
   EXPECT_EQ(cholesky.info(), Eigen::Success);
   const Eigen::SparseMatrix<double> factor = cholesky.matrixL();
   double flops = 0;

@@ -15,10 +15,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-PoseGraph Generated(GeneratorShape shape, int poses) {
+PoseGraph Generated(GeneratorShape shape, int poses,
+                    uint64_t seed = GenerateOptions().seed) {
   GenerateOptions options;
   options.shape = shape;
   options.poses = poses;
+  options.seed = seed;
   GeneratedGraph generated;
   EXPECT_TRUE(Generate(options, &generated).ok());
   return generated.graph;
@@ -221,13 +223,7 @@ TEST(RunCeresTest, OptionsCeresRefusesAreAnInvalidArgument) {
 // rest is factorised, the summary covers both runs, and the answer is the
 // one a factorisation from the start reaches.
 TEST(RunCeresTest, AWatchedCgnrGivesWayToTheFactorisation) {
-  GenerateOptions generate;
-  generate.shape = GeneratorShape::kTorus;
-  generate.poses = 400;
-  generate.seed = 3;
-  GeneratedGraph generated;
-  ASSERT_TRUE(Generate(generate, &generated).ok());
-  const PoseGraph& graph = generated.graph;
+  const PoseGraph graph = Generated(GeneratorShape::kTorus, 400, 3);
   CheckedGraph checked;
   ASSERT_TRUE(CheckGraph(graph, SolveOptions(), &checked).ok());
   SolveOptions options;
